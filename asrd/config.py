@@ -1,0 +1,327 @@
+"""Run configuration: packaged presets + overrides -> one validated, frozen ``RunConfig``.
+
+Every env x algorithm has a preset in ``asrd/presets/<env>_<algo>.yaml`` holding the original
+hyperparameters. A run is a preset, optional ``key=value`` overrides, and a list of members
+(independent agents that share env, algorithm and network shapes; see ``asrd.trainer``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from typing import Any, Sequence
+
+import yaml
+
+import envs
+
+ALGOS = ("hac", "hits")
+HER_STRATEGIES = ("future", "episode", "final")
+SRD_CRITERIA = ("grouped", "box")
+
+
+class ConfigError(ValueError):
+    """A bad configuration value; the message is one line that names the field."""
+
+
+@dataclass(frozen=True)
+class LevelConfig:
+    """SAC + HER hyperparameters of one level.
+
+    ``alpha`` is a fixed entropy coefficient, or ``(target_entropy, initial_log_alpha, alpha_lr)``
+    for automatic tuning, as in the original parameter files.
+    """
+
+    gamma: float
+    alpha: float | tuple[float, float, float]
+    tau: float
+    lr: float
+    hidden: tuple[int, ...]
+    batch_size: int
+    grad_steps_per_env_step: float
+    learning_starts: int
+    her_strategy: str
+    n_hindsight_goals: int
+    force_negative: bool
+    buffer_size: int | None = None
+
+
+@dataclass(frozen=True)
+class MemberConfig:
+    """What may differ between the members of one run.
+
+    ``quantile`` None is the fixed-SRD baseline; a float is ASRD with one quantile order; a
+    tuple gives one order per norm group (the per-dimension extension of the paper's §6).
+    """
+
+    seed: int
+    quantile: float | tuple[float, ...] | None = None
+    window: int = 1000
+    srd_multiplier: float = 1.0
+    goal_tolerance_scale: float = 1.0
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    env: str
+    algo: str
+    steps: int
+    test_frequency: int
+    n_test_episodes: int
+    seed: int
+    top_budget: int | None
+    child_failure_penalty: float
+    delta_t_aux_weight: float
+    testing_fraction: float
+    fully_random_fraction: float
+    low: LevelConfig
+    top: LevelConfig
+    members: tuple[MemberConfig, ...] = ()
+    low_budget: int | None = None
+    delta_t_max: float | None = None
+    deterministic_subgoal_tests: bool = False
+    srd_criterion: str = "grouped"
+    srd_floor: float = 1e-6
+    checkpoint_every: int = 20
+    eval_first: bool = False
+
+    @property
+    def n_members(self) -> int:
+        return len(self.members)
+
+    def to_dict(self) -> dict[str, Any]:
+        return _plain(dataclasses.asdict(self))
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def preset_path_text(env: str, algo: str) -> str:
+    name = f"{envs.entry(env).name}_{algo}.yaml"
+    return resources.files("asrd.presets").joinpath(name).read_text()
+
+
+def load_preset(env: str, algo: str) -> dict[str, Any]:
+    """The original hyperparameters of ``algo`` on ``env`` as a plain nested dict."""
+    if algo not in ALGOS:
+        raise ConfigError(f"algo: unknown algorithm '{algo}'; expected one of {', '.join(ALGOS)}")
+    env_name = envs.entry(env).name
+    data = yaml.safe_load(preset_path_text(env_name, algo))
+    data["env"] = env_name
+    return data
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """Parse ``key.sub=value``; the value is read as YAML (numbers, lists, null, true)."""
+    if "=" not in text:
+        raise ConfigError(f"--set: expected key=value, got '{text}'")
+    key, raw = text.split("=", 1)
+    return key.strip(), yaml.safe_load(raw)
+
+
+def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """Return a copy of ``data`` with dotted-key overrides applied; unknown keys are errors."""
+    out = yaml.safe_load(yaml.safe_dump(data))
+    for key, value in overrides.items():
+        node = out
+        parts = key.split(".")
+        for part in parts[:-1]:
+            if not isinstance(node.get(part), dict):
+                raise ConfigError(f"{key}: unknown configuration key")
+            node = node[part]
+        if parts[-1] not in node and parts[-1] not in _OPTIONAL_KEYS:
+            raise ConfigError(f"{key}: unknown configuration key")
+        node[parts[-1]] = value
+    return out
+
+
+_OPTIONAL_KEYS = {f.name for f in dataclasses.fields(RunConfig) if f.default is not dataclasses.MISSING}
+_OPTIONAL_KEYS |= {"buffer_size"}
+
+
+def _check(cond: bool, fieldname: str, expected: str, value: Any) -> None:
+    if not cond:
+        raise ConfigError(f"{fieldname}: expected {expected}, got {value!r}")
+
+
+def _is_num(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _is_int(x: Any) -> bool:
+    return isinstance(x, int) and not isinstance(x, bool)
+
+
+def _level(data: Any, prefix: str) -> LevelConfig:
+    _check(isinstance(data, dict), prefix, "a mapping of level hyperparameters", data)
+    names = {f.name for f in dataclasses.fields(LevelConfig)}
+    for key in data:
+        _check(key in names, f"{prefix}.{key}", f"one of {sorted(names)}", key)
+    for name in names - {"buffer_size"}:
+        _check(name in data, f"{prefix}.{name}", "a value (missing key)", None)
+    alpha = data["alpha"]
+    if isinstance(alpha, (list, tuple)):
+        _check(len(alpha) == 3 and all(_is_num(a) for a in alpha), f"{prefix}.alpha",
+               "a number or [target_entropy, initial_log_alpha, alpha_lr]", alpha)
+        alpha = tuple(float(a) for a in alpha)
+    else:
+        _check(_is_num(alpha) and alpha >= 0, f"{prefix}.alpha", "a non-negative number", alpha)
+        alpha = float(alpha)
+    _check(_is_num(data["gamma"]) and 0 <= data["gamma"] <= 1, f"{prefix}.gamma", "a number in [0, 1]", data["gamma"])
+    _check(_is_num(data["tau"]) and 0 < data["tau"] <= 1, f"{prefix}.tau", "a number in (0, 1]", data["tau"])
+    _check(_is_num(data["lr"]) and data["lr"] > 0, f"{prefix}.lr", "a positive number", data["lr"])
+    hidden = data["hidden"]
+    _check(isinstance(hidden, (list, tuple)) and len(hidden) > 0 and all(_is_int(h) and h > 0 for h in hidden),
+           f"{prefix}.hidden", "a non-empty list of positive integers", hidden)
+    _check(_is_int(data["batch_size"]) and data["batch_size"] > 0, f"{prefix}.batch_size", "a positive integer", data["batch_size"])
+    g = data["grad_steps_per_env_step"]
+    _check(_is_num(g) and g >= 0, f"{prefix}.grad_steps_per_env_step", "a non-negative number", g)
+    _check(_is_int(data["learning_starts"]) and data["learning_starts"] >= 0, f"{prefix}.learning_starts",
+           "a non-negative integer", data["learning_starts"])
+    _check(data["her_strategy"] in HER_STRATEGIES, f"{prefix}.her_strategy", f"one of {HER_STRATEGIES}", data["her_strategy"])
+    _check(_is_int(data["n_hindsight_goals"]) and data["n_hindsight_goals"] >= 0, f"{prefix}.n_hindsight_goals",
+           "a non-negative integer", data["n_hindsight_goals"])
+    _check(isinstance(data["force_negative"], bool), f"{prefix}.force_negative", "true or false", data["force_negative"])
+    buf = data.get("buffer_size")
+    _check(buf is None or (_is_int(buf) and buf > 0), f"{prefix}.buffer_size", "null or a positive integer", buf)
+    return LevelConfig(
+        gamma=float(data["gamma"]), alpha=alpha, tau=float(data["tau"]), lr=float(data["lr"]),
+        hidden=tuple(hidden), batch_size=int(data["batch_size"]), grad_steps_per_env_step=float(g),
+        learning_starts=int(data["learning_starts"]), her_strategy=data["her_strategy"],
+        n_hindsight_goals=int(data["n_hindsight_goals"]), force_negative=bool(data["force_negative"]),
+        buffer_size=buf,
+    )
+
+
+def validate_quantile(q: Any, fieldname: str = "quantile") -> float | tuple[float, ...] | None:
+    """A quantile order lies strictly inside (0, 1); a list gives one order per norm group."""
+    if q is None:
+        return None
+    if isinstance(q, (list, tuple)):
+        _check(len(q) > 0, fieldname, "a non-empty list of quantile orders in (0, 1)", q)
+        return tuple(validate_quantile(v, fieldname) for v in q)  # type: ignore[misc]
+    _check(_is_num(q) and 0 < q < 1, fieldname, "a quantile order strictly between 0 and 1", q)
+    return float(q)
+
+
+def member(data: dict[str, Any], index: int = 0) -> MemberConfig:
+    prefix = f"members[{index}]"
+    names = {f.name for f in dataclasses.fields(MemberConfig)}
+    for key in data:
+        _check(key in names, f"{prefix}.{key}", f"one of {sorted(names)}", key)
+    _check("seed" in data and _is_int(data["seed"]) and data["seed"] >= 0, f"{prefix}.seed", "a non-negative integer", data.get("seed"))
+    window = data.get("window", 1000)
+    _check(_is_int(window) and window > 0, f"{prefix}.window", "a positive integer", window)
+    mult = data.get("srd_multiplier", 1.0)
+    _check(_is_num(mult) and mult > 0, f"{prefix}.srd_multiplier", "a positive number", mult)
+    scale = data.get("goal_tolerance_scale", 1.0)
+    _check(_is_num(scale) and scale > 0, f"{prefix}.goal_tolerance_scale", "a positive number", scale)
+    return MemberConfig(
+        seed=int(data["seed"]), quantile=validate_quantile(data.get("quantile"), f"{prefix}.quantile"),
+        window=int(window), srd_multiplier=float(mult), goal_tolerance_scale=float(scale),
+    )
+
+
+def from_dict(data: dict[str, Any]) -> RunConfig:
+    """Validate a plain nested dict (a preset with overrides and members) into a ``RunConfig``."""
+    _check(isinstance(data, dict), "config", "a mapping", type(data).__name__)
+    names = {f.name for f in dataclasses.fields(RunConfig)}
+    for key in data:
+        _check(key in names or key == "versions", key, "a known configuration key", key)
+    for name in names - _OPTIONAL_KEYS:
+        _check(name in data, name, "a value (missing key)", None)
+    env = envs.entry(str(data["env"])).name
+    _check(data["algo"] in ALGOS, "algo", f"one of {ALGOS}", data["algo"])
+    for key in ("steps", "test_frequency", "n_test_episodes", "checkpoint_every"):
+        if key in data:
+            _check(_is_int(data[key]) and data[key] > 0, key, "a positive integer", data[key])
+    budget = data["top_budget"]
+    _check(budget is None or (_is_int(budget) and budget > 0), "top_budget", "null or a positive integer", budget)
+    for key in ("testing_fraction", "fully_random_fraction"):
+        _check(_is_num(data[key]) and 0 <= data[key] <= 1, key, "a number in [0, 1]", data[key])
+    _check(_is_num(data["child_failure_penalty"]), "child_failure_penalty", "a number", data["child_failure_penalty"])
+    _check(_is_num(data["delta_t_aux_weight"]) and data["delta_t_aux_weight"] >= 0, "delta_t_aux_weight",
+           "a non-negative number", data["delta_t_aux_weight"])
+    crit = data.get("srd_criterion", "grouped")
+    _check(crit in SRD_CRITERIA, "srd_criterion", f"one of {SRD_CRITERIA}", crit)
+    floor = data.get("srd_floor", 1e-6)
+    _check(_is_num(floor) and floor > 0, "srd_floor", "a positive number", floor)
+    low_budget = data.get("low_budget")
+    _check(low_budget is None or (_is_int(low_budget) and low_budget > 0), "low_budget", "null or a positive integer", low_budget)
+    dtm = data.get("delta_t_max")
+    _check(dtm is None or (_is_num(dtm) and dtm > 0), "delta_t_max", "null or a positive number", dtm)
+    if budget is None:
+        _check(data["algo"] == "hits" and dtm is not None, "top_budget",
+               "a budget (null is allowed only for HiTS with an explicit delta_t_max)", budget)
+    raw_members = data.get("members") or [{"seed": data["seed"]}]
+    _check(isinstance(raw_members, (list, tuple)), "members", "a list of member mappings", raw_members)
+    members = tuple(member(m, i) for i, m in enumerate(raw_members))
+    view = envs.hierarchy_view(env)
+    for i, m in enumerate(members):
+        if isinstance(m.quantile, tuple):
+            _check(len(m.quantile) == view.n_groups, f"members[{i}].quantile",
+                   f"{view.n_groups} quantile orders (one per norm group of {env})", list(m.quantile))
+    cfg = RunConfig(
+        env=env, algo=data["algo"], steps=int(data["steps"]), test_frequency=int(data["test_frequency"]),
+        n_test_episodes=int(data["n_test_episodes"]), seed=int(data["seed"]), top_budget=budget,
+        child_failure_penalty=float(data["child_failure_penalty"]), delta_t_aux_weight=float(data["delta_t_aux_weight"]),
+        testing_fraction=float(data["testing_fraction"]), fully_random_fraction=float(data["fully_random_fraction"]),
+        low=_level(data["low"], "low"), top=_level(data["top"], "top"), members=members,
+        low_budget=low_budget, delta_t_max=None if dtm is None else float(dtm),
+        deterministic_subgoal_tests=bool(data.get("deterministic_subgoal_tests", False)),
+        srd_criterion=crit, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),
+        eval_first=bool(data.get("eval_first", False)),
+    )
+    return cfg
+
+
+def resolve(env: str, algo: str, overrides: dict[str, Any] | None = None,
+            members: Sequence[dict[str, Any]] | None = None) -> RunConfig:
+    """Preset of (env, algo), then overrides, then members -> a validated ``RunConfig``."""
+    data = apply_overrides(load_preset(env, algo), overrides or {})
+    if members is not None:
+        data["members"] = [dict(m) for m in members]
+    return from_dict(data)
+
+
+# ----- derived quantities (the original derives them; the presets leave them null) -----
+
+def low_budget(cfg: RunConfig) -> int:
+    """HAC low-level budget: L / top budget, rounded up because the original tests ``n ≥ budget``."""
+    if cfg.low_budget is not None:
+        return cfg.low_budget
+    assert cfg.top_budget is not None
+    return math.ceil(envs.entry(cfg.env).episode_length / cfg.top_budget - 1e-9)
+
+
+def delta_t_max(cfg: RunConfig) -> float:
+    """HiTS Δt_max in env steps: L / top budget unless given."""
+    if cfg.delta_t_max is not None:
+        return cfg.delta_t_max
+    assert cfg.top_budget is not None
+    return envs.entry(cfg.env).episode_length / cfg.top_budget
+
+
+def buffer_sizes(cfg: RunConfig) -> tuple[int, int]:
+    """(low, top) replay capacities as the original derives them from steps and budgets.
+
+    HAC level i: int(steps / L · Π_{l≥i} budget_l) · (k_i + 1); HiTS top: int(steps / L · budget) · (k + 1);
+    HiTS low: steps · (k + 1). The buffers are FIFO; memory grows as data arrives.
+    """
+    length = envs.entry(cfg.env).episode_length
+    top_budget = cfg.top_budget if cfg.top_budget is not None else length
+    low_k, top_k = cfg.low.n_hindsight_goals, cfg.top.n_hindsight_goals
+    if cfg.algo == "hac":
+        low_per_top = cfg.low_budget if cfg.low_budget is not None else length / top_budget
+        low = int(cfg.steps / length * top_budget * low_per_top + 1e-6) * (low_k + 1)
+    else:
+        low = cfg.steps * (low_k + 1)
+    top = int(cfg.steps / length * top_budget + 1e-6) * (top_k + 1)
+    return (cfg.low.buffer_size or low, cfg.top.buffer_size or top)

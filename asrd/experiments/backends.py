@@ -1,0 +1,187 @@
+"""Where trainer processes run: a local process pool or submitit job arrays (Slurm, or submitit's
+local executor for tests).
+
+Both call ``run_process(proc_dir)``, which trains the members listed in ``proc_dir/process.json``
+with ``asrd.trainer.train`` under an exclusive ``flock`` on ``proc_dir/.lock`` (so a sweep that was
+killed and restarted never has two trainers writing one folder), with its output in
+``train.log``, and records an exception in ``FAILED`` instead of raising.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import fcntl
+import json
+import multiprocessing
+import os
+import signal
+import sys
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Iterator
+
+from asrd.experiments import store
+
+Outcome = dict[str, Any]
+OnDone = Callable[[str, Outcome], None]
+
+
+@contextlib.contextmanager
+def _locked(path: Path) -> Iterator[None]:
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def _redirect_output(log: Path) -> Iterator[None]:
+    """Send this process's stdout and stderr (file descriptors 1 and 2 too) into ``log``."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    fd = os.open(log, os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
+    saved = os.dup(1), os.dup(2)
+    os.dup2(fd, 1)
+    os.dup2(fd, 2)
+    try:
+        yield
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.dup2(saved[0], 1)
+        os.dup2(saved[1], 2)
+        for f in (*saved, fd):
+            os.close(f)
+
+
+def run_process(proc_dir: str) -> Outcome:
+    """Train one process folder to completion (or resume it); never raises."""
+    path = Path(proc_dir)
+    t0 = time.time()
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+        with _locked(path / ".lock"):
+            from asrd import runs as asrd_runs
+
+            if asrd_runs.is_done(path):
+                return {"status": "done", "seconds": 0.0}
+            manifest = json.loads((path / store.MANIFEST).read_text())
+            from asrd import config as asrd_config
+            from asrd import trainer
+
+            cfg = asrd_config.resolve(manifest["env"], manifest["algo"], manifest["overrides"],
+                                      [r["member"] for r in manifest["runs"]])
+            with _redirect_output(path / store.LOG):
+                print(f"[asrd sweep] {time.strftime('%H:%M:%S')} start {manifest['process_id']} pid={os.getpid()}", flush=True)
+                trainer.train(cfg, path)
+                print(f"[asrd sweep] {time.strftime('%H:%M:%S')} end", flush=True)
+            if not asrd_runs.is_done(path):
+                raise RuntimeError("trainer returned without writing DONE")
+            return {"status": "done", "seconds": time.time() - t0}
+    except BaseException as err:  # noqa: BLE001 - a failed run must not stop the sweep
+        if isinstance(err, KeyboardInterrupt):
+            raise
+        text = f"{type(err).__name__}: {err}".splitlines()[0] if str(err) else type(err).__name__
+        try:
+            with (path / store.LOG).open("a") as f:
+                f.write(traceback.format_exc())
+        except OSError:
+            pass
+        store.record_failure(path, text)
+        return {"status": "failed", "error": text, "log": str(path / store.LOG), "seconds": time.time() - t0}
+
+
+def _die_with_parent() -> None:
+    """Pool initializer: SIGKILL this worker when the sweep process dies (Linux prctl)."""
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        pr_set_pdeathsig = 1
+        libc.prctl(pr_set_pdeathsig, signal.SIGKILL)
+        if os.getppid() == 1:
+            os._exit(1)
+    except OSError:
+        pass
+
+
+@dataclass
+class LocalBackend:
+    """A pool of ``jobs`` worker processes, each one trainer at a time, one torch thread each."""
+
+    jobs: int = 1
+
+    def run(self, proc_dirs: list[str], on_start: Callable[[str], None], on_done: OnDone) -> None:
+        if not proc_dirs:
+            return
+        ctx = multiprocessing.get_context("spawn")
+        with cf.ProcessPoolExecutor(max_workers=max(1, self.jobs), mp_context=ctx,
+                                    initializer=_die_with_parent, max_tasks_per_child=1) as pool:
+            pending: dict[cf.Future[Outcome], str] = {}
+            queue = list(proc_dirs)
+            while queue or pending:
+                while queue and len(pending) < max(1, self.jobs):
+                    d = queue.pop(0)
+                    pending[pool.submit(run_process, d)] = d
+                    on_start(d)
+                finished, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+                for fut in finished:
+                    d = pending.pop(fut)
+                    try:
+                        outcome = fut.result()
+                    except Exception as err:  # worker died (e.g. killed, out of memory)
+                        outcome = {"status": "failed", "error": f"worker died: {type(err).__name__}: {err}",
+                                   "log": str(Path(d) / store.LOG)}
+                        store.record_failure(Path(d), outcome["error"])
+                    on_done(d, outcome)
+
+
+@dataclass
+class SubmititBackend:
+    """submitit job arrays: ``cluster='slurm'`` submits to Slurm, ``'local'`` runs subprocesses.
+
+    ``parameters`` go to ``executor.update_parameters`` (e.g. ``slurm_partition``, ``timeout_min``).
+    """
+
+    folder: Path
+    jobs: int = 1
+    cluster: str = "slurm"
+    parameters: dict[str, Any] | None = None
+    poll_seconds: float = 1.0
+
+    def run(self, proc_dirs: list[str], on_start: Callable[[str], None], on_done: OnDone) -> None:
+        if not proc_dirs:
+            return
+        import submitit
+
+        executor = submitit.AutoExecutor(folder=str(self.folder), cluster=self.cluster)
+        params: dict[str, Any] = {"timeout_min": 24 * 60, "cpus_per_task": 1, "name": "asrd-sweep"}
+        if self.cluster == "slurm":
+            params["slurm_array_parallelism"] = max(1, self.jobs)
+        params.update(self.parameters or {})
+        executor.update_parameters(**params)
+        jobs = executor.map_array(run_process, proc_dirs)
+        for d in proc_dirs:
+            on_start(d)
+        pending = dict(zip(proc_dirs, jobs))
+        while pending:
+            for d, job in list(pending.items()):
+                if job.done():
+                    pending.pop(d)
+                    try:
+                        outcome = job.result()
+                    except Exception as err:  # the job itself failed (e.g. Slurm timeout)
+                        msg = f"submitit job {job.job_id} failed: {str(err).strip().splitlines()[-1] if str(err).strip() else type(err).__name__}"
+                        outcome = {"status": "failed", "error": msg, "log": str(job.paths.stderr)}
+                        store.record_failure(Path(d), msg)
+                    on_done(d, outcome)
+            if pending:
+                time.sleep(self.poll_seconds)

@@ -1,0 +1,77 @@
+"""Training: the learning burst at the end of each training episode, batched over members.
+
+The original learns once per training episode, for every level: n = int(g · Δ) gradient steps,
+where g is ``grad_steps_per_env_step`` and Δ the training env steps since that level's previous
+learn call (Δ = 1 on the first call; the fraction is dropped, not carried over). The steps run
+only if the level's buffer holds at least ``batch_size`` transitions and the member's total step
+count exceeds ``learning_starts``; a skipped call is not made up later.
+
+With K members, member k needs n_k steps; ``max(n_k)`` batched steps run, each with a mask, and a
+masked-out member's parameters, optimiser state and random stream stay untouched.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from asrd.config import LevelConfig
+from asrd.replay import ReplayBuffer
+from asrd.rollout import Member
+from asrd.sac import BatchedSAC
+
+
+def grad_steps(level: LevelConfig, replay: ReplayBuffer, total_step: int, last_learn_step: int | None) -> int:
+    """Number of gradient steps of one level of one member at the end of an episode."""
+    delta = 1 if last_learn_step is None else total_step - last_learn_step
+    if len(replay) < level.batch_size or total_step <= level.learning_starts:
+        return 0
+    return int(level.grad_steps_per_env_step * delta)
+
+
+def _batch(members: list[Member], replay_of, active: np.ndarray, batch_size: int, obs_dim: int,
+           act_dim: int, sac: BatchedSAC) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor]:
+    k = len(members)
+    obs = np.zeros((k, batch_size, obs_dim), np.float32)
+    obs_next = np.zeros_like(obs)
+    act = np.zeros((k, batch_size, act_dim), np.float32)
+    rew = np.zeros((k, batch_size), np.float32)
+    done = np.zeros((k, batch_size), np.float32)
+    noise_next = np.zeros((k, batch_size, act_dim), np.float32)
+    noise_now = np.zeros_like(noise_next)
+    for m in members:
+        if not active[m.index]:
+            continue
+        sample = replay_of(m).sample(m.rng, batch_size)
+        i = m.index
+        obs[i], act[i], rew[i], done[i], obs_next[i] = (sample["obs"], sample["act"], sample["rew"],
+                                                        sample["done"], sample["obs_next"])
+        noise_next[i] = m.rng.standard_normal((batch_size, act_dim), dtype=np.float32)
+        noise_now[i] = m.rng.standard_normal((batch_size, act_dim), dtype=np.float32)
+    batch = {"obs": torch.from_numpy(obs), "act": torch.from_numpy(act), "rew": torch.from_numpy(rew),
+             "done": torch.from_numpy(done), "obs_next": torch.from_numpy(obs_next)}
+    return batch, torch.from_numpy(noise_next), torch.from_numpy(noise_now)
+
+
+def learn_level(members: list[Member], counts: np.ndarray, sac: BatchedSAC, level: LevelConfig, replay_of) -> None:
+    """Run ``max(counts)`` masked batched SAC steps; member k takes part in its first counts[k]."""
+    for step in range(int(counts.max(initial=0))):
+        active = counts > step
+        batch, noise_next, noise_now = _batch(members, replay_of, active, level.batch_size, sac.obs_dim,
+                                              sac.act_dim, sac)
+        sac.update(batch, noise_next, noise_now, active)
+
+
+def learn(members: list[Member], trained: list[bool], top: BatchedSAC, low: BatchedSAC,
+          top_cfg: LevelConfig, low_cfg: LevelConfig) -> None:
+    """The end-of-episode learning burst of every member that trained in this round."""
+    k = len(members)
+    counts_low, counts_top = np.zeros(k, np.int64), np.zeros(k, np.int64)
+    for m in members:
+        if not trained[m.index]:
+            continue
+        counts_low[m.index] = grad_steps(low_cfg, m.replay_low, m.total_step, m.last_learn_step)
+        counts_top[m.index] = grad_steps(top_cfg, m.replay_top, m.total_step, m.last_learn_step)
+        m.last_learn_step = m.total_step
+    learn_level(members, counts_low, low, low_cfg, lambda m: m.replay_low)
+    learn_level(members, counts_top, top, top_cfg, lambda m: m.replay_top)

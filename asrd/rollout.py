@@ -1,0 +1,246 @@
+"""Collecting experience: one episode of every member, stepped in lockstep in env time.
+
+Per env step, from the top down (the original's forward pass, env step, then backward pass):
+1. **Who acts.** Members whose subgoal ended get a new one from the top level (one batched
+   forward, the others masked). Every running member's low level acts (one batched forward).
+   In training each query takes a uniform random action with probability
+   ``fully_random_fraction``; each new subgoal is test-flagged with probability
+   ``testing_fraction``.
+2. **The env** of each member steps with the low action mapped onto its bounds.
+3. **Who ended and why.** The low level ends when its subgoal is reached (HAC) or its time is up
+   (HiTS), when its action budget is used (HAC), or when the env episode ends. The top level
+   ends when the env goal is reached, when its action budget is used, or when the env ends.
+4. **What each level records** (training only). At a low-level end its subgoal episode is
+   relabeled and stored; the top level registers one transition (child achieved?, the child's
+   achieved goal, test flag), and ASRD gets one sample |achieved − subgoal|. At a top-level end
+   the env episode's top transitions are relabeled and stored.
+
+A member whose training budget runs out stops at once, mid-episode, as the original does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from asrd import her
+from asrd.config import MemberConfig, RunConfig
+from asrd.hierarchy import TwoLevels
+from asrd.replay import ReplayBuffer
+from asrd.sac import BatchedSAC
+from asrd.srd import Criterion, SubgoalThreshold
+
+
+@dataclass
+class Member:
+    """Everything one member owns: its env copies, RNG stream, replay, ASRD buffer and counters."""
+
+    index: int
+    cfg: MemberConfig
+    rng: np.random.Generator
+    env: Any
+    eval_env: Any
+    srd: SubgoalThreshold
+    replay_low: ReplayBuffer
+    replay_top: ReplayBuffer
+    total_step: int = 0
+    last_learn_step: int | None = None
+    train_episodes: int = 0
+    env_seeded: bool = False
+    eval_env_seeded: bool = False
+    subgoal_log: list[tuple] = field(default_factory=list)
+
+    def goal_reached(self, achieved: np.ndarray, desired: np.ndarray) -> np.ndarray:
+        """The env's own success test (with its goal tolerance scale), vectorised."""
+        return np.asarray(self.env.compute_reward(achieved, desired, {})) == 0.0
+
+
+@dataclass
+class EpisodeResult:
+    member: int
+    success: bool
+    env_return: float
+    length: int
+    n_subgoals: int
+    subgoal_distances: list[float]
+    budget_exhausted: bool = False
+
+
+@dataclass
+class _Running:
+    """One member's state within the current episode."""
+
+    member: Member
+    env: Any
+    obs: dict
+    ep_step: int = 0
+    env_return: float = 0.0
+    success: bool = False
+    need_subgoal: bool = True
+    # current subgoal
+    action: np.ndarray | None = None
+    subgoal: np.ndarray | None = None
+    time_left: float = 0.0
+    n_taken: int = 0
+    test_flag: bool = False
+    deterministic_child: bool = False
+    # level episodes (training only)
+    low_obs: list = field(default_factory=list)
+    low_actions: list = field(default_factory=list)
+    low_achieved: list = field(default_factory=list)
+    low_time_left: list = field(default_factory=list)
+    top_obs: list = field(default_factory=list)
+    top_actions: list = field(default_factory=list)
+    top_hindsight: list = field(default_factory=list)
+    top_child_achieved: list = field(default_factory=list)
+    top_test_flags: list = field(default_factory=list)
+    top_env_achieved: list = field(default_factory=list)
+    n_subgoals: int = 0
+    distances: list = field(default_factory=list)
+    done: bool = False
+    budget_exhausted: bool = False
+
+
+def _top_observation(obs: dict) -> np.ndarray:
+    return np.concatenate([obs["desired_goal"], obs["observation"]])
+
+
+class Collector:
+    """Runs lockstep episodes of all members with the current policies of both levels."""
+
+    def __init__(self, cfg: RunConfig, levels: TwoLevels, criterion: Criterion,
+                 top: BatchedSAC, low: BatchedSAC) -> None:
+        self.cfg, self.levels, self.criterion = cfg, levels, criterion
+        self.top, self.low = top, low
+        self.k = cfg.n_members
+        self.act_scale = (levels.env_act_high - levels.env_act_low) / 2
+        self.act_mid = (levels.env_act_high + levels.env_act_low) / 2
+        self.low_idx = list(levels.view.low_obs_indices)
+
+    def _reset(self, member: Member, training: bool) -> _Running:
+        env = member.env if training else member.eval_env
+        if training and not member.env_seeded:
+            obs, _ = env.reset(seed=int(member.rng.integers(2**31)))
+            member.env_seeded = True
+        elif not training and not member.eval_env_seeded:
+            obs, _ = env.reset(seed=int(member.rng.integers(2**31)) + 1)
+            member.eval_env_seeded = True
+        else:
+            obs, _ = env.reset()
+        return _Running(member=member, env=env, obs=obs)
+
+    def run(self, members: list[Member], training: bool) -> list[EpisodeResult]:
+        """One episode of each given member; training episodes store, evaluation ones do not."""
+        cfg, lv = self.cfg, self.levels
+        states = [self._reset(m, training) for m in members]
+        top_obs_buf = np.zeros((self.k, lv.top_obs_dim), np.float32)
+        low_obs_buf = np.zeros((self.k, lv.low_obs_dim), np.float32)
+        top_noise = np.zeros((self.k, lv.top_act_dim), np.float32)
+        low_noise = np.zeros((self.k, lv.low_act_dim), np.float32)
+        while True:
+            running = [s for s in states if not s.done]
+            if not running:
+                break
+            # 1. who acts: the top level for members whose subgoal ended
+            choosing = [s for s in running if s.need_subgoal]
+            if choosing:
+                for s in choosing:
+                    top_obs_buf[s.member.index] = _top_observation(s.obs)
+                    if training:
+                        top_noise[s.member.index] = s.member.rng.standard_normal(lv.top_act_dim)
+                actions = self.top.act(top_obs_buf, top_noise if training else None)
+                for s in choosing:
+                    self._new_subgoal(s, actions[s.member.index], training)
+            # the low level acts for every running member
+            for s in running:
+                i = s.member.index
+                low_obs_buf[i] = lv.low_observation(s.subgoal, s.obs["observation"], s.time_left)
+                if training:
+                    low_noise[i] = 0.0 if s.deterministic_child else s.member.rng.standard_normal(lv.low_act_dim)
+            low_actions = self.low.act(low_obs_buf, low_noise if training else None)
+            # 2. the envs step; 3./4. who ended, and what each level records
+            for s in running:
+                u = low_actions[s.member.index]
+                if training and not s.deterministic_child and s.member.rng.random() < cfg.fully_random_fraction:
+                    u = s.member.rng.uniform(-1.0, 1.0, lv.low_act_dim)
+                self._env_step(s, np.asarray(u, np.float64), training)
+        return [EpisodeResult(s.member.index, s.success, s.env_return, s.ep_step, s.n_subgoals, s.distances,
+                              s.budget_exhausted) for s in states]
+
+    def _new_subgoal(self, s: _Running, action: np.ndarray, training: bool) -> None:
+        cfg, lv = self.cfg, self.levels
+        rng = s.member.rng
+        action = np.asarray(action, np.float64)
+        s.test_flag = False
+        if training:
+            if rng.random() < cfg.fully_random_fraction:
+                action = rng.uniform(-1.0, 1.0, lv.top_act_dim)
+            s.test_flag = bool(rng.random() < cfg.testing_fraction)
+        s.deterministic_child = training and s.test_flag and cfg.deterministic_subgoal_tests
+        s.action = np.clip(action, -1.0, 1.0)
+        s.subgoal, s.time_left = lv.subgoal_from_action(s.action)
+        s.n_taken = 0
+        s.need_subgoal = False
+        if training:
+            if not s.top_obs:
+                s.top_obs.append(_top_observation(s.obs))
+            s.low_obs = [s.obs["observation"][self.low_idx]]
+            s.low_actions, s.low_achieved = [], []
+            s.low_time_left = [s.time_left]
+
+    def _env_step(self, s: _Running, u: np.ndarray, training: bool) -> None:
+        lv, member = self.levels, s.member
+        env_action = u * self.act_scale + self.act_mid
+        obs, reward, terminated, truncated, _ = s.env.step(env_action)
+        s.obs = obs
+        s.ep_step += 1
+        s.env_return += float(reward)
+        s.success = s.success or bool(terminated)
+        env_done = bool(terminated or truncated)
+        achieved_sub = lv.view.achieved_subgoal(obs["observation"])
+        s.n_taken += 1
+        s.time_left -= 1.0
+        epsilon = member.srd.epsilon()
+        reached_now = bool(self.criterion.reached(achieved_sub, s.subgoal, epsilon))
+        child_achieved, low_ended = lv.low_step_end(reached_now, s.n_taken, s.time_left, env_done)
+        if training:
+            s.low_obs.append(obs["observation"][self.low_idx])
+            s.low_actions.append(u)
+            s.low_achieved.append(achieved_sub)
+            s.low_time_left.append(s.time_left)
+            member.total_step += 1
+            if member.total_step >= self.cfg.steps:
+                s.done, s.budget_exhausted = True, True
+                return
+        if not low_ended:
+            return
+        # the low level's episode ended: flush it, then the top level registers its transition
+        distances = self.criterion.distances(achieved_sub, s.subgoal)
+        s.n_subgoals += 1
+        s.distances.append(float(np.linalg.norm(achieved_sub - s.subgoal)))
+        if training:
+            ep = her.LowEpisode(np.asarray(s.low_obs), np.clip(np.asarray(s.low_actions), -1, 1),
+                                np.asarray(s.low_achieved), s.subgoal,
+                                np.asarray(s.low_time_left) if lv.timed else None)
+            member.replay_low.add(lv.low_transitions(ep, self.criterion, epsilon, self.cfg, member.rng))
+            s.top_actions.append(s.action)
+            s.top_hindsight.append(lv.hindsight_action(achieved_sub, s.n_taken, member.rng.random() if lv.timed else 0.0))
+            s.top_child_achieved.append(child_achieved)
+            s.top_test_flags.append(s.test_flag)
+            s.top_env_achieved.append(np.asarray(obs["achieved_goal"], np.float64))
+            s.top_obs.append(_top_observation(obs))
+            member.subgoal_log.append((member.total_step, np.abs(achieved_sub - s.subgoal), child_achieved,
+                                       epsilon.copy()))
+            member.srd.record(distances)
+        top_done = bool(terminated) or env_done or (lv.top_budget is not None and s.n_subgoals >= lv.top_budget)
+        if not top_done:
+            s.need_subgoal = True
+            return
+        s.done = True
+        if training:
+            ep = her.TopEpisode(np.asarray(s.top_obs), np.asarray(s.top_actions), np.asarray(s.top_hindsight),
+                                np.asarray(s.top_child_achieved, bool), np.asarray(s.top_test_flags, bool),
+                                np.asarray(s.top_env_achieved), np.asarray(obs["desired_goal"], np.float64))
+            member.replay_top.add(lv.top_transitions(ep, member.goal_reached, self.cfg, member.rng))

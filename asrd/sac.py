@@ -1,0 +1,237 @@
+"""Batched SAC over members: acting and the gradient step, with a masked per-member Adam.
+
+It reproduces the SAC the original runs used:
+- twin critics on concat(obs, normalised action), a ReLU MLP each, optionally wrapped in
+  LogSigmoid (``force_negative``: Q = −softplus(−z) < 0, no lower bound);
+- an actor with the same body and two heads: μ clamped to [−3, 3], σ = exp(·) clamped to
+  [1e−3, 6]; a = tanh(x), x ~ N(μ, σ), log π = Σ log N(x; μ, σ) − Σ log(1 − tanh²x + ε_f32);
+- one gradient step: target y = r + γ(1 − done)(min Q′(s′, a′) − α log π(a′|s′)) with a sampled
+  a′ from the current actor (there is no target actor); critic MSE (no ½); actor loss
+  α log π − min Q with the just-updated critics; then the α loss if α is tuned (α₀ = exp(log α₀));
+  then a Polyak update of the target critics with τ, once per gradient step;
+- evaluation acts with tanh(μ).
+
+All networks of all members live in flat ``(M, P)`` parameter tensors (critics: M = 2K, the two
+critics of member k in rows 2k and 2k+1). Adam runs on the flat tensors with a member mask, so a
+masked-out member's parameters *and* optimiser state stay exactly unchanged. Each member's loss is
+its own batch mean; the losses are summed over members, which keeps the gradients independent.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from asrd.config import LevelConfig
+from asrd.nets import init_mlp, mlp_forward, mlp_forward_numpy
+
+MU_CLAMP = 3.0
+SIGMA_MIN, SIGMA_MAX = 1e-3, 6.0
+TANH_EPS = float(np.finfo(np.float32).eps)
+LOG_SQRT_2PI = 0.5 * math.log(2 * math.pi)
+
+
+class FlatParams:
+    """The parameters of M batched networks as one leaf tensor ``(M, P)`` and shaped views of it."""
+
+    def __init__(self, tensors: Sequence[torch.Tensor]) -> None:
+        self.shapes = [tuple(t.shape[1:]) for t in tensors]
+        self.sizes = [int(np.prod(s)) for s in self.shapes]
+        m = tensors[0].shape[0]
+        self.flat = torch.cat([t.reshape(m, -1) for t in tensors], dim=1).contiguous().requires_grad_(True)
+
+    def views(self, source: torch.Tensor | None = None) -> list[torch.Tensor]:
+        src = self.flat if source is None else source
+        out, start = [], 0
+        for shape, size in zip(self.shapes, self.sizes):
+            out.append(src[:, start:start + size].view(src.shape[0], *shape))
+            start += size
+        return out
+
+
+class MaskedAdam:
+    """Adam (PyTorch's formula, default betas and eps) on a ``(M, P)`` tensor with a member mask."""
+
+    def __init__(self, param: torch.Tensor, lr: float, betas: tuple[float, float] = (0.9, 0.999),
+                 eps: float = 1e-8) -> None:
+        self.param = param
+        self.lr, self.b1, self.b2, self.eps = lr, betas[0], betas[1], eps
+        self.m = torch.zeros_like(param, requires_grad=False)
+        self.v = torch.zeros_like(param, requires_grad=False)
+        self.step_count = torch.zeros(param.shape[0], 1, dtype=torch.float64)
+
+    @torch.no_grad()
+    def step(self, grad: torch.Tensor, mask: torch.Tensor) -> None:
+        """Update the rows where ``mask`` (shape ``(M, 1)``, bool) is true; leave the others untouched."""
+        self.step_count += mask.double()
+        m_new = torch.lerp(self.m, grad, 1 - self.b1)
+        v_new = self.v * self.b2 + (1 - self.b2) * grad * grad
+        self.m = torch.where(mask, m_new, self.m)
+        self.v = torch.where(mask, v_new, self.v)
+        steps = self.step_count.clamp(min=1)
+        bc1 = (1 - self.b1 ** steps).float()
+        bc2_sqrt = (1 - self.b2 ** steps).sqrt().float()
+        update = (self.lr / bc1) * self.m / (self.v.sqrt() / bc2_sqrt + self.eps)
+        self.param.sub_(torch.where(mask, update, torch.zeros_like(update)))
+
+    def state_dict(self) -> dict:
+        return {"m": self.m.clone(), "v": self.v.clone(), "step": self.step_count.clone()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.m, self.v, self.step_count = state["m"].clone(), state["v"].clone(), state["step"].clone()
+
+
+@dataclass
+class UpdateStats:
+    critic_loss: float
+    actor_loss: float
+    alpha: float
+
+
+class BatchedSAC:
+    """SAC for one level of K members. Inputs are ``(K, B, ·)`` float32 tensors."""
+
+    def __init__(self, n_members: int, obs_dim: int, act_dim: int, cfg: LevelConfig,
+                 generators: Sequence[torch.Generator]) -> None:
+        self.k, self.obs_dim, self.act_dim, self.cfg = n_members, obs_dim, act_dim, cfg
+        hidden = list(cfg.hidden)
+        self.n_hidden = len(hidden)
+        self.actor = FlatParams(init_mlp(generators, [obs_dim, *hidden, 2 * act_dim]))
+        critic_gens = [g for g in generators for _ in range(2)]
+        self.critic = FlatParams(init_mlp(critic_gens, [obs_dim + act_dim, *hidden, 1]))
+        self.critic_target = self.critic.flat.detach().clone()
+        self.actor_opt = MaskedAdam(self.actor.flat, cfg.lr)
+        self.critic_opt = MaskedAdam(self.critic.flat, cfg.lr)
+        self.auto_alpha = isinstance(cfg.alpha, tuple)
+        if self.auto_alpha:
+            target, log_alpha0, alpha_lr = cfg.alpha  # type: ignore[misc]
+            self.target_entropy = float(target)
+            self.log_alpha = torch.full((n_members, 1), float(log_alpha0), requires_grad=True)
+            self.alpha_opt: MaskedAdam | None = MaskedAdam(self.log_alpha, float(alpha_lr))
+            self.alpha = self.log_alpha.detach().exp()
+        else:
+            self.log_alpha = torch.full((n_members, 1), math.log(max(float(cfg.alpha), 1e-300)))
+            self.alpha_opt = None
+            self.alpha = torch.full((n_members, 1), float(cfg.alpha))
+        self._numpy_actor: list[np.ndarray] | None = None
+
+    # ----- forward passes -----
+
+    def _actor_dist(self, obs: torch.Tensor, params: list[torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        out = mlp_forward(params, obs)
+        mu, s = out[..., : self.act_dim], out[..., self.act_dim:]
+        return mu.clamp(-MU_CLAMP, MU_CLAMP), s.exp().clamp(SIGMA_MIN, SIGMA_MAX)
+
+    def _sample(self, obs: torch.Tensor, noise: torch.Tensor, params: list[torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
+        mu, sigma = self._actor_dist(obs, params)
+        x = mu + sigma * noise
+        a = torch.tanh(x)
+        log_prob = (-0.5 * noise * noise - sigma.log() - LOG_SQRT_2PI).sum(-1)
+        log_prob = log_prob - torch.log(1 - a * a + TANH_EPS).sum(-1)
+        return a.clamp(-1.0, 1.0), log_prob
+
+    def _q(self, obs: torch.Tensor, act: torch.Tensor, params: list[torch.Tensor]) -> torch.Tensor:
+        """Both critics: ``(K, B, ·)`` -> ``(K, 2, B)``."""
+        x = torch.cat([obs, act], dim=-1)
+        x = x.unsqueeze(1).expand(self.k, 2, *x.shape[1:]).reshape(2 * self.k, *x.shape[1:])
+        q = mlp_forward(params, x).squeeze(-1)
+        if self.cfg.force_negative:
+            q = F.logsigmoid(q)
+        return q.view(self.k, 2, -1)
+
+    # ----- acting -----
+
+    def numpy_actor(self) -> list[np.ndarray]:
+        if self._numpy_actor is None:
+            self._numpy_actor = [p.detach().numpy().copy() for p in self.actor.views()]
+        return self._numpy_actor
+
+    def act(self, obs: np.ndarray, noise: np.ndarray | None) -> np.ndarray:
+        """Normalised actions ``(K, act_dim)`` for observations ``(K, obs_dim)``.
+
+        ``noise`` is standard normal ``(K, act_dim)`` for the stochastic policy, or None for the
+        deterministic tanh(μ). Rows of members that do not act may hold anything.
+        """
+        out = mlp_forward_numpy(self.numpy_actor(), obs.astype(np.float32)[:, None, :])[:, 0, :]
+        mu = np.clip(out[:, : self.act_dim], -MU_CLAMP, MU_CLAMP)
+        if noise is None:
+            return np.tanh(mu)
+        sigma = np.clip(np.exp(out[:, self.act_dim:]), SIGMA_MIN, SIGMA_MAX)
+        return np.clip(np.tanh(mu + sigma * noise.astype(np.float32)), -1.0, 1.0)
+
+    # ----- learning -----
+
+    def update(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor, noise_now: torch.Tensor,
+               mask: np.ndarray) -> None:
+        """One SAC gradient step for the members where ``mask`` is true.
+
+        ``batch`` holds ``obs``, ``act``, ``rew``, ``done``, ``obs_next`` as ``(K, B, ·)`` tensors;
+        the two noise tensors are standard normal ``(K, B, act_dim)``.
+        """
+        cfg = self.cfg
+        mask_k = torch.as_tensor(mask, dtype=torch.bool).view(self.k, 1)
+        mask_2k = mask_k.repeat_interleave(2, dim=0)
+        obs, act, rew, done, obs_next = batch["obs"], batch["act"], batch["rew"], batch["done"], batch["obs_next"]
+
+        with torch.no_grad():
+            actor_now = self.actor.views(self.actor.flat.detach())
+            a_next, logp_next = self._sample(obs_next, noise_next, actor_now)
+            q_next = self._q(obs_next, a_next, self.critic.views(self.critic_target)).min(dim=1).values
+            target = rew + cfg.gamma * (1.0 - done) * (q_next - self.alpha * logp_next)
+
+        q = self._q(obs, act, self.critic.views())
+        critic_loss = ((q - target.unsqueeze(1)) ** 2).mean(dim=-1).sum()
+        grad_critic, = torch.autograd.grad(critic_loss, self.critic.flat)
+        self.critic_opt.step(grad_critic, mask_2k)
+
+        a_new, logp = self._sample(obs, noise_now, self.actor.views())
+        q_new = self._q(obs, a_new, self.critic.views(self.critic.flat.detach())).min(dim=1).values
+        actor_loss = (self.alpha * logp - q_new).mean(dim=-1).sum()
+        grad_actor, = torch.autograd.grad(actor_loss, self.actor.flat)
+        self.actor_opt.step(grad_actor, mask_k)
+        self._numpy_actor = None
+
+        if self.alpha_opt is not None:
+            alpha_loss = -(self.log_alpha * (logp.detach() + self.target_entropy)).mean(dim=-1).sum()
+            grad_alpha, = torch.autograd.grad(alpha_loss, self.log_alpha)
+            self.alpha_opt.step(grad_alpha, mask_k)
+            self.alpha = self.log_alpha.detach().exp()
+
+        with torch.no_grad():
+            polyak = torch.lerp(self.critic_target, self.critic.flat.detach(), cfg.tau)
+            self.critic_target = torch.where(mask_2k, polyak, self.critic_target)
+
+    # ----- checkpointing -----
+
+    def state_dict(self) -> dict:
+        state = {
+            "actor": self.actor.flat.detach().clone(),
+            "critic": self.critic.flat.detach().clone(),
+            "critic_target": self.critic_target.clone(),
+            "actor_opt": self.actor_opt.state_dict(),
+            "critic_opt": self.critic_opt.state_dict(),
+            "log_alpha": self.log_alpha.detach().clone(),
+        }
+        if self.alpha_opt is not None:
+            state["alpha_opt"] = self.alpha_opt.state_dict()
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        with torch.no_grad():
+            self.actor.flat.copy_(state["actor"])
+            self.critic.flat.copy_(state["critic"])
+        self.critic_target = state["critic_target"].clone()
+        self.actor_opt.load_state_dict(state["actor_opt"])
+        self.critic_opt.load_state_dict(state["critic_opt"])
+        if self.auto_alpha:
+            with torch.no_grad():
+                self.log_alpha.copy_(state["log_alpha"])
+        if self.alpha_opt is not None:
+            self.alpha_opt.load_state_dict(state["alpha_opt"])
+            self.alpha = self.log_alpha.detach().exp()
+        self._numpy_actor = None

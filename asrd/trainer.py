@@ -1,0 +1,331 @@
+"""The round loop: train K members in lockstep, each on the original schedule.
+
+A round is one training episode of every member that still has budget:
+1. **Collect** one episode per member in lockstep (``asrd.rollout``). Members that finish early
+   wait; waiting costs no env steps and changes nothing in their own timeline.
+2. **Learn**: the end-of-episode burst of each member (``asrd.learner``), batched and masked.
+3. **Evaluate** every ``test_frequency`` rounds: ``n_test_episodes`` deterministic episodes per
+   member on its own evaluation env, with no storage and no ASRD samples. A member is also
+   evaluated once when its budget runs out, so the final-success window is never empty.
+4. **Checkpoint** every ``checkpoint_every`` rounds and at the end, between rounds, so a resumed
+   run continues from a round boundary and ends bit-identical to an uninterrupted one.
+
+Per member, the timeline is exactly the original's: an episode, then its learning burst, then,
+every ``test_frequency`` episodes, an evaluation.
+"""
+
+from __future__ import annotations
+
+import io
+import platform
+import sys
+import time
+from importlib import metadata
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import torch
+
+import envs
+from asrd import runs
+from asrd.config import RunConfig, buffer_sizes, from_dict
+from asrd.hierarchy import TwoLevels, two_levels
+from asrd.learner import learn
+from asrd.replay import ReplayBuffer
+from asrd.rollout import Collector, EpisodeResult, Member
+from asrd.sac import BatchedSAC
+from asrd.srd import Criterion, SubgoalThreshold, make_criterion
+
+ProgressHook = Callable[[dict[str, Any]], None]
+
+
+class CheckpointError(RuntimeError):
+    """No usable checkpoint in a run folder."""
+
+
+def versions() -> dict[str, str]:
+    out = {"python": sys.version.split()[0], "platform": platform.platform()}
+    for pkg in ("asrd", "torch", "numpy", "gymnasium", "mujoco", "pymunk"):
+        try:
+            out[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            out[pkg] = "not installed"
+    return out
+
+
+def _seed_streams(seed: int) -> tuple[np.random.Generator, torch.Generator]:
+    """A member's numpy stream (env seeds, exploration, replay sampling, noise) and its torch init generator."""
+    agent_seq, torch_seq = np.random.SeedSequence(seed).spawn(2)
+    gen = torch.Generator().manual_seed(int(torch_seq.generate_state(1, np.uint64)[0] % (2**63)))
+    return np.random.default_rng(agent_seq), gen
+
+
+def _replay_fields(obs_dim: int, act_dim: int) -> dict:
+    f32 = np.dtype(np.float32)
+    return {"obs": ((obs_dim,), f32), "act": ((act_dim,), f32), "rew": ((), f32), "done": ((), f32),
+            "obs_next": ((obs_dim,), f32)}
+
+
+class Trainer:
+    """All state of one run: members, both levels' batched SAC, metrics and the run folder."""
+
+    def __init__(self, cfg: RunConfig, run_dir: Path | None = None) -> None:
+        torch.set_num_threads(1)
+        self.cfg = cfg
+        self.run_dir = None if run_dir is None else Path(run_dir)
+        self.view = envs.hierarchy_view(cfg.env)
+        self.criterion: Criterion = make_criterion(self.view, cfg.srd_criterion)
+        env_cls = envs.env_class(cfg.env)
+        gens = []
+        self.members: list[Member] = []
+        cap_low, cap_top = buffer_sizes(cfg)
+        probe = env_cls()
+        self.levels: TwoLevels = two_levels(cfg, self.view, probe)
+        probe.close()
+        lv = self.levels
+        for i, mc in enumerate(cfg.members):
+            rng, gen = _seed_streams(mc.seed)
+            gens.append(gen)
+            self.members.append(Member(
+                index=i, cfg=mc, rng=rng,
+                env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
+                eval_env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
+                srd=SubgoalThreshold(self.criterion.epsilon0, mc.srd_multiplier, mc.quantile, mc.window, cfg.srd_floor),
+                replay_low=ReplayBuffer(cap_low, _replay_fields(lv.low_obs_dim, lv.low_act_dim)),
+                replay_top=ReplayBuffer(cap_top, _replay_fields(lv.top_obs_dim, lv.top_act_dim)),
+            ))
+        k = cfg.n_members
+        self.top = BatchedSAC(k, lv.top_obs_dim, lv.top_act_dim, cfg.top, gens)
+        self.low = BatchedSAC(k, lv.low_obs_dim, lv.low_act_dim, cfg.low, gens)
+        self.collector = Collector(cfg, lv, self.criterion, self.top, self.low)
+        self.round = 0
+        self.metrics: list[dict[str, Any]] = []
+        self.window_train: list[list[EpisodeResult]] = [[] for _ in range(k)]
+        self.finished_eval = [False] * k
+        self.wall_time = 0.0
+        self.last_eval_wall = [0.0] * k
+        self.last_eval_steps = [0] * k
+
+    # ----- the loop -----
+
+    def active_members(self) -> list[Member]:
+        return [m for m in self.members if m.total_step < self.cfg.steps]
+
+    def train_round(self) -> list[EpisodeResult]:
+        """Collect one episode per active member, then learn."""
+        active = self.active_members()
+        results = self.collector.run(active, training=True)
+        trained = [False] * len(self.members)
+        for r in results:
+            member = self.members[r.member]
+            member.train_episodes += 1
+            self.window_train[r.member].append(r)
+            trained[r.member] = not r.budget_exhausted
+        learn(self.members, trained, self.top, self.low, self.cfg.top, self.cfg.low)
+        self.round += 1
+        return results
+
+    def evaluate(self, members: list[Member], episodes: int | None = None) -> dict[int, list[EpisodeResult]]:
+        """Deterministic episodes of the given members; nothing is stored or learned."""
+        out: dict[int, list[EpisodeResult]] = {m.index: [] for m in members}
+        for _ in range(episodes or self.cfg.n_test_episodes):
+            for r in self.collector.run(members, training=False):
+                out[r.member].append(r)
+        return out
+
+    def _metric_rows(self, evals: dict[int, list[EpisodeResult]]) -> list[dict[str, Any]]:
+        rows = []
+        for idx, results in evals.items():
+            m = self.members[idx]
+            train = self.window_train[idx]
+            dists = [d for r in train for d in r.subgoal_distances]
+            elapsed = max(self.wall_time - self.last_eval_wall[idx], 1e-9)
+            row = {
+                "member": idx, "round": self.round, "env_steps": m.total_step, "train_episodes": m.train_episodes,
+                "eval_success": float(np.mean([r.success for r in results])),
+                "train_success": float(np.mean([r.success for r in train])) if train else float("nan"),
+                "eval_return": float(np.mean([r.env_return for r in results])),
+                "n_subgoals": float(np.mean([r.n_subgoals for r in results])),
+                "mean_subgoal_distance": float(np.mean(dists)) if dists else float("nan"),
+                "steps_per_s": (m.total_step - self.last_eval_steps[idx]) / elapsed,
+                "wall_time_s": self.wall_time,
+            }
+            for j, eps in enumerate(m.srd.epsilon()):
+                row[f"eps_{j}"] = float(eps)
+            rows.append(row)
+            self.window_train[idx] = []
+            self.last_eval_wall[idx] = self.wall_time
+            self.last_eval_steps[idx] = m.total_step
+        return rows
+
+    def run(self, progress: ProgressHook | None = None, stop_after_rounds: int | None = None) -> None:
+        """Train until every member used its budget (or ``stop_after_rounds`` rounds ran in this call)."""
+        rounds_here = 0
+        while self.active_members():
+            start = time.perf_counter()
+            self.train_round()
+            due = [m for m in self.members if not self.finished_eval[m.index] and
+                   (m.total_step >= self.cfg.steps or self.round % self.cfg.test_frequency == 0)]
+            if due:
+                self.metrics += self._metric_rows(self.evaluate(due))
+                for m in due:
+                    if m.total_step >= self.cfg.steps:
+                        self.finished_eval[m.index] = True
+            self.wall_time += time.perf_counter() - start
+            rounds_here += 1
+            if progress is not None:
+                progress(self.progress_info())
+            if self.run_dir is not None and (self.round % self.cfg.checkpoint_every == 0 or not self.active_members()):
+                self.save_checkpoint()
+            if stop_after_rounds is not None and rounds_here >= stop_after_rounds:
+                return
+        if self.run_dir is not None:
+            self.finish()
+
+    def progress_info(self) -> dict[str, Any]:
+        steps = [m.total_step for m in self.members]
+        last = {}
+        for row in self.metrics[-len(self.members):]:
+            last[row["member"]] = row
+        return {
+            "round": self.round, "env_steps": steps, "total_steps": self.cfg.steps, "wall_time": self.wall_time,
+            "eval_success": [last.get(i, {}).get("eval_success", float("nan")) for i in range(len(self.members))],
+            "train_success": [last.get(i, {}).get("train_success", float("nan")) for i in range(len(self.members))],
+            "epsilon": [m.srd.epsilon().tolist() for m in self.members],
+        }
+
+    # ----- the run folder -----
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "env": self.cfg.env, "algo": self.cfg.algo, "steps": self.cfg.steps,
+            "final_success": [runs.final_success(self.metrics, m.index, self.cfg.steps) for m in self.members],
+            "members": [dict(vars(m.cfg)) for m in self.members],
+            "env_steps": [m.total_step for m in self.members],
+            "wall_time_s": self.wall_time,
+            "metric": "mean eval success over evaluations in the last 10% of training steps",
+        }
+
+    def finish(self) -> None:
+        assert self.run_dir is not None
+        runs.write_summary(self.run_dir, _json_safe(self.summary()))
+        runs.mark_done(self.run_dir)
+
+    def _flush_subgoals(self) -> None:
+        assert self.run_dir is not None
+        member, step, delta, achieved, eps = [], [], [], [], []
+        for m in self.members:
+            for (env_step, d, ach, e) in m.subgoal_log:
+                member.append(m.index)
+                step.append(env_step)
+                delta.append(d)
+                achieved.append(ach)
+                eps.append(e)
+            m.subgoal_log = []
+        if member:
+            runs.write_subgoal_part(self.run_dir, self.round, {
+                "member": np.asarray(member, np.int16), "env_step": np.asarray(step, np.int64),
+                "delta": np.asarray(delta, np.float32), "achieved": np.asarray(achieved, bool),
+                "epsilon": np.asarray(eps, np.float32)})
+
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
+            "top": self.top.state_dict(), "low": self.low.state_dict(),
+            "finished_eval": self.finished_eval, "last_eval_wall": self.last_eval_wall,
+            "last_eval_steps": self.last_eval_steps,
+            "window_train": self.window_train,
+            "members": [{
+                "rng": m.rng.bit_generator.state, "total_step": m.total_step, "last_learn_step": m.last_learn_step,
+                "train_episodes": m.train_episodes, "env_seeded": m.env_seeded, "eval_env_seeded": m.eval_env_seeded,
+                "env": m.env.get_state(), "eval_env": m.eval_env.get_state(), "srd": m.srd.state_dict(),
+                "replay_low": m.replay_low.state_dict(), "replay_top": m.replay_top.state_dict(),
+            } for m in self.members],
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.round, self.wall_time, self.metrics = state["round"], state["wall_time"], state["metrics"]
+        self.top.load_state_dict(state["top"])
+        self.low.load_state_dict(state["low"])
+        self.finished_eval = list(state["finished_eval"])
+        self.last_eval_wall = list(state["last_eval_wall"])
+        self.last_eval_steps = list(state["last_eval_steps"])
+        self.window_train = state["window_train"]
+        for m, ms in zip(self.members, state["members"]):
+            m.rng.bit_generator.state = ms["rng"]
+            m.total_step, m.last_learn_step, m.train_episodes = ms["total_step"], ms["last_learn_step"], ms["train_episodes"]
+            m.env_seeded, m.eval_env_seeded = ms["env_seeded"], ms["eval_env_seeded"]
+            m.env.set_state(ms["env"])
+            m.eval_env.set_state(ms["eval_env"])
+            m.srd.load_state_dict(ms["srd"])
+            m.replay_low.load_state_dict(ms["replay_low"])
+            m.replay_top.load_state_dict(ms["replay_top"])
+
+    def save_checkpoint(self) -> None:
+        """Write subgoal records, metrics and the full state; keep the two newest checkpoints."""
+        assert self.run_dir is not None
+        self._flush_subgoals()
+        runs.write_metrics(self.run_dir, self.metrics, self.criterion.n_groups)
+        buf = io.BytesIO()
+        torch.save(self.state_dict(), buf)
+        runs.atomic_write_bytes(self.run_dir / "checkpoints" / f"round_{self.round:07d}.pt", buf.getvalue())
+        runs.prune_checkpoints(self.run_dir)
+
+    def load_latest_checkpoint(self, warn: Callable[[str], None] = print) -> bool:
+        """Resume from the newest readable checkpoint; a corrupt one is reported and skipped."""
+        assert self.run_dir is not None
+        for ref in runs.list_checkpoints(self.run_dir):
+            try:
+                state = torch.load(ref.path, weights_only=False)
+                self.load_state_dict(state)
+            except Exception as exc:  # a truncated or corrupt file
+                warn(f"checkpoint {ref.path.name} is corrupt ({type(exc).__name__}); trying the previous one")
+                continue
+            runs.drop_subgoal_parts_after(self.run_dir, self.round)
+            return True
+        if runs.list_checkpoints(self.run_dir):
+            raise CheckpointError(f"checkpoints: no readable checkpoint in {self.run_dir / 'checkpoints'}")
+        return False
+
+
+def _json_safe(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
+
+
+def train(cfg: RunConfig, run_dir: Path, progress: ProgressHook | None = None,
+          warn: Callable[[str], None] = print) -> Trainer | None:
+    """Train all members of ``cfg`` into ``run_dir``; resumes from its checkpoint, returns at once if DONE."""
+    run_dir = Path(run_dir)
+    if runs.is_done(run_dir):
+        return None
+    run_dir.mkdir(parents=True, exist_ok=True)
+    config_path = run_dir / "config.yaml"
+    if config_path.exists():
+        stored = runs.read_config(run_dir)
+        stored.pop("versions", None)
+        if from_dict(stored) != cfg:
+            raise ValueError(f"config: {run_dir} holds a run with another configuration; use a new --out")
+    else:
+        runs.write_config(run_dir, {**cfg.to_dict(), "versions": versions()})
+    trainer = Trainer(cfg, run_dir)
+    trainer.load_latest_checkpoint(warn)
+    trainer.run(progress)
+    return trainer
+
+
+def load_trainer(run_dir: Path) -> Trainer:
+    """The trainer of a run folder at its latest checkpoint (for evaluation)."""
+    run_dir = Path(run_dir)
+    stored = runs.read_config(run_dir)
+    stored.pop("versions", None)
+    trainer = Trainer(from_dict(stored), run_dir)
+    if not trainer.load_latest_checkpoint():
+        raise CheckpointError(f"checkpoints: {run_dir} has no checkpoint yet")
+    return trainer
