@@ -21,7 +21,7 @@ A member whose training budget runs out stops at once, mid-episode, as the origi
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -131,8 +131,13 @@ class Collector:
             obs, _ = env.reset()
         return _Running(member=member, env=env, obs=obs)
 
-    def run(self, members: list[Member], training: bool) -> list[EpisodeResult]:
-        """One episode of each given member; training episodes store, evaluation ones do not."""
+    def run(self, members: list[Member], training: bool,
+            observer: Callable[[Any], None] | None = None) -> list[EpisodeResult]:
+        """One episode of each given member; training episodes store, evaluation ones do not.
+
+        ``observer``, if given, is called after every env step with the member's running state
+        (its ``env``, ``subgoal`` and ``time_left``), e.g. to render frames.
+        """
         cfg, lv = self.cfg, self.levels
         states = [self._reset(m, training) for m in members]
         top_obs_buf = np.zeros((self.k, lv.top_obs_dim), np.float32)
@@ -166,6 +171,8 @@ class Collector:
                 if training and not s.deterministic_child and s.member.rng.random() < cfg.fully_random_fraction:
                     u = s.member.rng.uniform(-1.0, 1.0, lv.low_act_dim)
                 self._env_step(s, np.asarray(u, np.float64), training)
+                if observer is not None:
+                    observer(s)
         return [EpisodeResult(s.member.index, s.success, s.env_return, s.ep_step, s.n_subgoals, s.distances,
                               s.budget_exhausted) for s in states]
 

@@ -6,7 +6,7 @@ axis). Whatever it restricts is stated by ``Budget.describe()``, which every out
 - ``paper``: the original step counts per env and algorithm (the presets' ``steps``), all seeds,
   the full grid;
 - ``short``: a tenth of the original steps, all seeds, the full grid;
-- ``smoke``: a pipeline check that CI can afford: a few hundred steps, two seeds, SRD multiplier 1
+- ``smoke``: a pipeline check that CI can afford: 500 env steps per run, two seeds, SRD multiplier 1
   only, evaluation after every round. Its numbers mean nothing about learning.
 
 A spec may override fields of these budgets or add new ones in its ``budgets:`` section.
@@ -80,7 +80,7 @@ DEFAULT_BUDGETS: dict[str, dict[str, Any]] = {
     "short": {"description": "a tenth of the paper's steps, all seeds, full grid",
               "steps_scale": 0.1, "members_per_process": 10},
     "smoke": {"description": "pipeline check: tiny runs, 2 seeds, SRD multiplier 1 only; not a result",
-              "steps": 300, "seeds": 2, "restrict": {"srd_multiplier": [1.0]},
+              "steps": 500, "seeds": 2, "restrict": {"srd_multiplier": [1.0]},
               "overrides": {"test_frequency": 1, "n_test_episodes": 1, "checkpoint_every": 1,
                             "low.learning_starts": 100, "top.learning_starts": 100},
               "members_per_process": 40},

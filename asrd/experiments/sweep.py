@@ -10,6 +10,7 @@ Resume is the default. For every run of the plan the sweep folder is scanned (``
 
 from __future__ import annotations
 
+import json
 import shutil
 import time
 from dataclasses import dataclass, field
@@ -19,6 +20,7 @@ from typing import Any
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
+from asrd import runs as asrd_runs
 from asrd.experiments import grid, store
 from asrd.experiments.backends import LocalBackend, Outcome, SubmititBackend
 
@@ -70,10 +72,27 @@ class SweepResult:
 
 
 def save_spec_copy(plan: grid.Plan, sweep_dir: Path) -> None:
+    """Keep the spec and the budgets swept into ``sweep_dir`` (``spec.yaml``, ``sweep.json``)."""
     sweep_dir.mkdir(parents=True, exist_ok=True)
     target = sweep_dir / "spec.yaml"
     if plan.spec.path.resolve() != target.resolve():
         shutil.copyfile(plan.spec.path, target)
+    info_path = sweep_dir / "sweep.json"
+    try:
+        info = json.loads(info_path.read_text())
+    except (OSError, json.JSONDecodeError):
+        info = {}
+    budgets = [b for b in info.get("budgets", []) if b != plan.budget.name] + [plan.budget.name]
+    info.update({"artefact": plan.spec.artefact, "spec": str(plan.spec.path), "budgets": budgets,
+                 "last_budget": plan.budget.name})
+    asrd_runs.atomic_write_text(info_path, json.dumps(info, indent=2))
+
+
+def last_budget(sweep_dir: Path) -> str | None:
+    try:
+        return json.loads((Path(sweep_dir) / "sweep.json").read_text()).get("last_budget")
+    except (OSError, json.JSONDecodeError):
+        return None
 
 
 def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "local",

@@ -1,0 +1,276 @@
+"""Figures: learning curves (Figure 4 style), subgoal-distance histograms (Figure 5 style) and a
+plot of a table's cells. Each figure is saved as PNG and PDF; every title states the budget and the
+number of seeds.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy import stats  # noqa: E402
+
+from asrd.experiments.aggregate import CellResult, MemberRef  # noqa: E402
+from asrd.experiments.budgets import MEMBER_AXES  # noqa: E402
+from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
+
+AXES = ("env", "algo") + MEMBER_AXES
+CURVE_POINTS = 60
+CURVE_RESAMPLES = 2000
+
+
+def axis_value(ref: MemberRef, axis: str) -> Any:
+    if axis == "env":
+        return ref.env
+    if axis == "algo":
+        return ref.algo
+    v = ref.member.get(axis)
+    if isinstance(v, list):
+        return tuple(v)
+    return v
+
+
+def variant_label(axis: str, value: Any, algo: str | None = None) -> str:
+    """A readable legend text for one axis value."""
+    if axis == "quantile":
+        base = show("algo", algo) if algo else ""
+        if value is None:
+            return f"{base} (fixed SRD)".strip() if base else "fixed SRD"
+        return f"{base}+ASRD q={value:g}".strip("+") if base else f"ASRD q={value:g}"
+    if axis == "srd_multiplier":
+        return f"SRD x{value:g}"
+    if axis == "window":
+        return f"window {value}"
+    if axis == "goal_tolerance_scale":
+        return f"goal tolerance x{value:g}"
+    return show(axis, value)
+
+
+def varying_axes(refs: Sequence[MemberRef], axes: Iterable[str] = AXES) -> list[str]:
+    return [a for a in axes if len({repr(axis_value(r, a)) for r in refs}) > 1]
+
+
+def _group(refs: Sequence[MemberRef], axes: Sequence[str]) -> dict[tuple[Any, ...], list[MemberRef]]:
+    out: dict[tuple[Any, ...], list[MemberRef]] = {}
+    for r in refs:
+        out.setdefault(tuple(axis_value(r, a) for a in axes), []).append(r)
+    return out
+
+
+def _save(fig: plt.Figure, out_base: Path) -> list[Path]:
+    out_base.parent.mkdir(parents=True, exist_ok=True)
+    paths = [out_base.with_suffix(".png"), out_base.with_suffix(".pdf")]
+    for p in paths:
+        fig.savefig(p, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    return paths
+
+
+def _seed_text(refs: Sequence[MemberRef]) -> str:
+    groups = _group(refs, [a for a in AXES])
+    counts = sorted({len(v) for v in groups.values()})
+    n = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
+    return f"{n} seed(s) per line"
+
+
+def _panel_title(axes: Sequence[str], key: tuple[Any, ...]) -> str:
+    return ", ".join(show(a, v) for a, v in zip(axes, key)) or "all runs"
+
+
+def _line_label(axes: Sequence[str], key: tuple[Any, ...], panel_axes: Sequence[str], panel_key: tuple[Any, ...]) -> str:
+    algo = None
+    if "algo" in panel_axes:
+        algo = panel_key[list(panel_axes).index("algo")]
+    elif "algo" in axes:
+        algo = key[list(axes).index("algo")]
+    parts = []
+    for a, v in zip(axes, key):
+        if a == "algo" and "quantile" in axes:
+            continue
+        parts.append(variant_label(a, v, algo if a == "quantile" else None))
+    return ", ".join(parts) or "all"
+
+
+def _band(y: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """95 % percentile-bootstrap band of the mean over seeds (rows), per grid point (columns)."""
+    if y.shape[0] < 2:
+        return None
+    if np.all(np.ptp(y, axis=0) == 0):
+        return y[0], y[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = stats.bootstrap((y,), np.mean, axis=0, confidence_level=0.95, n_resamples=CURVE_RESAMPLES,
+                              method="percentile", vectorized=True, random_state=np.random.default_rng(0))
+    low, high = np.asarray(res.confidence_interval.low), np.asarray(res.confidence_interval.high)
+    flat = np.ptp(y, axis=0) == 0
+    low[flat], high[flat] = y[0, flat], y[0, flat]
+    return low, high
+
+
+def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success rate vs env steps",
+                budget_text: str = "", panels: Sequence[str] | None = None,
+                lines: Sequence[str] | None = None) -> list[Path]:
+    """Eval success (%) vs env steps: mean over seeds and a 95 % bootstrap CI band, one line per variant."""
+    if not refs:
+        raise ValueError("no runs to plot")
+    vary = varying_axes(refs)
+    panel_axes = list(panels) if panels is not None else [a for a in ("env", "algo") if a in vary]
+    line_axes = list(lines) if lines is not None else [a for a in vary if a not in panel_axes]
+    by_panel = _group(refs, panel_axes)
+    n = len(by_panel)
+    ncols = min(n, 4)
+    nrows = math.ceil(n / ncols)
+    fig, axs = plt.subplots(nrows, ncols, figsize=(5.2 * ncols, 3.8 * nrows), squeeze=False)
+    for ax, (pkey, prefs) in zip(axs.flat, by_panel.items()):
+        for lkey, lrefs in _group(prefs, line_axes).items():
+            series = []
+            for r in lrefs:
+                rows = sorted(r.metrics(), key=lambda row: row["env_steps"])
+                if rows:
+                    series.append((np.array([row["env_steps"] for row in rows]),
+                                   100.0 * np.array([row["eval_success"] for row in rows])))
+            if not series:
+                continue
+            label = _line_label(line_axes, lkey, panel_axes, pkey) + f" (n={len(series)})"
+            lo = max(s[0][0] for s in series)
+            hi = min(s[0][-1] for s in series)
+            if hi <= lo:
+                xs = np.array([hi])
+            else:
+                xs = np.linspace(lo, hi, CURVE_POINTS)
+            y = np.stack([np.interp(xs, sx, sy) for sx, sy in series])
+            mean = y.mean(axis=0)
+            (line,) = ax.plot(xs, mean, marker="o" if len(xs) == 1 else None, label=label)
+            band = _band(y)
+            if band is not None and len(xs) > 1:
+                ax.fill_between(xs, band[0], band[1], color=line.get_color(), alpha=0.2, linewidth=0)
+            elif band is not None:
+                ax.errorbar(xs, mean, yerr=[mean - band[0], band[1] - mean], color=line.get_color(), capsize=3)
+        ax.set_title(_panel_title(panel_axes, pkey))
+        ax.set_xlabel("training env steps (per agent)")
+        ax.set_ylabel("eval success rate (%)")
+        ax.set_ylim(-3, 103)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    for ax in list(axs.flat)[n:]:
+        ax.set_visible(False)
+    fig.suptitle(f"{title}\n{budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; "
+                 "line = mean over seeds, band = 95% bootstrap CI", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, out_base)
+
+
+def subgoal_distances(ref: MemberRef) -> tuple[np.ndarray, np.ndarray]:
+    """(env step, l2 norm of the achieved − subgoal vector) of every ended subgoal of a member."""
+    data = ref.subgoals()
+    delta = np.asarray(data["delta"], dtype=float)
+    if delta.size == 0:
+        return np.zeros(0), np.zeros(0)
+    return np.asarray(data["env_step"], dtype=float), np.linalg.norm(delta.reshape(len(delta), -1), axis=1)
+
+
+def phase_of(env_step: np.ndarray, total_steps: int, phases: int) -> np.ndarray:
+    """Index of the equal training phase (by env steps) each record falls in: 0 .. phases-1."""
+    return np.clip((env_step * phases // max(total_steps, 1)).astype(int), 0, phases - 1)
+
+
+def plot_histograms(refs: Sequence[MemberRef], out_base: Path, title: str = "Distance to the subgoal",
+                    budget_text: str = "", panels: str | None = None, compare: str = "quantile",
+                    phases: int = 3) -> list[Path]:
+    """Normalised histograms of the subgoal distance, one row per training phase (Figure 5 style)."""
+    if not refs:
+        raise ValueError("no runs to plot")
+    if panels is None:
+        vary = [a for a in varying_axes(refs) if a != compare]
+        panel_axes = vary
+    else:
+        panel_axes = [panels]
+    by_panel = _group(refs, panel_axes)
+    ncols = len(by_panel)
+    fig, axs = plt.subplots(phases, ncols, figsize=(5.0 * ncols, 2.6 * phases), squeeze=False)
+    names = ["early", "middle", "late"] if phases == 3 else [f"phase {i + 1}" for i in range(phases)]
+    for col, (pkey, prefs) in enumerate(by_panel.items()):
+        pooled: dict[Any, list[tuple[np.ndarray, np.ndarray]]] = {}
+        for r in prefs:
+            steps, dist = subgoal_distances(r)
+            pooled.setdefault(axis_value(r, compare), []).append((phase_of(steps, r.steps, phases), dist))
+        every = np.concatenate([d for v in pooled.values() for _, d in v] or [np.zeros(0)])
+        hi = float(np.quantile(every, 0.99)) if every.size else 1.0
+        bins = np.linspace(0.0, hi if hi > 0 else 1.0, 40)
+        algo = pkey[panel_axes.index("algo")] if "algo" in panel_axes else None
+        for ph in range(phases):
+            ax = axs[ph][col]
+            for value, items in pooled.items():
+                d = np.concatenate([dist[p == ph] for p, dist in items] or [np.zeros(0)])
+                n_seeds = len(items)
+                label = f"{variant_label(compare, value, algo)} (n={n_seeds}, {d.size} subgoals)"
+                if d.size:
+                    ax.hist(np.clip(d, 0, bins[-1]), bins=bins, density=True, histtype="stepfilled", alpha=0.45,
+                            label=label)
+                else:
+                    ax.plot([], [], label=label + " - none")
+            ax.set_title(f"{_panel_title(panel_axes, pkey)}: {names[ph]} third of training", fontsize=9)
+            ax.set_xlabel("distance to subgoal at end of HL action (l2 norm, subgoal units)", fontsize=8)
+            ax.set_ylabel("density (normalised)", fontsize=8)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle(f"{title}\n{budget_text + '; ' if budget_text else ''}{len(refs)} runs, "
+                 f"{_seed_text(refs)}; phases split by training env steps", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, out_base)
+
+
+def plot_table_cells(results: Sequence[CellResult], rows_axes: Sequence[str], column: str, out_base: Path,
+                     title: str, budget_text: str, n_seeds: int) -> list[Path]:
+    """Final success (mean ± std over seeds) against the table's column axis; paper values hollow."""
+    rows_axes = list(rows_axes)
+    panel_axes = [a for a in rows_axes if a in ("env",)] or rows_axes[:1]
+    line_axes = [a for a in rows_axes if a not in panel_axes]
+    panels: dict[tuple[Any, ...], list[CellResult]] = {}
+    for r in results:
+        panels.setdefault(tuple(r.cell[a] for a in panel_axes), []).append(r)
+    n = max(len(panels), 1)
+    ncols = min(n, 4)
+    nrows = math.ceil(n / ncols)
+    fig, axs = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 3.6 * nrows), squeeze=False)
+    cols: list[Any] = []
+    for r in results:
+        if r.cell[column] not in cols:
+            cols.append(r.cell[column])
+    xpos = {c: i for i, c in enumerate(cols)}
+    for ax, (pkey, cells) in zip(axs.flat, panels.items()):
+        lines: dict[tuple[Any, ...], list[CellResult]] = {}
+        for r in cells:
+            lines.setdefault(tuple(r.cell[a] for a in line_axes), []).append(r)
+        for i, (lkey, lcells) in enumerate(lines.items()):
+            lcells = sorted(lcells, key=lambda r: xpos[r.cell[column]])
+            x = np.array([xpos[r.cell[column]] for r in lcells]) + (i - len(lines) / 2) * 0.04
+            m = np.array([r.stats.mean for r in lcells])
+            s = np.array([r.stats.std for r in lcells])
+            label = ", ".join(variant_label(a, v, lkey[line_axes.index("algo")] if "algo" in line_axes else None)
+                              for a, v in zip(line_axes, lkey) if not (a == "algo" and "quantile" in line_axes)) or "ours"
+            eb = ax.errorbar(x, m, yerr=s, marker="o", capsize=3, label=f"{label} (ours)")
+            paper = [(xx, r.reported.mean) for xx, r in zip(x, lcells) if r.reported is not None]
+            if paper:
+                ax.plot([p[0] for p in paper], [p[1] for p in paper], linestyle="--", marker="o",
+                        markerfacecolor="none", color=eb[0].get_color(), alpha=0.6, label=f"{label} (paper)")
+        ax.set_xticks(range(len(cols)), [show(column, c) for c in cols])
+        ax.set_xlabel(AXIS_TITLES.get(column, column))
+        ax.set_ylabel("final success rate (%)")
+        ax.set_ylim(-3, 103)
+        ax.set_title(_panel_title(panel_axes, pkey))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    for ax in list(axs.flat)[n:]:
+        ax.set_visible(False)
+    fig.suptitle(f"{title}\n{budget_text}; mean ± std over {n_seeds} seed(s) per point; "
+                 "dashed hollow = paper", fontsize=9)
+    fig.tight_layout()
+    return _save(fig, out_base)

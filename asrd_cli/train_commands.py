@@ -1,0 +1,178 @@
+"""``asrd train`` and ``asrd evaluate``."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any, Optional
+
+import typer
+from rich.console import Console
+from rich.live import Live
+from rich.table import Table
+
+import envs
+from asrd import runs
+from asrd.config import ConfigError, parse_override, resolve, validate_quantile
+from asrd.trainer import CheckpointError
+
+console = Console()
+
+
+def fail(message: str) -> None:
+    """Print a one-line error and exit with code 2."""
+    console.print(f"[red]error:[/red] {message}", highlight=False)
+    raise typer.Exit(2)
+
+
+def parse_seeds(seed: int, seeds: str | None) -> list[int]:
+    """``--seeds 0-4`` or ``--seeds 0,3,7``; otherwise the single ``--seed``."""
+    if not seeds:
+        return [seed]
+    out: list[int] = []
+    try:
+        for part in seeds.split(","):
+            if "-" in part:
+                lo, hi = part.split("-")
+                out += list(range(int(lo), int(hi) + 1))
+            else:
+                out.append(int(part))
+    except ValueError:
+        fail(f"--seeds: expected a range like 0-4 or a list like 0,3,7, got '{seeds}'")
+    if not out or min(out) < 0:
+        fail(f"--seeds: expected non-negative seeds, got '{seeds}'")
+    return out
+
+
+def parse_quantile(text: str | None) -> Any:
+    """``--quantile 0.1`` or one order per norm group, ``--quantile 0.1,0.25``."""
+    if text is None:
+        return None
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        fail(f"--quantile: expected a number in (0, 1) or a comma list of them, got '{text}'")
+    return validate_quantile(values[0] if len(values) == 1 else values, "--quantile")
+
+
+class ProgressView:
+    """A live table: env steps, steps/s, ETA, recent train/eval success and ε per member."""
+
+    def __init__(self, env: str, algo: str) -> None:
+        self.title = f"{algo.upper()} on {env}"
+        self.start = time.perf_counter()
+        self.live = Live(self._table(None), console=console, refresh_per_second=2, transient=False)
+
+    def _table(self, info: dict[str, Any] | None) -> Table:
+        table = Table(title=self.title)
+        for col in ("member", "env steps", "steps/s", "ETA", "train success", "eval success", "ε"):
+            table.add_column(col)
+        if info is None:
+            return table
+        elapsed = time.perf_counter() - self.start
+        for i, steps in enumerate(info["env_steps"]):
+            rate = steps / max(elapsed, 1e-9)
+            left = max(info["total_steps"] - steps, 0)
+            eta = f"{left / rate / 60:.1f} min" if rate > 0 else "?"
+            table.add_row(
+                str(i), f"{steps:,}/{info['total_steps']:,}", f"{rate:.0f}", eta,
+                _fmt(info["train_success"][i]), _fmt(info["eval_success"][i]),
+                " ".join(f"{e:.3g}" for e in info["epsilon"][i]),
+            )
+        return table
+
+    def __call__(self, info: dict[str, Any]) -> None:
+        self.live.update(self._table(info))
+
+
+def _fmt(x: float) -> str:
+    return "–" if x != x else f"{x:.2f}"
+
+
+def register(app: typer.Typer) -> None:
+    @app.command()
+    def train(
+        env: str = typer.Option("drawbridge", help="drawbridge | platforms | pendulum | ur5reacher"),
+        algo: str = typer.Option("hits", help="hac | hits"),
+        quantile: Optional[str] = typer.Option(None, help="ASRD quantile order q in (0, 1), or one per norm group "
+                                               "(comma list). Omit for the fixed-SRD baseline."),
+        window: int = typer.Option(1000, help="ASRD window N (ended subgoals)."),
+        srd_multiplier: float = typer.Option(1.0, help="Multiplier of the default SRD ε0."),
+        goal_tolerance_scale: float = typer.Option(1.0, help="Multiplier of the env's success tolerance."),
+        seed: int = typer.Option(0, help="Seed of a single member."),
+        seeds: Optional[str] = typer.Option(None, help="Several members, e.g. 0-4 or 0,3,7."),
+        steps: Optional[int] = typer.Option(None, help="Training env steps per member (default: the original's)."),
+        out: Optional[Path] = typer.Option(None, help="Run folder (default: runs/<env>-<algo>-<srd>-s<seeds>)."),
+        set_: list[str] = typer.Option([], "--set", help="Override any preset value: key=value, e.g. low.lr=1e-3."),
+        resume: Optional[Path] = typer.Option(None, help="Continue the run in this folder from its latest checkpoint."),
+        quiet: bool = typer.Option(False, help="No live progress display."),
+    ) -> None:
+        """Train HAC or HiTS (optionally with ASRD) with the original hyperparameters."""
+        from asrd.trainer import train as run_training
+
+        try:
+            if resume is not None:
+                if not (resume / "config.yaml").exists():
+                    fail(f"--resume: {resume} is not a run folder (no config.yaml)")
+                from asrd.config import from_dict
+
+                stored = runs.read_config(resume)
+                stored.pop("versions", None)
+                cfg = from_dict(stored)
+                run_dir = resume
+            else:
+                overrides = dict(parse_override(s) for s in set_)
+                if steps is not None:
+                    overrides["steps"] = steps
+                q = parse_quantile(quantile)
+                members = [{"seed": s, "quantile": list(q) if isinstance(q, tuple) else q, "window": window,
+                            "srd_multiplier": srd_multiplier, "goal_tolerance_scale": goal_tolerance_scale}
+                           for s in parse_seeds(seed, seeds)]
+                cfg = resolve(env, algo, overrides, members)
+                srd = "fixed" if q is None else f"q{quantile}-w{window}"
+                seed_tag = seeds or str(seed)
+                run_dir = out or Path("runs") / f"{cfg.env}-{algo}-{srd}-m{srd_multiplier:g}-s{seed_tag}"
+            if runs.is_done(run_dir):
+                console.print(f"{run_dir} is already finished (DONE); nothing to do.")
+                return
+            console.print(f"run folder: {run_dir}  ({cfg.n_members} member(s), {cfg.steps:,} steps each)")
+            if quiet:
+                run_training(cfg, run_dir, None, warn=console.print)
+            else:
+                view = ProgressView(cfg.env, cfg.algo)
+                with view.live:
+                    run_training(cfg, run_dir, view, warn=console.print)
+        except (ConfigError, envs.UnknownEnvError, CheckpointError) as exc:
+            fail(str(exc))
+        except ValueError as exc:
+            fail(str(exc).splitlines()[0])
+        summary = runs.read_summary(run_dir)
+        console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
+
+    @app.command()
+    def evaluate(
+        run_dir: Path = typer.Argument(..., help="A run folder written by asrd train."),
+        episodes: int = typer.Option(20, help="Deterministic episodes per member."),
+        gif: Optional[Path] = typer.Option(None, help="Also write a GIF of one episode of member 0, subgoal drawn."),
+    ) -> None:
+        """Report success with deterministic policies at every level, from the latest checkpoint."""
+        from asrd.evaluation import evaluate_run, record_gif
+        from asrd.trainer import load_trainer
+
+        if not (run_dir / "config.yaml").exists():
+            fail(f"run_dir: {run_dir} is not a run folder (no config.yaml)")
+        try:
+            trainer = load_trainer(run_dir)
+        except (CheckpointError, ConfigError) as exc:
+            fail(str(exc))
+        table = Table(title=f"{trainer.cfg.algo.upper()} on {trainer.cfg.env}: {episodes} deterministic episodes")
+        for col in ("member", "seed", "env steps trained", "success", "return", "length", "subgoals"):
+            table.add_column(col)
+        for ev in evaluate_run(trainer, episodes):
+            m = trainer.members[ev.member]
+            table.add_row(str(ev.member), str(m.cfg.seed), f"{m.total_step:,}", f"{ev.success_rate:.2f}",
+                          f"{ev.mean_return:.1f}", f"{ev.mean_length:.0f}", f"{ev.mean_subgoals:.1f}")
+        console.print(table)
+        if gif is not None:
+            n = record_gif(trainer, gif)
+            console.print(f"wrote {gif} ({n} frames)")

@@ -1,0 +1,135 @@
+"""The round loop: member independence, bit-exact resume, corrupt checkpoints, the run folder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+from asrd import runs
+from asrd.config import resolve
+from asrd.trainer import Trainer, train
+
+# Small batches so both levels learn within a few episodes; both algorithms are exercised.
+SMALL = {"steps": 3000, "test_frequency": 2, "n_test_episodes": 1, "checkpoint_every": 2,
+         "low.batch_size": 64, "top.batch_size": 8, "low.grad_steps_per_env_step": 0.05,
+         "top.grad_steps_per_env_step": 0.05}
+
+
+def member_view(trainer: Trainer, i: int) -> dict[str, np.ndarray]:
+    """Everything member i owns, as arrays: network rows, replay contents, ASRD state, metrics."""
+    out = {
+        "top_actor": trainer.top.actor.flat[i].detach().numpy(),
+        "top_critic": trainer.top.critic.flat[2 * i: 2 * i + 2].detach().numpy(),
+        "low_actor": trainer.low.actor.flat[i].detach().numpy(),
+        "low_critic": trainer.low.critic.flat[2 * i: 2 * i + 2].detach().numpy(),
+        "low_target": trainer.low.critic_target[2 * i: 2 * i + 2].numpy(),
+        "low_adam_v": trainer.low.critic_opt.v[2 * i: 2 * i + 2].numpy(),
+        "srd": trainer.members[i].srd.window_contents(),
+    }
+    m = trainer.members[i]
+    for name, replay in (("low", m.replay_low), ("top", m.replay_top)):
+        for field, arr in replay.data.items():
+            out[f"replay_{name}_{field}"] = arr[: len(replay)]
+    rows = [r for r in trainer.metrics if r["member"] == i]
+    keys = ["env_steps", "eval_success", "train_success", "eval_return", "n_subgoals", "mean_subgoal_distance"]
+    out["metrics"] = np.array([[r[k] for k in keys] for r in rows])
+    return out
+
+
+def assert_same(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> None:
+    assert a.keys() == b.keys()
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
+@pytest.mark.parametrize("algo", ["hac", "hits"])
+def test_changing_member_1_leaves_member_0_bit_identical(algo: str) -> None:
+    base = resolve("drawbridge", algo, SMALL, [{"seed": 3}, {"seed": 4}])
+    other = resolve("drawbridge", algo, SMALL, [{"seed": 3}, {"seed": 99, "quantile": 0.3, "window": 5,
+                                                              "srd_multiplier": 2.0}])
+    t1, t2 = Trainer(base), Trainer(other)
+    t1.run()
+    t2.run()
+    assert t1.members[0].total_step == base.steps
+    assert len(t1.members[0].replay_top) > 8, "the top level must have learned in this test"
+    assert_same(member_view(t1, 0), member_view(t2, 0))
+    # and the change did reach member 1
+    assert not np.array_equal(member_view(t1, 1)["low_actor"], member_view(t2, 1)["low_actor"])
+
+
+def test_single_member_run_equals_member_0_of_a_batched_run() -> None:
+    one = Trainer(resolve("drawbridge", "hac", SMALL, [{"seed": 5}]))
+    two = Trainer(resolve("drawbridge", "hac", SMALL, [{"seed": 5}, {"seed": 6}]))
+    one.run()
+    two.run()
+    a, b = member_view(one, 0), member_view(two, 0)
+    # replay, ASRD and metrics are produced by numpy code per member: exactly equal
+    for key in a:
+        if key.startswith("replay") or key in ("srd", "metrics"):
+            np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+        else:  # batched matmuls of another batch count may round differently in the last bit
+            np.testing.assert_allclose(a[key], b[key], rtol=1e-4, atol=1e-6, err_msg=key)
+
+
+def _final_state(run_dir: Path) -> dict[str, np.ndarray]:
+    state = torch.load(runs.list_checkpoints(run_dir)[0].path, weights_only=False)
+    subgoals = runs.read_subgoals(run_dir)
+    metrics = [{k: v for k, v in r.items() if k not in ("steps_per_s", "wall_time_s")} for r in runs.read_metrics(run_dir)]
+    return {
+        "low_actor": state["low"]["actor"].numpy(), "top_critic": state["top"]["critic"].numpy(),
+        "low_adam_m": state["low"]["critic_opt"]["m"].numpy(),
+        "replay": state["members"][0]["replay_low"]["data"]["obs"],
+        "subgoal_delta": subgoals["delta"], "subgoal_step": subgoals["env_step"],
+        "metrics": np.array([list(r.values()) for r in metrics]),
+    }
+
+
+@pytest.mark.parametrize("algo", ["hac", "hits"])
+def test_resumed_run_equals_uninterrupted_run(tmp_path: Path, algo: str) -> None:
+    cfg = resolve("drawbridge", algo, SMALL, [{"seed": 1, "quantile": 0.5, "window": 4}, {"seed": 2}])
+    train(cfg, tmp_path / "straight")
+    interrupted = Trainer(cfg, tmp_path / "resumed")
+    runs.write_config(tmp_path / "resumed", cfg.to_dict())
+    interrupted.run(stop_after_rounds=3)  # checkpoint at round 2; round 3 is lost as if killed
+    assert runs.list_checkpoints(tmp_path / "resumed")[0].round_index == 2
+    assert not runs.is_done(tmp_path / "resumed")
+    train(cfg, tmp_path / "resumed")
+    assert runs.is_done(tmp_path / "resumed")
+    assert_same(_final_state(tmp_path / "straight"), _final_state(tmp_path / "resumed"))
+    assert runs.read_summary(tmp_path / "straight")["final_success"] == runs.read_summary(tmp_path / "resumed")["final_success"]
+
+
+def test_corrupt_latest_checkpoint_falls_back_to_previous(tmp_path: Path) -> None:
+    cfg = resolve("drawbridge", "hac", {**SMALL, "steps": 4000}, [{"seed": 1}])
+    trainer = Trainer(cfg, tmp_path)
+    runs.write_config(tmp_path, cfg.to_dict())
+    trainer.run(stop_after_rounds=4)
+    latest, previous = runs.list_checkpoints(tmp_path)[:2]
+    latest.path.write_bytes(latest.path.read_bytes()[:1000])  # truncated as by a crash mid-copy
+    warnings: list[str] = []
+    fresh = Trainer(cfg, tmp_path)
+    assert fresh.load_latest_checkpoint(warnings.append)
+    assert fresh.round == previous.round_index
+    assert len(warnings) == 1 and latest.path.name in warnings[0] and "corrupt" in warnings[0]
+
+
+def test_run_folder_is_self_describing(tmp_path: Path) -> None:
+    cfg = resolve("drawbridge", "hac", SMALL, [{"seed": 1, "quantile": 0.1, "window": 3}])
+    train(cfg, tmp_path)
+    config = runs.read_config(tmp_path)
+    assert config["members"][0]["quantile"] == 0.1 and "torch" in config["versions"]
+    rows = runs.read_metrics(tmp_path)
+    assert rows and rows[-1]["env_steps"] == cfg.steps
+    assert {"eps_0", "eps_1", "eps_2", "eval_success", "train_success", "n_subgoals"} <= rows[0].keys()
+    subgoals = runs.read_subgoals(tmp_path)
+    assert subgoals["delta"].shape[1] == 3 and subgoals["epsilon"].shape[1] == 3
+    assert np.all(np.diff(subgoals["env_step"]) >= 0)
+    # once three samples exist the logged ε is no longer the fixed ε0 (adaptive SRD acted)
+    assert not np.allclose(subgoals["epsilon"][-1], [0.1, 0.05, 0.2])
+    summary = runs.read_summary(tmp_path)
+    assert summary["final_success"][0] == pytest.approx(runs.final_success(rows, 0, cfg.steps))
+    assert runs.is_done(tmp_path)
+    assert train(cfg, tmp_path) is None  # DONE: nothing to do
