@@ -21,7 +21,7 @@ console = Console()
 
 def fail(message: str) -> None:
     """Print a one-line error and exit with code 2."""
-    console.print(f"[red]error:[/red] {message}", highlight=False)
+    typer.echo(f"error: {message}", err=True)
     raise typer.Exit(2)
 
 

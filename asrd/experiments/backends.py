@@ -124,7 +124,7 @@ class LocalBackend:
             return
         ctx = multiprocessing.get_context("spawn")
         with cf.ProcessPoolExecutor(max_workers=max(1, self.jobs), mp_context=ctx,
-                                    initializer=_die_with_parent, max_tasks_per_child=1) as pool:
+                                    initializer=_die_with_parent) as pool:
             pending: dict[cf.Future[Outcome], str] = {}
             queue = list(proc_dirs)
             while queue or pending:

@@ -118,14 +118,26 @@ def run_overrides(spec: Spec, budget: Budget, env: str, algo: str) -> dict[str, 
     return merged
 
 
+_BASE_CACHE: dict[str, str] = {}
+
+
+def _base_json(env: str, algo: str, overrides: dict[str, Any]) -> str:
+    """Canonical JSON of preset + overrides (cached: presets are read-only package data)."""
+    key = _canonical([env, algo, overrides])
+    if key not in _BASE_CACHE:
+        _BASE_CACHE[key] = _canonical(asrd_config.apply_overrides(asrd_config.load_preset(env, algo), overrides))
+    return _BASE_CACHE[key]
+
+
 def resolved_dict(env: str, algo: str, overrides: dict[str, Any], member: dict[str, Any]) -> dict[str, Any]:
     """The resolved configuration of one run as a plain dict (preset + overrides + the member)."""
-    data = asrd_config.apply_overrides(asrd_config.load_preset(env, algo), overrides)
+    data = json.loads(_base_json(env, algo, overrides))
     data["members"] = [member]
     return data
 
 
 def run_id(env: str, algo: str, overrides: dict[str, Any], member: dict[str, Any]) -> str:
+    """Hash of the run's resolved configuration (preset, overrides, steps, member fields)."""
     return digest(resolved_dict(env, algo, overrides, member))
 
 

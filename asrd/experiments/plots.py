@@ -161,8 +161,8 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
         ax.legend(fontsize=7, loc="best")
     for ax in list(axs.flat)[n:]:
         ax.set_visible(False)
-    fig.suptitle(f"{title}\n{budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; "
-                 "line = mean over seeds, band = 95% bootstrap CI", fontsize=9)
+    fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; "
+                       "line = mean over seeds, band = 95% bootstrap CI", 110 * ncols // 2 + 40), fontsize=9)
     fig.tight_layout()
     return _save(fig, out_base)
 
@@ -221,56 +221,69 @@ def plot_histograms(refs: Sequence[MemberRef], out_base: Path, title: str = "Dis
             ax.set_ylabel("density (normalised)", fontsize=8)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
-    fig.suptitle(f"{title}\n{budget_text + '; ' if budget_text else ''}{len(refs)} runs, "
-                 f"{_seed_text(refs)}; phases split by training env steps", fontsize=9)
+    fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{len(refs)} runs, "
+                       f"{_seed_text(refs)}; phases split by training env steps", 60 * ncols + 20), fontsize=9)
     fig.tight_layout()
     return _save(fig, out_base)
 
 
 def plot_table_cells(results: Sequence[CellResult], rows_axes: Sequence[str], column: str, out_base: Path,
                      title: str, budget_text: str, n_seeds: int) -> list[Path]:
-    """Final success (mean ± std over seeds) against the table's column axis; paper values hollow."""
+    """Final success (mean ± std over seeds) against the table's column axis; paper values hollow.
+
+    One panel per value of all row axes but the last (e.g. env x algorithm for Table 1), one line
+    per value of the last row axis (e.g. the quantile order).
+    """
     rows_axes = list(rows_axes)
-    panel_axes = [a for a in rows_axes if a in ("env",)] or rows_axes[:1]
-    line_axes = [a for a in rows_axes if a not in panel_axes]
+    panel_axes = rows_axes[:-1] if len(rows_axes) > 1 else []
+    line_axes = rows_axes[-1:]
     panels: dict[tuple[Any, ...], list[CellResult]] = {}
     for r in results:
         panels.setdefault(tuple(r.cell[a] for a in panel_axes), []).append(r)
     n = max(len(panels), 1)
     ncols = min(n, 4)
     nrows = math.ceil(n / ncols)
-    fig, axs = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 3.6 * nrows), squeeze=False)
+    fig, axs = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.3 * nrows + 0.8), squeeze=False)
     cols: list[Any] = []
     for r in results:
         if r.cell[column] not in cols:
             cols.append(r.cell[column])
     xpos = {c: i for i, c in enumerate(cols)}
+    handles: dict[str, Any] = {}
     for ax, (pkey, cells) in zip(axs.flat, panels.items()):
         lines: dict[tuple[Any, ...], list[CellResult]] = {}
         for r in cells:
             lines.setdefault(tuple(r.cell[a] for a in line_axes), []).append(r)
         for i, (lkey, lcells) in enumerate(lines.items()):
             lcells = sorted(lcells, key=lambda r: xpos[r.cell[column]])
-            x = np.array([xpos[r.cell[column]] for r in lcells]) + (i - len(lines) / 2) * 0.04
+            x = np.array([xpos[r.cell[column]] for r in lcells]) + (i - (len(lines) - 1) / 2) * 0.06
             m = np.array([r.stats.mean for r in lcells])
             s = np.array([r.stats.std for r in lcells])
-            label = ", ".join(variant_label(a, v, lkey[line_axes.index("algo")] if "algo" in line_axes else None)
-                              for a, v in zip(line_axes, lkey) if not (a == "algo" and "quantile" in line_axes)) or "ours"
-            eb = ax.errorbar(x, m, yerr=s, marker="o", capsize=3, label=f"{label} (ours)")
+            label = ", ".join(variant_label(a, v) for a, v in zip(line_axes, lkey))
+            color = f"C{i}"
+            eb = ax.errorbar(x, m, yerr=s, marker="o", capsize=3, color=color, label=label)
+            handles.setdefault(label, eb)
             paper = [(xx, r.reported.mean) for xx, r in zip(x, lcells) if r.reported is not None]
             if paper:
-                ax.plot([p[0] for p in paper], [p[1] for p in paper], linestyle="--", marker="o",
-                        markerfacecolor="none", color=eb[0].get_color(), alpha=0.6, label=f"{label} (paper)")
+                (pl,) = ax.plot([p[0] for p in paper], [p[1] for p in paper], linestyle="--", marker="o",
+                                markerfacecolor="none", color=color, alpha=0.6)
+                handles.setdefault("paper (dashed, hollow)", pl)
         ax.set_xticks(range(len(cols)), [show(column, c) for c in cols])
         ax.set_xlabel(AXIS_TITLES.get(column, column))
         ax.set_ylabel("final success rate (%)")
         ax.set_ylim(-3, 103)
-        ax.set_title(_panel_title(panel_axes, pkey))
+        ax.set_title(_panel_title(panel_axes, pkey), fontsize=10)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=6)
     for ax in list(axs.flat)[n:]:
         ax.set_visible(False)
-    fig.suptitle(f"{title}\n{budget_text}; mean ± std over {n_seeds} seed(s) per point; "
-                 "dashed hollow = paper", fontsize=9)
-    fig.tight_layout()
+    fig.legend(list(handles.values()), list(handles.keys()), loc="lower center", ncol=min(len(handles), 6),
+               fontsize=8, frameon=False)
+    fig.suptitle(_wrap(f"{title}. Ours: mean ± std over {n_seeds} seed(s) per point. {budget_text}"), fontsize=9)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     return _save(fig, out_base)
+
+
+def _wrap(text: str, width: int = 150) -> str:
+    import textwrap
+
+    return "\n".join(textwrap.wrap(text, width))

@@ -277,6 +277,7 @@ def parse_spec(data: Any, path: Path) -> Spec:
     spec = Spec(path=path, artefact=data["artefact"], title=data["title"], paper_ref=paper_ref,
                 seeds=tuple(seeds), overrides=dict(overrides), blocks=tuple(blocks), render=render, notes=notes)
 
+    _check_cells_unique(c, spec)
     reported = _parse_reported(c, spec, data.get("reported"))
     raw_budgets = data.get("budgets") or {}
     c.check(isinstance(raw_budgets, dict), "budgets", "a mapping of budget name to budget fields", raw_budgets)
@@ -293,7 +294,6 @@ def parse_spec(data: Any, path: Path) -> Spec:
                 norm = c.axis_value(axis, v, f"budgets.{name}.restrict.{axis}[{i}]")
                 c.check(norm in known, f"budgets.{name}.restrict.{axis}[{i}]",
                         f"one of the spec's values {[_plain(k) for k in known]}", v)
-    _check_cells_unique(c, spec)
     return spec
 
 

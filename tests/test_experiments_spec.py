@@ -1,0 +1,194 @@
+"""Spec schema: the paper specs validate and expand as the paper says; malformed specs give one-line errors."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any, Callable
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from asrd.experiments import grid
+from asrd.experiments.reproduce import ARTEFACTS, paper_dir
+from asrd.experiments.spec import SpecError, load_spec
+from asrd_cli.main import app
+
+PAPER = paper_dir()
+
+
+@pytest.mark.parametrize("name", ARTEFACTS)
+def test_every_paper_spec_validates(name: str) -> None:
+    spec = load_spec(PAPER / f"{name}.yaml")
+    for budget in spec.budget_names:
+        plan = grid.expand(spec, spec.budget(budget))
+        assert plan.runs and plan.processes
+        assert len({r.run_id for r in plan.runs}) == len(plan.runs)
+
+
+def test_table1_expands_to_800_runs_with_the_right_cells() -> None:
+    spec = load_spec(PAPER / "table1.yaml")
+    plan = grid.expand(spec, spec.budget("paper"))
+    assert len(plan.runs) == 800
+    cells = {(r.env, r.algo, r.member["quantile"], r.member["srd_multiplier"]) for r in plan.runs}
+    expected = {(e, a, q, m) for e in ("drawbridge", "pendulum", "platforms", "ur5reacher") for a in ("hac", "hits")
+                for q in (None, 0.1, 0.25, 0.5) for m in (0.25, 0.5, 1.0, 2.0, 4.0)}
+    assert cells == expected
+    assert {r.member["window"] for r in plan.runs} == {1000}
+    assert {r.member["goal_tolerance_scale"] for r in plan.runs} == {1.0}
+    for cell in expected:
+        assert sorted(r.seed for r in plan.runs if (r.env, r.algo, r.member["quantile"], r.member["srd_multiplier"]) == cell) == [0, 1, 2, 3, 4]
+    # paper budget: the presets' original steps
+    steps = {(r.env, r.algo): r.steps for r in plan.runs}
+    assert steps[("platforms", "hac")] == 5_000_000 and steps[("pendulum", "hits")] == 300_000
+    # every process packs runs that differ only in member fields
+    for p in plan.processes:
+        assert len({(r.env, r.algo, repr(r.overrides)) for r in p.runs}) == 1
+        assert len(p.runs) <= plan.budget.members_per_process
+    assert sum(len(p.runs) for p in plan.processes) == 800
+    # all 160 cells carry the paper's number; spot checks against the paper text
+    assert len(spec.reported) == 160
+    assert spec.reported[("drawbridge", "hac", 0.1, 1.0)].text() == "98.5 ± 1.8"
+    assert spec.reported[("platforms", "hits", None, 4.0)].text() == "14.3 ± 35.0"
+    assert spec.reported[("ur5reacher", "hac", None, 4.0)].text() == "90.1 ± 23.8"
+    assert spec.reported[("pendulum", "hits", 0.25, 0.5)].text() == "75.2 ± 18.5"
+
+
+def test_table2_window_1000_equals_table1_multiplier_1() -> None:
+    t1, t2 = load_spec(PAPER / "table1.yaml"), load_spec(PAPER / "table2.yaml")
+    quantile = {(c["env"], c["algo"]): c["quantile"] for c in t2.cells()}
+    assert len(quantile) == 8 and all(c["srd_multiplier"] == 1.0 for c in t2.cells())
+    for (env, algo), q in quantile.items():
+        assert t2.reported[(env, algo, 1000)] == t1.reported[(env, algo, q, 1.0)]
+    assert quantile[("drawbridge", "hac")] == 0.1
+    assert len(grid.expand(t2, t2.budget("paper")).runs) == 8 * 3 * 5
+
+
+def test_run_ids_are_stable_and_config_sensitive() -> None:
+    spec = load_spec(PAPER / "table1.yaml")
+    a = grid.expand(spec, spec.budget("paper"))
+    b = grid.expand(load_spec(PAPER / "table1.yaml"), spec.budget("paper"))
+    assert [r.run_id for r in a.runs] == [r.run_id for r in b.runs]
+    short = grid.expand(spec, spec.budget("short"))
+    assert not {r.run_id for r in a.runs} & {r.run_id for r in short.runs}
+    # smoke is a subset of the grid at other steps; its ids are its own, and it says what it restricts
+    smoke = spec.budget("smoke")
+    assert "seed" in smoke.describe() and "srd_multiplier restricted to 1" in smoke.describe()
+
+
+BASE: dict[str, Any] = {
+    "artefact": "bad",
+    "title": "a spec",
+    "seeds": [0, 1],
+    "blocks": [{"env": "drawbridge", "algo": "hac", "quantile": [None, 0.1], "srd_multiplier": [1, 2]}],
+    "render": {"kind": "table", "rows": ["env", "algo", "quantile"], "columns": "srd_multiplier"},
+    "reported": [{"env": "drawbridge", "algo": "hac", "quantile": None, "values": ["1.0 ± 0.5", "2.0 ± 0.1"]}],
+}
+
+
+def _set(path: str, value: Any) -> Callable[[dict[str, Any]], None]:
+    def apply(d: dict[str, Any]) -> None:
+        node: Any = d
+        parts = path.split("/")
+        for p in parts[:-1]:
+            node = node[int(p)] if p.isdigit() else node[p]
+        last = parts[-1]
+        if value is _DELETE:
+            del node[last]
+        elif isinstance(node, list):
+            node[int(last)] = value
+        else:
+            node[last] = value
+    return apply
+
+
+_DELETE = object()
+
+MALFORMED: list[tuple[str, Callable[[dict[str, Any]], None], str, str]] = [
+    ("unknown env", _set("blocks/0/env", "drawbrige"), "blocks[0].env", "did you mean 'drawbridge'"),
+    ("unknown algo", _set("blocks/0/algo", "hiro"), "blocks[0].algo", "one of hac, hits"),
+    ("q above 1", _set("blocks/0/quantile", [None, 1.5]), "blocks[0].quantile[1]", "strictly between 0 and 1"),
+    ("q zero", _set("blocks/0/quantile", 0), "blocks[0].quantile", "strictly between 0 and 1"),
+    ("negative multiplier", _set("blocks/0/srd_multiplier", [1, -2]), "blocks[0].srd_multiplier[1]", "a positive number"),
+    ("missing key", _set("seeds", _DELETE), "seeds", "missing key"),
+    ("typo in top key", lambda d: d.update({"blcoks": d.pop("blocks")}), "blcoks", "did you mean 'blocks'"),
+    ("typo in block key", _set("blocks/0/windwo", 50), "blocks[0].windwo", "did you mean 'window'"),
+    ("window wrong type", _set("blocks/0/window", "long"), "blocks[0].window", "a positive integer"),
+    ("window float", _set("blocks/0/window", 50.5), "blocks[0].window", "a positive integer"),
+    ("tolerance scale string", _set("blocks/0/goal_tolerance_scale", "x"), "blocks[0].goal_tolerance_scale", "a positive number"),
+    ("seeds not a list", _set("seeds", 5), "seeds", "a non-empty list"),
+    ("negative seed", _set("seeds", [0, -1]), "seeds[1]", "a non-negative integer"),
+    ("duplicate seeds", _set("seeds", [1, 1]), "seeds", "distinct seeds"),
+    ("title wrong type", _set("title", ["x"]), "title", "a non-empty string"),
+    ("empty blocks", _set("blocks", []), "blocks", "a non-empty list"),
+    ("block missing env", _set("blocks/0/env", _DELETE), "blocks[0].env", "missing key"),
+    ("bad render kind", _set("render/kind", "heatmap"), "render.kind", "table, curves, histograms"),
+    ("render axis typo", _set("render/columns", "srd_mult"), "render.columns", "did you mean 'srd_multiplier'"),
+    ("render key for other kind", _set("render/panels", "algo"), "render.panels", "one of kind, rows, columns"),
+    ("cell underspecified", _set("render/rows", ["env", "algo"]), "render", "add quantile"),
+    ("reported wrong length", _set("reported/0/values", ["1.0 ± 0.5"]), "reported[0].values", "a list of 2 values"),
+    ("reported not mean ± std", _set("reported/0/values", ["high", "2 ± 1"]), "reported[0].values[0]", "'mean ± std'"),
+    ("reported row not in grid", _set("reported/0/quantile", 0.25), "reported[0]", "a row that exists in the grid"),
+    ("override unknown key", _set("overrides", {"low.lrr": 0.1}), "overrides.low.lrr", "did you mean 'low.lr'"),
+    ("override grid key", _set("overrides", {"env": "pendulum"}), "overrides.env", "a training hyperparameter"),
+    ("budget field typo", _set("budgets", {"smoke": {"stpes": 10}}), "budgets.smoke.stpes", "did you mean 'steps'"),
+    ("budget negative steps", _set("budgets", {"mine": {"steps": -5}}), "budgets.mine.steps", "a positive integer"),
+    ("budget restricts to unknown value", _set("budgets", {"smoke": {"restrict": {"srd_multiplier": [3]}}}),
+     "budgets.smoke.restrict.srd_multiplier[0]", "one of the spec's values"),
+    ("not a mapping", lambda d: (d.clear(), d.update({"__list__": True})), "spec", "a mapping"),
+]
+
+
+def _write(tmp_path: Path, data: dict[str, Any]) -> Path:
+    path = tmp_path / "bad.yaml"
+    if data.get("__list__"):
+        path.write_text("- just\n- a list\n")
+    else:
+        path.write_text(yaml.safe_dump(data, allow_unicode=True))
+    return path
+
+
+def test_base_spec_is_valid(tmp_path: Path) -> None:
+    assert load_spec(_write(tmp_path, copy.deepcopy(BASE))).artefact == "bad"
+
+
+@pytest.mark.parametrize("case", MALFORMED, ids=[c[0] for c in MALFORMED])
+def test_malformed_spec_gives_one_line_error(tmp_path: Path, case: tuple[str, Any, str, str]) -> None:
+    _, mutate, fieldname, expected = case
+    data = copy.deepcopy(BASE)
+    mutate(data)
+    path = _write(tmp_path, data)
+    with pytest.raises(SpecError) as info:
+        load_spec(path)
+    assert info.value.field == fieldname
+    assert expected in str(info.value)
+    result = CliRunner().invoke(app, ["sweep", str(path), "--dry-run"])
+    assert result.exit_code == 2, result.output
+    lines = [ln for ln in result.output.splitlines() if ln.strip()]
+    assert lines == [f"error: {path}: {fieldname}: expected " + lines[0].split(": expected ", 1)[1]]
+    assert "Traceback" not in result.output
+
+
+def test_yaml_syntax_error_and_missing_file(tmp_path: Path) -> None:
+    bad = tmp_path / "broken.yaml"
+    bad.write_text("artefact: [unclosed\n")
+    for path in (bad, tmp_path / "nope.yaml"):
+        result = CliRunner().invoke(app, ["sweep", str(path), "--dry-run"])
+        assert result.exit_code == 2
+        assert len(result.output.strip().splitlines()) == 1 and result.output.startswith(f"error: {path}: ")
+
+
+def test_unknown_budget_is_one_line(tmp_path: Path) -> None:
+    result = CliRunner().invoke(app, ["sweep", str(PAPER / "table1.yaml"), "--budget", "smok", "--dry-run"])
+    assert result.exit_code == 2
+    assert "budget: expected one of paper, short, smoke (did you mean 'smoke'?)" in result.output
+
+
+def test_dry_run_prints_grid_and_costs(tmp_path: Path) -> None:
+    result = CliRunner().invoke(app, ["sweep", str(PAPER / "table1.yaml"), "--dry-run", "--out", str(tmp_path / "s")])
+    assert result.exit_code == 0, result.output
+    assert "800 runs in 80 processes" in result.output
+    assert "1,290,000,000" in result.output  # paper agent-env-steps
+    for budget in ("paper", "short", "smoke"):
+        assert budget in result.output

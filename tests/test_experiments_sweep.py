@@ -1,0 +1,166 @@
+"""Sweeps with the real trainer: SIGKILL and resume, failures and retry, the submitit backend,
+and ``asrd reproduce table1 --budget smoke`` end to end."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from rich.console import Console
+
+from asrd import runs
+from asrd.experiments import grid, store, sweep
+from asrd.experiments.spec import load_spec
+
+ROOT = Path(__file__).resolve().parents[1]
+ASRD = [sys.executable, "-m", "asrd_cli.main"]
+
+KILL_SPEC = """
+artefact: killtest
+title: kill and resume
+seeds: [0, 1, 2]
+overrides: {test_frequency: 1, n_test_episodes: 1, checkpoint_every: 1}
+blocks:
+  - {env: drawbridge, algo: hac, quantile: [null]}
+render: {kind: curves, panels: algo, lines: [quantile]}
+budgets:
+  tiny: {steps: 6000, members_per_process: 1}
+"""
+
+SMALL_SPEC = """
+artefact: small
+title: small sweep
+seeds: [0, 1]
+overrides: {test_frequency: 1, n_test_episodes: 1}
+blocks:
+  - {env: drawbridge, algo: [hac, hits], quantile: [null, 0.25]}
+render: {kind: curves, panels: algo, lines: [quantile]}
+budgets:
+  tiny: {steps: 1000, members_per_process: 2}
+"""
+
+
+def _manifest_runs(sweep_dir: Path) -> list[str]:
+    ids = []
+    for p in sorted((sweep_dir / "procs").iterdir()):
+        ids += [r["run_id"] for r in json.loads((p / "process.json").read_text())["runs"]]
+    return ids
+
+
+def _snapshot(proc: Path) -> dict[str, int]:
+    return {f.name: f.stat().st_mtime_ns for f in proc.iterdir() if f.is_file() and not f.name.startswith(".")}
+
+
+def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> None:
+    spec_path = tmp_path / "kill.yaml"
+    spec_path.write_text(KILL_SPEC)
+    out = tmp_path / "sweep"
+    cmd = ASRD + ["sweep", str(spec_path), "--budget", "tiny", "--out", str(out), "-j", "1"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    killed_with_partial = False
+    while time.time() < deadline and proc.poll() is None:
+        dirs = sorted((out / "procs").glob("*")) if (out / "procs").exists() else []
+        done = [d for d in dirs if runs.is_done(d)]
+        partial = [d for d in dirs if not runs.is_done(d) and runs.list_checkpoints(d)]
+        if done and partial:
+            os.kill(proc.pid, signal.SIGKILL)  # the sweep only; its worker must die with it
+            proc.wait()
+            killed_with_partial = True
+            break
+        time.sleep(0.02)
+    assert killed_with_partial, "the sweep finished before it could be killed mid-run"
+    time.sleep(0.5)
+    before = {d.name: _snapshot(d) for d in (out / "procs").iterdir() if runs.is_done(d)}
+    partial_dirs = [d for d in (out / "procs").iterdir() if not runs.is_done(d) and runs.list_checkpoints(d)]
+    assert before and partial_dirs
+    ids_before = _manifest_runs(out)
+
+    result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=180)
+    assert result.returncode == 0, result.stderr
+
+    spec = load_spec(spec_path)
+    plan = grid.expand(spec, spec.budget("tiny"))
+    ids_after = _manifest_runs(out)
+    assert sorted(ids_after) == sorted(r.run_id for r in plan.runs)  # none lost, none duplicated
+    assert set(ids_before) <= set(ids_after)
+    for d in (out / "procs").iterdir():
+        assert runs.is_done(d)
+        rows = runs.read_metrics(d)
+        rounds = [r["round"] for r in rows]
+        assert rounds == sorted(set(rounds)), "duplicated evaluation rows after resume"
+        assert rows[-1]["env_steps"] == 6000
+    for name, snap in before.items():
+        assert _snapshot(out / "procs" / name) == snap, f"finished run {name} was touched"
+    resumed_log = (partial_dirs[0] / "train.log").read_text()
+    assert resumed_log.count("start") == 2 and resumed_log.count(" end") == 1  # killed once, resumed once
+
+
+def test_failure_is_recorded_and_retried(tmp_path: Path) -> None:
+    spec_path = tmp_path / "small.yaml"
+    spec_path.write_text(SMALL_SPEC)
+    spec = load_spec(spec_path)
+    plan = grid.expand(spec, spec.budget("tiny"))
+    out = tmp_path / "sweep"
+    # a real trainer failure: the folder already holds a run with another configuration
+    victim = store.write_manifest(out, plan.processes[0], "tiny")
+    other = grid.Process(victim.manifest["env"], victim.manifest["algo"], {**plan.processes[0].overrides, "steps": 7},
+                         plan.processes[0].runs).resolve()
+    runs.write_config(victim.path, other.to_dict())
+    console = Console(file=open(tmp_path / "log.txt", "w"), width=200)
+    res = sweep.run_sweep(plan, out, jobs=2, console=console)
+    assert not res.ok and res.done_runs == len(plan.runs) - len(plan.processes[0].runs)
+    failure = json.loads((victim.path / store.FAILED).read_text())
+    assert "another configuration" in failure["error"] and failure["log"].endswith("train.log")
+    text = (tmp_path / "log.txt").read_text()
+    assert "failed" in text and str(victim.path / "train.log") in text
+    # without --retry-failed the failure stays recorded and nothing is rerun
+    stamp = (victim.path / store.FAILED).stat().st_mtime_ns
+    res = sweep.run_sweep(plan, out, jobs=1, console=console)
+    assert (victim.path / store.FAILED).stat().st_mtime_ns == stamp and not res.ok
+    # fix the cause, then retry: everything finishes, in the same process folder
+    (victim.path / "config.yaml").unlink()
+    res = sweep.run_sweep(plan, out, jobs=1, console=console, retry_failed=True)
+    assert res.ok and runs.is_done(victim.path) and not (victim.path / store.FAILED).exists()
+    assert sorted(_manifest_runs(out)) == sorted(r.run_id for r in plan.runs)
+
+
+def test_submitit_local_backend(tmp_path: Path) -> None:
+    pytest.importorskip("submitit")
+    spec_path = tmp_path / "small.yaml"
+    spec_path.write_text(SMALL_SPEC.replace("algo: [hac, hits], quantile: [null, 0.25]", "algo: hits, quantile: [null, 0.25]"))
+    out = tmp_path / "sweep"
+    cmd = ASRD + ["sweep", str(spec_path), "--budget", "tiny", "--out", str(out), "--backend", "slurm",
+                  "--slurm-cluster", "local", "-j", "2", "--slurm-param", "timeout_min=5"]
+    result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=240)
+    assert result.returncode == 0, result.stderr
+    dirs = list((out / "procs").iterdir())
+    assert len(dirs) == 2 and all(runs.is_done(d) for d in dirs)
+    assert list((out / "submitit").glob("*_log.out"))
+
+
+def test_reproduce_table1_smoke_end_to_end(tmp_path: Path) -> None:
+    t0 = time.time()
+    cmd = ASRD + ["reproduce", "table1", "--budget", "smoke", "-j", "2"]
+    result = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600,
+                            env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert result.returncode == 0, result.stderr + result.stdout
+    out = tmp_path / "results" / "table1" / "smoke"
+    for name in ("table.md", "table.tex", "cells.csv", "seeds.csv", "cells.png", "cells.pdf",
+                 "curves.png", "curves.pdf", "budget.txt"):
+        assert (out / name).stat().st_size > 0, name
+    md = (out / "table.md").read_text()
+    assert "budget 'smoke'" in md and "restricts seeds and/or cells" in md
+    assert "(98.5 ± 1.8)" in md  # Drawbridge HAC q=0.1 multiplier 1, the paper's number
+    assert len((out / "seeds.csv").read_text().splitlines()) == 1 + 64
+    # a second reproduce finds everything done and trains nothing
+    again = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300,
+                           env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert again.returncode == 0 and "64 done" in again.stderr and "0 to train" in again.stderr
+    assert time.time() - t0 < 300

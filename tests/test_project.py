@@ -1,0 +1,57 @@
+"""Project checks: CI runs exactly the README's test command; the CLI answers bad input in one line."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def readme_commands() -> list[str]:
+    return re.findall(r"```bash\n(.+?)\n```", (ROOT / "README.md").read_text())
+
+
+def test_ci_runs_the_readme_test_command_verbatim() -> None:
+    commands = readme_commands()
+    assert len(commands) >= 2
+    test_command = commands[1]
+    assert "pytest" in test_command
+    ci_lines = (ROOT / ".ci" / "run").read_text().splitlines()
+    assert test_command in ci_lines
+
+
+def test_torch_is_pinned() -> None:
+    assert '"torch==2.13.0"' in (ROOT / "pyproject.toml").read_text()
+
+
+def _asrd(*args: str):
+    """Run the CLI in-process, as a user would type it."""
+    from typer.testing import CliRunner
+
+    from asrd_cli.main import app
+
+    return CliRunner().invoke(app, list(args))
+
+
+@pytest.mark.parametrize("args, field", [
+    (["train", "--env", "nope"], "env"),
+    (["train", "--quantile", "1.5"], "--quantile"),
+    (["train", "--quantile", "abc"], "--quantile"),
+    (["train", "--set", "low.lrr=3"], "low.lrr"),
+    (["train", "--set", "low.lr=-1"], "low.lr"),
+    (["train", "--seeds", "x-y"], "--seeds"),
+    (["train", "--srd-multiplier", "-2"], "srd_multiplier"),
+    (["train", "--goal-tolerance-scale", "0"], "goal_tolerance_scale"),
+    (["train", "--algo", "ddpg"], "algo"),
+    (["evaluate", "/nonexistent/run"], "run_dir"),
+])
+def test_cli_bad_input_gives_one_line_error_naming_the_field(args: list[str], field: str) -> None:
+    result = _asrd(*args)
+    assert result.exit_code == 2, result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit), repr(result.exception)
+    lines = [ln for ln in result.output.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("error:") and field in lines[0], lines[0]

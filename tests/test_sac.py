@@ -1,0 +1,368 @@
+"""Value tests of asrd.sac and asrd.learner.grad_steps against spec §4 (P10, P11, P13).
+
+The SAC step is compared with an independent reference written with plain torch tensors and
+torch.optim.Adam, following §4.3 literally (critic 1 and 2 on MSE, then the actor with the
+just-updated critics, then α, then Polyak).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+import torch.nn.functional as F
+
+from asrd.config import LevelConfig
+from asrd.learner import grad_steps, learn
+from asrd.replay import ReplayBuffer
+from asrd.rollout import Member
+from asrd.sac import BatchedSAC, MaskedAdam
+from asrd.srd import SubgoalThreshold
+
+OBS_DIM, ACT_DIM, BATCH = 5, 2, 16
+
+
+def level_cfg(alpha: float | tuple[float, float, float] = 0.1, force_negative: bool = True, **kw) -> LevelConfig:
+    base = dict(gamma=0.97, alpha=alpha, tau=0.05, lr=1e-2, hidden=(8, 8), batch_size=4,
+                grad_steps_per_env_step=1.0, learning_starts=0, her_strategy="future",
+                n_hindsight_goals=3, force_negative=force_negative)
+    base.update(kw)
+    return LevelConfig(**base)
+
+
+def gens(*seeds: int) -> list[torch.Generator]:
+    return [torch.Generator().manual_seed(s) for s in seeds]
+
+
+def make_batch(k: int, seed: int) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor]:
+    g = torch.Generator().manual_seed(seed)
+    batch = {
+        "obs": torch.randn(k, BATCH, OBS_DIM, generator=g),
+        "act": torch.rand(k, BATCH, ACT_DIM, generator=g) * 2 - 1,
+        "rew": -torch.randint(0, 2, (k, BATCH), generator=g).float(),
+        "done": torch.randint(0, 2, (k, BATCH), generator=g).float(),
+        "obs_next": torch.randn(k, BATCH, OBS_DIM, generator=g),
+    }
+    return batch, torch.randn(k, BATCH, ACT_DIM, generator=g), torch.randn(k, BATCH, ACT_DIM, generator=g)
+
+
+def stack_members(parts: list[tuple[dict, torch.Tensor, torch.Tensor]]) -> tuple[dict, torch.Tensor, torch.Tensor]:
+    batch = {key: torch.cat([p[0][key] for p in parts]) for key in parts[0][0]}
+    return batch, torch.cat([p[1] for p in parts]), torch.cat([p[2] for p in parts])
+
+
+# =====================================================================================
+# MaskedAdam
+# =====================================================================================
+
+def test_masked_adam_leaves_masked_rows_bit_identical() -> None:
+    """Row 1 takes part in step 1 only; afterwards its params, m, v and step count never change."""
+    g = torch.Generator().manual_seed(0)
+    param = torch.randn(3, 7, generator=g)
+    opt = MaskedAdam(param, lr=0.1)
+    opt.step(torch.randn(3, 7, generator=g), torch.tensor([[True], [True], [True]]))
+    frozen = (param[1].clone(), opt.m[1].clone(), opt.v[1].clone(), opt.step_count[1].clone())
+    before_others = param[[0, 2]].clone()
+    mask = torch.tensor([[True], [False], [True]])
+    for _ in range(3):
+        opt.step(torch.randn(3, 7, generator=g) * 5, mask)
+    assert torch.equal(param[1], frozen[0])
+    assert torch.equal(opt.m[1], frozen[1])
+    assert torch.equal(opt.v[1], frozen[2])
+    assert torch.equal(opt.step_count[1], frozen[3])
+    assert not torch.equal(param[[0, 2]], before_others)
+    assert opt.step_count.flatten().tolist() == [4.0, 1.0, 4.0]
+
+
+def test_masked_adam_never_touched_row_keeps_zero_state() -> None:
+    param = torch.ones(2, 3)
+    opt = MaskedAdam(param, lr=0.1)
+    opt.step(torch.full((2, 3), 2.0), torch.tensor([[False], [True]]))
+    assert torch.equal(param[0], torch.ones(3))
+    assert torch.equal(opt.m[0], torch.zeros(3)) and torch.equal(opt.v[0], torch.zeros(3))
+    # Adam's first step moves by lr·sign(grad) (up to eps): 1 − 0.1
+    torch.testing.assert_close(param[1], torch.full((3,), 0.9), rtol=0, atol=1e-6)
+
+
+def test_masked_adam_matches_torch_adam_when_unmasked() -> None:
+    """All rows unmasked: the same trajectory as torch.optim.Adam (default betas, eps)."""
+    g = torch.Generator().manual_seed(1)
+    start = torch.randn(2, 6, generator=g)
+    grads = [torch.randn(2, 6, generator=g) for _ in range(5)]
+    mine = start.clone()
+    opt = MaskedAdam(mine, lr=0.03)
+    ref = start.clone().requires_grad_(True)
+    ref_opt = torch.optim.Adam([ref], lr=0.03)
+    for grad in grads:
+        opt.step(grad, torch.ones(2, 1, dtype=torch.bool))
+        ref.grad = grad.clone()
+        ref_opt.step()
+    torch.testing.assert_close(mine, ref.detach(), rtol=1e-6, atol=1e-7)
+
+
+# =====================================================================================
+# Member independence of BatchedSAC
+# =====================================================================================
+
+def _member_state(sac: BatchedSAC, k: int) -> list[torch.Tensor]:
+    return [sac.actor.flat[k].detach(), sac.critic.flat[2 * k].detach(), sac.critic.flat[2 * k + 1].detach(),
+            sac.critic_target[2 * k], sac.critic_target[2 * k + 1], sac.log_alpha[k].detach(),
+            sac.actor_opt.m[k], sac.actor_opt.v[k], sac.critic_opt.m[2 * k], sac.critic_opt.v[2 * k + 1]]
+
+
+@pytest.mark.parametrize("alpha", [0.2, (-2.0, 0.0, 3e-3)])
+def test_member0_of_k2_equals_k1(alpha) -> None:
+    """K = 2 member 0 vs a K = 1 SAC with the same generator, batch and noise: identical updates."""
+    cfg = level_cfg(alpha=alpha)
+    single = BatchedSAC(1, OBS_DIM, ACT_DIM, cfg, gens(7))
+    pair = BatchedSAC(2, OBS_DIM, ACT_DIM, cfg, gens(7, 8))
+    for a, b in zip(_member_state(single, 0), _member_state(pair, 0)):
+        assert torch.equal(a, b)  # identical initialisation
+    for step in range(4):
+        b0 = make_batch(1, 100 + step)
+        b1 = make_batch(1, 200 + step)
+        single.update(*b0, np.array([True]))
+        mask = np.array([True, step % 2 == 0])   # member 1 sometimes masked out
+        pair.update(*stack_members([b0, b1]), mask)
+    for a, b in zip(_member_state(single, 0), _member_state(pair, 0)):
+        torch.testing.assert_close(a, b, rtol=0, atol=0)
+
+
+def test_masked_member_sac_state_unchanged() -> None:
+    """A member masked out of an update keeps actor, critics, targets, α and optimiser state exactly."""
+    cfg = level_cfg(alpha=(-2.0, 0.0, 3e-3))
+    sac = BatchedSAC(2, OBS_DIM, ACT_DIM, cfg, gens(3, 4))
+    sac.update(*make_batch(2, 0), np.array([True, True]))
+    before = [t.clone() for t in _member_state(sac, 1)]
+    before0 = [t.clone() for t in _member_state(sac, 0)]
+    for s in range(3):
+        sac.update(*make_batch(2, s + 1), np.array([True, False]))
+    for a, b in zip(before, _member_state(sac, 1)):
+        assert torch.equal(a, b)
+    changed = [not torch.equal(a, b) for a, b in zip(before0, _member_state(sac, 0))]
+    assert changed[0] and changed[1] and changed[3] and changed[5]
+
+
+# =====================================================================================
+# One SAC step against an independent reference (§4.3)
+# =====================================================================================
+
+def _ref_mlp(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
+    """ReLU MLP with weights stored (in, out), as nn.Linear would compute x Wᵀ + b."""
+    n = len(params) // 2
+    for i in range(n):
+        x = x @ params[2 * i] + params[2 * i + 1]
+        if i < n - 1:
+            x = torch.relu(x)
+    return x
+
+
+class RefSAC:
+    """Plain single-member SAC (tianshou 0.3.1 order), initialised from a BatchedSAC's member 0."""
+
+    def __init__(self, sac: BatchedSAC, cfg: LevelConfig) -> None:
+        self.cfg = cfg
+        self.actor = [p[0].detach().clone().requires_grad_(True) for p in sac.actor.views()]
+        self.critics = [[p[c].detach().clone().requires_grad_(True) for p in sac.critic.views()] for c in (0, 1)]
+        self.targets = [[p[c].detach().clone() for p in sac.critic.views(sac.critic_target)] for c in (0, 1)]
+        self.actor_opt = torch.optim.Adam(self.actor, lr=cfg.lr)
+        self.critic_opts = [torch.optim.Adam(c, lr=cfg.lr) for c in self.critics]
+        self.auto = isinstance(cfg.alpha, tuple)
+        if self.auto:
+            self.log_alpha = torch.tensor([cfg.alpha[1]], requires_grad=True)
+            self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha[2])
+            self.alpha = self.log_alpha.detach().exp()
+        else:
+            self.alpha = torch.tensor([cfg.alpha])
+
+    def q(self, params: list[torch.Tensor], obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
+        z = _ref_mlp(params, torch.cat([obs, act], -1)).squeeze(-1)
+        return -F.softplus(-z) if self.cfg.force_negative else z
+
+    def sample(self, obs: torch.Tensor, noise: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        out = _ref_mlp(self.actor, obs)
+        mu = out[:, :ACT_DIM].clamp(-3.0, 3.0)
+        sigma = out[:, ACT_DIM:].exp().clamp(1e-3, 6.0)
+        dist = torch.distributions.Normal(mu, sigma)
+        x = mu + sigma * noise
+        a = torch.tanh(x)
+        logp = dist.log_prob(x).sum(-1) - torch.log(1 - a.pow(2) + np.finfo(np.float32).eps).sum(-1)
+        return a.clamp(-1, 1), logp
+
+    def update(self, b: dict[str, torch.Tensor], noise_next: torch.Tensor, noise_now: torch.Tensor) -> None:
+        cfg = self.cfg
+        with torch.no_grad():
+            a2, logp2 = self.sample(b["obs_next"], noise_next)
+            q2 = torch.min(self.q(self.targets[0], b["obs_next"], a2), self.q(self.targets[1], b["obs_next"], a2))
+            y = b["rew"] + cfg.gamma * (1 - b["done"]) * (q2 - self.alpha * logp2)
+        for c in (0, 1):
+            loss = ((self.q(self.critics[c], b["obs"], b["act"]) - y) ** 2).mean()
+            self.critic_opts[c].zero_grad()
+            loss.backward()
+            self.critic_opts[c].step()
+        a, logp = self.sample(b["obs"], noise_now)
+        qa = torch.min(self.q(self.critics[0], b["obs"], a), self.q(self.critics[1], b["obs"], a))
+        actor_loss = (self.alpha * logp - qa).mean()
+        self.actor_opt.zero_grad()
+        actor_loss.backward()
+        self.actor_opt.step()
+        if self.auto:
+            alpha_loss = -(self.log_alpha * (logp.detach() + cfg.alpha[0])).mean()
+            self.alpha_opt.zero_grad()
+            alpha_loss.backward()
+            self.alpha_opt.step()
+            self.alpha = self.log_alpha.detach().exp()
+        with torch.no_grad():
+            for c in (0, 1):
+                for t, p in zip(self.targets[c], self.critics[c]):
+                    t.mul_(1 - cfg.tau).add_(cfg.tau * p)
+
+
+@pytest.mark.parametrize("alpha,force_negative", [(0.2, True), ((-2.0, 0.0, 3e-2), True), (0.05, False)])
+def test_sac_step_matches_reference(alpha, force_negative: bool) -> None:
+    cfg = level_cfg(alpha=alpha, force_negative=force_negative)
+    sac = BatchedSAC(1, OBS_DIM, ACT_DIM, cfg, gens(11))
+    ref = RefSAC(sac, cfg)
+    for step in range(3):
+        batch, nn_, nw = make_batch(1, 50 + step)
+        sac.update(batch, nn_, nw, np.array([True]))
+        ref.update({k: v[0] for k, v in batch.items()}, nn_[0], nw[0])
+    tol = dict(rtol=1e-4, atol=1e-5)
+    for mine, theirs in zip(sac.actor.views(), ref.actor):
+        torch.testing.assert_close(mine[0].detach(), theirs.detach(), **tol)
+    for c in (0, 1):
+        for mine, theirs in zip(sac.critic.views(), ref.critics[c]):
+            torch.testing.assert_close(mine[c].detach(), theirs.detach(), **tol)
+        for mine, theirs in zip(sac.critic.views(sac.critic_target), ref.targets[c]):
+            torch.testing.assert_close(mine[c], theirs, **tol)
+    torch.testing.assert_close(sac.alpha.flatten(), ref.alpha.flatten(), **tol)
+
+
+# =====================================================================================
+# Actor clamps and critic sign
+# =====================================================================================
+
+def _set_actor_output(sac: BatchedSAC, mu: float, log_sigma: float) -> None:
+    """Make the actor output a constant: last layer weights 0, bias (mu…, log σ…)."""
+    with torch.no_grad():
+        params = sac.actor.views()
+        params[-2].zero_()
+        params[-1][..., :ACT_DIM] = mu
+        params[-1][..., ACT_DIM:] = log_sigma
+    sac._numpy_actor = None
+
+
+@pytest.mark.parametrize("mu", [50.0, -50.0, 3.5])
+def test_deterministic_action_bounded_by_tanh3(mu: float) -> None:
+    sac = BatchedSAC(2, OBS_DIM, ACT_DIM, level_cfg(), gens(1, 2))
+    _set_actor_output(sac, mu, 0.0)
+    a = sac.act(np.random.default_rng(0).normal(size=(2, OBS_DIM)).astype(np.float32), None)
+    bound = math.tanh(3.0)
+    assert np.all(np.abs(a) <= bound + 1e-7)
+    np.testing.assert_allclose(np.abs(a), bound, rtol=1e-6)   # mu clamped to ±3 exactly
+    assert bound < 0.9951
+
+
+def test_deterministic_action_unclamped_inside() -> None:
+    sac = BatchedSAC(1, OBS_DIM, ACT_DIM, level_cfg(), gens(1))
+    _set_actor_output(sac, 0.5, 0.0)
+    np.testing.assert_allclose(sac.act(np.zeros((1, OBS_DIM), np.float32), None), math.tanh(0.5), rtol=1e-6)
+
+
+@pytest.mark.parametrize("log_sigma,expected", [(50.0, 6.0), (-50.0, 1e-3), (0.0, 1.0)])
+def test_sigma_clamped(log_sigma: float, expected: float) -> None:
+    sac = BatchedSAC(1, OBS_DIM, ACT_DIM, level_cfg(), gens(1))
+    _set_actor_output(sac, 0.0, log_sigma)
+    mu, sigma = sac._actor_dist(torch.zeros(1, 3, OBS_DIM), sac.actor.views())
+    torch.testing.assert_close(sigma, torch.full_like(sigma, expected), rtol=1e-6, atol=0)
+    # with μ = 0 and σ = 6 the stochastic action must still lie in [−1, 1]
+    a = sac.act(np.zeros((1, OBS_DIM), np.float32), np.full((1, ACT_DIM), 40.0, np.float32))
+    assert np.all(np.abs(a) <= 1.0)
+
+
+def test_log_prob_matches_tanh_gaussian() -> None:
+    """log π = Σ log N(x; μ, σ) − Σ log(1 − tanh²x + ε_f32)."""
+    sac = BatchedSAC(1, OBS_DIM, ACT_DIM, level_cfg(), gens(5))
+    g = torch.Generator().manual_seed(9)
+    obs, noise = torch.randn(1, 10, OBS_DIM, generator=g), torch.randn(1, 10, ACT_DIM, generator=g)
+    a, logp = sac._sample(obs, noise, sac.actor.views())
+    mu, sigma = sac._actor_dist(obs, sac.actor.views())
+    x = mu + sigma * noise
+    expected = torch.distributions.Normal(mu, sigma).log_prob(x).sum(-1) - torch.log(
+        1 - torch.tanh(x) ** 2 + 1.1920929e-07).sum(-1)
+    torch.testing.assert_close(logp, expected, rtol=1e-5, atol=1e-5)
+    torch.testing.assert_close(a, torch.tanh(x))
+
+
+@pytest.mark.parametrize("bias", [5.0, -5.0, 0.0])
+def test_force_negative_critics(bias: float) -> None:
+    """force_negative: Q = logsigmoid(z) = −softplus(−z) < 0; without it Q = z (positive here for bias 5)."""
+    sacs = {fn: BatchedSAC(2, OBS_DIM, ACT_DIM, level_cfg(force_negative=fn), gens(1, 2)) for fn in (True, False)}
+    for sac in sacs.values():
+        with torch.no_grad():
+            sac.critic.views()[-1].fill_(bias)
+    g = torch.Generator().manual_seed(0)
+    obs, act = torch.randn(2, 32, OBS_DIM, generator=g), torch.rand(2, 32, ACT_DIM, generator=g) * 2 - 1
+    q_neg = sacs[True]._q(obs, act, sacs[True].critic.views())
+    z = sacs[False]._q(obs, act, sacs[False].critic.views())
+    assert q_neg.shape == (2, 2, 32)
+    assert torch.all(q_neg < 0)
+    torch.testing.assert_close(q_neg, -torch.log1p(torch.exp(-z)), rtol=1e-5, atol=1e-6)
+    if bias == 5.0:
+        assert torch.any(z > 0)
+
+
+# =====================================================================================
+# learner.grad_steps (§4.6, P11)
+# =====================================================================================
+
+def replay_with(n: int) -> ReplayBuffer:
+    buf = ReplayBuffer(100, {"x": ((1,), np.float32)})
+    buf.add({"x": np.zeros((n, 1), np.float32)})
+    assert len(buf) == n
+    return buf
+
+
+@pytest.mark.parametrize("g,total,last,expected", [
+    (0.5, 7, 0, 3),          # int(3.5) = 3: truncated
+    (0.07, 1100, 1000, 7),   # int(0.07·100) = 7
+    (0.07, 1050, 1000, 3),   # int(3.5) = 3
+    (0.07, 1010, 1000, 0),   # int(0.7) = 0, not carried over
+    (1.0, 523, 500, 23),
+    (2.5, 10, 4, 15),
+    # first call: Δ = 1 whatever total_step is
+    (1.0, 500, None, 1),
+    (0.5, 500, None, 0),
+    (2.5, 500, None, 2),
+])
+def test_grad_steps_counts(g: float, total: int, last: int | None, expected: int) -> None:
+    lvl = level_cfg(grad_steps_per_env_step=g, batch_size=4, learning_starts=0)
+    assert grad_steps(lvl, replay_with(10), total, last) == expected
+
+
+def test_grad_steps_zero_when_buffer_smaller_than_batch() -> None:
+    lvl = level_cfg(grad_steps_per_env_step=1.0, batch_size=10, learning_starts=0)
+    assert grad_steps(lvl, replay_with(9), 1000, 500) == 0
+    assert grad_steps(lvl, replay_with(10), 1000, 500) == 500   # buffer == batch is enough
+
+
+def test_grad_steps_zero_until_after_learning_starts() -> None:
+    lvl = level_cfg(grad_steps_per_env_step=1.0, batch_size=4, learning_starts=200)
+    assert grad_steps(lvl, replay_with(10), 150, 100) == 0
+    assert grad_steps(lvl, replay_with(10), 200, 100) == 0      # total_step must exceed learning_starts
+    assert grad_steps(lvl, replay_with(10), 201, 100) == 101
+
+
+def test_skipped_learn_call_is_not_made_up() -> None:
+    """learn() records the call even when it is skipped, so the next Δ starts from it."""
+    low = level_cfg(batch_size=50)
+    top = level_cfg(batch_size=50)
+    member = Member(index=0, cfg=None, rng=np.random.default_rng(0), env=None, eval_env=None,  # type: ignore[arg-type]
+                    srd=SubgoalThreshold(np.array([0.1])), replay_low=replay_with(5), replay_top=replay_with(5))
+    member.total_step = 300
+    learn([member], [True], None, None, top, low)  # type: ignore[arg-type]  # nothing to learn: buffers < batch
+    assert member.last_learn_step == 300
+    member.total_step = 340
+    assert grad_steps(low, replay_with(60), member.total_step, member.last_learn_step) == 40
