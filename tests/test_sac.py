@@ -366,3 +366,22 @@ def test_skipped_learn_call_is_not_made_up() -> None:
     assert member.last_learn_step == 300
     member.total_step = 340
     assert grad_steps(low, replay_with(60), member.total_step, member.last_learn_step) == 40
+
+
+def test_training_mu_clamped() -> None:
+    """The clamp of μ to [−3, 3] also holds in the training (torch) path: zero noise gives tanh(±3)."""
+    sac = BatchedSAC(1, OBS_DIM, ACT_DIM, level_cfg(), gens(1))
+    _set_actor_output(sac, 50.0, 0.0)
+    mu, _ = sac._actor_dist(torch.zeros(1, 2, OBS_DIM), sac.actor.views())
+    assert torch.equal(mu, torch.full_like(mu, 3.0))
+    a, _ = sac._sample(torch.zeros(1, 2, OBS_DIM), torch.zeros(1, 2, ACT_DIM), sac.actor.views())
+    torch.testing.assert_close(a, torch.full_like(a, math.tanh(3.0)))
+
+
+def test_log_prob_saturated_action_uses_float32_eps() -> None:
+    """μ = 3, σ = 6, noise = 3: x = 21, tanh²x = 1 in float32, so the correction is log(ε_f32) per dim."""
+    sac = BatchedSAC(1, OBS_DIM, ACT_DIM, level_cfg(), gens(1))
+    _set_actor_output(sac, 3.0, math.log(6.0))
+    _, logp = sac._sample(torch.zeros(1, 1, OBS_DIM), torch.full((1, 1, ACT_DIM), 3.0), sac.actor.views())
+    per_dim = -0.5 * 9.0 - math.log(6.0) - 0.5 * math.log(2 * math.pi) - math.log(2.0 ** -23)
+    assert logp.item() == pytest.approx(ACT_DIM * per_dim, abs=1e-3)
