@@ -138,7 +138,7 @@ def latex(plan: Plan, results: list[CellResult]) -> str:
     col_axis = spec.render.columns
     n_row_axes = len(spec.render.rows)
     lines = [f"% {_tex_escape(line)}" for line in header_lines(plan)]
-    lines += [r"\begin{table}[t]", r"\centering", r"\small",
+    lines += ["% requires \\usepackage{booktabs}", r"\begin{table}[t]", r"\centering", r"\small",
               r"\begin{tabular}{" + "l" * n_row_axes + "c" * len(cols) + "}", r"\toprule",
               " & " * n_row_axes + r"\multicolumn{%d}{c}{%s} \\" % (len(cols), AXIS_TITLES[col_axis]),
               " & ".join([AXIS_TITLES[a] for a in spec.render.rows] + [show(col_axis, c) for c in cols]) + r" \\",
