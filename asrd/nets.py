@@ -59,3 +59,38 @@ def mlp_forward_numpy(params: Sequence[np.ndarray], x: np.ndarray, n_layers: int
         if n_layers is not None or i < last:
             np.maximum(x, 0.0, out=x)
     return x
+
+
+def mlp_forward_cached(params: Sequence[torch.Tensor], x: torch.Tensor) -> tuple[torch.Tensor, list[torch.Tensor]]:
+    """ReLU MLP over ``(M, B, in)`` that also returns each layer's input, for ``mlp_backward``."""
+    inputs = [x]
+    n = len(params) // 2
+    for i in range(n - 1):
+        x = torch.relu(torch.baddbmm(params[2 * i + 1], x, params[2 * i]))
+        inputs.append(x)
+    return torch.baddbmm(params[-1], x, params[-2]), inputs
+
+
+def mlp_backward(params: Sequence[torch.Tensor], inputs: Sequence[torch.Tensor], grad_out: torch.Tensor,
+                 input_columns: slice | None = None,
+                 param_grads: bool = True) -> tuple[torch.Tensor | None, torch.Tensor | None]:
+    """Hand-written backward pass of ``mlp_forward_cached``.
+
+    Returns the parameter gradients flattened like ``FlatParams`` (``(M, P)``, or None when
+    ``param_grads`` is false) and, if ``input_columns`` is given, the gradient with respect to those
+    columns of the input. A ReLU passes gradient where its output is positive, as autograd's does.
+    """
+    n = len(params) // 2
+    grads: list[torch.Tensor] = [torch.empty(0)] * (2 * n)
+    dz = grad_out
+    grad_input = None
+    m = grad_out.shape[0]
+    for i in reversed(range(n)):
+        if param_grads:
+            grads[2 * i] = torch.bmm(inputs[i].transpose(1, 2), dz).reshape(m, -1)
+            grads[2 * i + 1] = dz.sum(dim=1)
+        if i > 0:
+            dz = torch.ops.aten.threshold_backward(torch.bmm(dz, params[2 * i].transpose(1, 2)), inputs[i], 0.0)
+        elif input_columns is not None:
+            grad_input = torch.bmm(dz, params[0][:, input_columns, :].transpose(1, 2))
+    return (torch.cat(grads, dim=1) if param_grads else None), grad_input

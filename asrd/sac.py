@@ -28,7 +28,7 @@ import torch
 import torch.nn.functional as F
 
 from asrd.config import LevelConfig
-from asrd.nets import init_mlp, mlp_forward, mlp_forward_numpy
+from asrd.nets import init_mlp, mlp_backward, mlp_forward, mlp_forward_cached, mlp_forward_numpy
 
 MU_CLAMP = 3.0
 SIGMA_MIN, SIGMA_MAX = 1e-3, 6.0
@@ -43,7 +43,7 @@ class FlatParams:
         self.shapes = [tuple(t.shape[1:]) for t in tensors]
         self.sizes = [int(np.prod(s)) for s in self.shapes]
         m = tensors[0].shape[0]
-        self.flat = torch.cat([t.reshape(m, -1) for t in tensors], dim=1).contiguous().requires_grad_(True)
+        self.flat = torch.cat([t.reshape(m, -1) for t in tensors], dim=1).contiguous()
 
     def views(self, source: torch.Tensor | None = None) -> list[torch.Tensor]:
         src = self.flat if source is None else source
@@ -61,8 +61,8 @@ class MaskedAdam:
                  eps: float = 1e-8) -> None:
         self.param = param
         self.lr, self.b1, self.b2, self.eps = lr, betas[0], betas[1], eps
-        self.m = torch.zeros_like(param, requires_grad=False)
-        self.v = torch.zeros_like(param, requires_grad=False)
+        self.m = torch.zeros_like(param)
+        self.v = torch.zeros_like(param)
         self.step_count = torch.zeros(param.shape[0], 1, dtype=torch.float64)
 
     @torch.no_grad()
@@ -111,9 +111,9 @@ class BatchedSAC:
         if self.auto_alpha:
             target, log_alpha0, alpha_lr = cfg.alpha  # type: ignore[misc]
             self.target_entropy = float(target)
-            self.log_alpha = torch.full((n_members, 1), float(log_alpha0), requires_grad=True)
+            self.log_alpha = torch.full((n_members, 1), float(log_alpha0))
             self.alpha_opt: MaskedAdam | None = MaskedAdam(self.log_alpha, float(alpha_lr))
-            self.alpha = self.log_alpha.detach().exp()
+            self.alpha = self.log_alpha.exp()
         else:
             self.log_alpha = torch.full((n_members, 1), math.log(max(float(cfg.alpha), 1e-300)))
             self.alpha_opt = None
@@ -135,11 +135,14 @@ class BatchedSAC:
         log_prob = log_prob - torch.log(1 - a * a + TANH_EPS).sum(-1)
         return a.clamp(-1.0, 1.0), log_prob
 
+    def _critic_input(self, obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
+        """concat(obs, action) for both critics of every member: ``(K, B, ·)`` -> ``(2K, B, ·)``."""
+        x = torch.cat([obs, act], dim=-1)
+        return x.unsqueeze(1).expand(self.k, 2, *x.shape[1:]).reshape(2 * self.k, *x.shape[1:])
+
     def _q(self, obs: torch.Tensor, act: torch.Tensor, params: list[torch.Tensor]) -> torch.Tensor:
         """Both critics: ``(K, B, ·)`` -> ``(K, 2, B)``."""
-        x = torch.cat([obs, act], dim=-1)
-        x = x.unsqueeze(1).expand(self.k, 2, *x.shape[1:]).reshape(2 * self.k, *x.shape[1:])
-        q = mlp_forward(params, x).squeeze(-1)
+        q = mlp_forward(params, self._critic_input(obs, act)).squeeze(-1)
         if self.cfg.force_negative:
             q = F.logsigmoid(q)
         return q.view(self.k, 2, -1)
@@ -171,40 +174,69 @@ class BatchedSAC:
         """One SAC gradient step for the members where ``mask`` is true.
 
         ``batch`` holds ``obs``, ``act``, ``rew``, ``done``, ``obs_next`` as ``(K, B, ·)`` tensors;
-        the two noise tensors are standard normal ``(K, B, act_dim)``.
+        the two noise tensors are standard normal ``(K, B, act_dim)``. Gradients are computed by a
+        hand-written backward pass (``nets.mlp_backward``), which gives the same values as autograd
+        on these losses with far fewer operations.
         """
-        cfg = self.cfg
-        mask_k = torch.as_tensor(mask, dtype=torch.bool).view(self.k, 1)
+        cfg, k, n_act = self.cfg, self.k, self.act_dim
+        mask_k = torch.as_tensor(mask, dtype=torch.bool).view(k, 1)
         mask_2k = mask_k.repeat_interleave(2, dim=0)
         obs, act, rew, done, obs_next = batch["obs"], batch["act"], batch["rew"], batch["done"], batch["obs_next"]
+        batch_size = obs.shape[1]
+        actor_p, critic_p = self.actor.views(), self.critic.views()
 
-        with torch.no_grad():
-            actor_now = self.actor.views(self.actor.flat.detach())
-            a_next, logp_next = self._sample(obs_next, noise_next, actor_now)
-            q_next = self._q(obs_next, a_next, self.critic.views(self.critic_target)).min(dim=1).values
-            target = rew + cfg.gamma * (1.0 - done) * (q_next - self.alpha * logp_next)
+        # target: y = r + γ(1 − done)(min Q′(s′, a′) − α log π(a′|s′)), a′ sampled from the current actor
+        a_next, logp_next = self._sample(obs_next, noise_next, actor_p)
+        q_next = self._q(obs_next, a_next, self.critic.views(self.critic_target)).min(dim=1).values
+        target = rew + cfg.gamma * (1.0 - done) * (q_next - self.alpha * logp_next)
 
-        q = self._q(obs, act, self.critic.views())
-        critic_loss = ((q - target.unsqueeze(1)) ** 2).mean(dim=-1).sum()
-        grad_critic, = torch.autograd.grad(critic_loss, self.critic.flat)
+        # critics: Σ over both critics of mean (Q − y)²
+        z, inputs = mlp_forward_cached(critic_p, self._critic_input(obs, act))
+        z = z.squeeze(-1)
+        q = F.logsigmoid(z) if cfg.force_negative else z
+        dz = (2.0 / batch_size) * (q - target.repeat_interleave(2, dim=0))
+        if cfg.force_negative:
+            dz = dz * torch.sigmoid(-z)
+        grad_critic, _ = mlp_backward(critic_p, inputs, dz.unsqueeze(-1))
         self.critic_opt.step(grad_critic, mask_2k)
 
-        a_new, logp = self._sample(obs, noise_now, self.actor.views())
-        q_new = self._q(obs, a_new, self.critic.views(self.critic.flat.detach())).min(dim=1).values
-        actor_loss = (self.alpha * logp - q_new).mean(dim=-1).sum()
-        grad_actor, = torch.autograd.grad(actor_loss, self.actor.flat)
+        # actor: mean(α log π(ã|s) − min Q(s, ã)) with the just-updated critics
+        out, actor_inputs = mlp_forward_cached(actor_p, obs)
+        mu_raw, s_raw = out[..., :n_act], out[..., n_act:]
+        mu = mu_raw.clamp(-MU_CLAMP, MU_CLAMP)
+        s_exp = s_raw.exp()
+        sigma = s_exp.clamp(SIGMA_MIN, SIGMA_MAX)
+        tanh_x = torch.tanh(mu + sigma * noise_now)
+        one_minus = 1 - tanh_x * tanh_x + TANH_EPS
+        logp = (-0.5 * noise_now * noise_now - sigma.log() - LOG_SQRT_2PI).sum(-1) - one_minus.log().sum(-1)
+        zq, q_inputs = mlp_forward_cached(critic_p, self._critic_input(obs, tanh_x.clamp(-1.0, 1.0)))
+        zq = zq.squeeze(-1)
+        qa = (F.logsigmoid(zq) if cfg.force_negative else zq).view(k, 2, batch_size)
+        first = qa[:, 0] <= qa[:, 1]
+        dq = torch.stack([first, ~first], dim=1).to(zq.dtype).mul_(-1.0 / batch_size).view(2 * k, batch_size)
+        if cfg.force_negative:
+            dq = dq * torch.sigmoid(-zq)
+        _, d_action = mlp_backward(critic_p, q_inputs, dq.unsqueeze(-1), slice(self.obs_dim, self.obs_dim + n_act),
+                                   param_grads=False)
+        alpha_b = (self.alpha / batch_size).unsqueeze(-1)
+        d_tanh = d_action.view(k, 2, batch_size, n_act).sum(dim=1) + alpha_b * 2.0 * tanh_x / one_minus
+        d_x = d_tanh * (1 - tanh_x * tanh_x)
+        d_mu = d_x * ((mu_raw >= -MU_CLAMP) & (mu_raw <= MU_CLAMP))
+        d_sigma = d_x * noise_now - alpha_b / sigma
+        d_s = d_sigma * s_exp * ((s_exp >= SIGMA_MIN) & (s_exp <= SIGMA_MAX))
+        grad_actor, _ = mlp_backward(actor_p, actor_inputs, torch.cat([d_mu, d_s], dim=-1))
         self.actor_opt.step(grad_actor, mask_k)
         self._numpy_actor = None
 
+        # α: loss −mean(log α · (log π + H_target)), log π detached
         if self.alpha_opt is not None:
-            alpha_loss = -(self.log_alpha * (logp.detach() + self.target_entropy)).mean(dim=-1).sum()
-            grad_alpha, = torch.autograd.grad(alpha_loss, self.log_alpha)
+            grad_alpha = -(logp + self.target_entropy).mean(dim=-1, keepdim=True)
             self.alpha_opt.step(grad_alpha, mask_k)
-            self.alpha = self.log_alpha.detach().exp()
+            self.alpha = self.log_alpha.exp()
 
-        with torch.no_grad():
-            polyak = torch.lerp(self.critic_target, self.critic.flat.detach(), cfg.tau)
-            self.critic_target = torch.where(mask_2k, polyak, self.critic_target)
+        # Polyak averaging of the target critics, once per gradient step
+        polyak = torch.lerp(self.critic_target, self.critic.flat, cfg.tau)
+        self.critic_target = torch.where(mask_2k, polyak, self.critic_target)
 
     # ----- checkpointing -----
 
@@ -233,5 +265,5 @@ class BatchedSAC:
                 self.log_alpha.copy_(state["log_alpha"])
         if self.alpha_opt is not None:
             self.alpha_opt.load_state_dict(state["alpha_opt"])
-            self.alpha = self.log_alpha.detach().exp()
+            self.alpha = self.log_alpha.exp()
         self._numpy_actor = None

@@ -1,0 +1,184 @@
+"""Training throughput: env steps per second while training, per env x algorithm and member count.
+
+For each env x algorithm (original hyperparameters) and each K in ``--members``, in a fresh
+process with one torch thread:
+1. warm up until every member's buffers can feed a batch and ``learning_starts`` has passed (the
+   Platforms presets wait 20 000 steps; ``--max-learning-starts`` caps that wait so the benchmark
+   stays affordable, which changes nothing about the cost of a step once learning runs);
+2. time ``--window-episodes`` training rounds with their learning bursts (no evaluation);
+3. profile one more round with cProfile to split the time into env stepping, acting, replay + HER,
+   sampling and gradient updates;
+4. report the peak RSS of the process.
+
+It writes a Markdown table (``--out``, default ``results/benchmarks/throughput.md``) with machine
+information and versions. It is a benchmark, not a test:
+
+    python benchmarks/throughput.py [--envs drawbridge ...] [--algos hac hits] [--members 1 5 25]
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import cProfile  # noqa: E402
+import json  # noqa: E402
+import platform  # noqa: E402
+import pstats  # noqa: E402
+import resource  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+ORIGINAL = {  # the original code on this machine, 1 torch thread, after learning started
+    ("drawbridge", "hits"): (140, 0.92), ("drawbridge", "hac"): (944, 0.79),
+    ("platforms", "hits"): (190, 6.5), ("platforms", "hac"): (153, 6.2),
+}
+CATEGORIES = {
+    "env": ("envs/",),
+    "acting": ("sac.py:act", "nets.py:mlp_forward_numpy"),
+    "replay+HER": ("her.py", "replay.py:add"),
+    "sampling": ("learner.py:_batch",),
+    "updates": ("sac.py:update",),
+}
+
+
+def _category_times(stats: pstats.Stats) -> dict[str, float]:
+    """Cumulative time of the outermost functions of each category (no double counting)."""
+    out = {k: 0.0 for k in CATEGORIES}
+    for (filename, _line, func), (_cc, _nc, _tt, ct, callers) in stats.stats.items():  # type: ignore[attr-defined]
+        where = f"{filename}:{func}"
+        for cat, keys in CATEGORIES.items():
+            if any(k in where if ":" in k else k in filename for k in keys):
+                caller_in_cat = any(any(k in f"{cf}:{cfn}" if ":" in k else k in cf for k in keys)
+                                    for (cf, _cl, cfn) in callers)
+                if not caller_in_cat:
+                    out[cat] += ct
+                break
+    return out
+
+
+def measure(env: str, algo: str, k: int, window_rounds: int, max_ls: int) -> dict:
+    import torch
+
+    from asrd.config import resolve
+    from asrd.trainer import Trainer
+
+    torch.set_num_threads(1)
+    probe = resolve(env, algo)
+    overrides = {"steps": 10**9, "test_frequency": 10**9,
+                 "low.learning_starts": min(probe.low.learning_starts, max_ls),
+                 "top.learning_starts": min(probe.top.learning_starts, max_ls)}
+    cfg = resolve(env, algo, overrides, [{"seed": s} for s in range(k)])
+    trainer = Trainer(cfg)
+
+    def learning_everywhere() -> bool:
+        return all(len(m.replay_low) >= cfg.low.batch_size and len(m.replay_top) >= cfg.top.batch_size
+                   and m.total_step > max(cfg.low.learning_starts, cfg.top.learning_starts) for m in trainer.members)
+
+    warm_start = time.perf_counter()
+    while not learning_everywhere():
+        trainer.train_round()
+    trainer.train_round()  # one full burst after learning started
+    warmup_s = time.perf_counter() - warm_start
+    steps0 = sum(m.total_step for m in trainer.members)
+    start = time.perf_counter()
+    for _ in range(window_rounds):
+        trainer.train_round()
+    elapsed = time.perf_counter() - start
+    steps = sum(m.total_step for m in trainer.members) - steps0
+    profiler = cProfile.Profile()
+    profiler.enable()
+    trainer.train_round()
+    profiler.disable()
+    stats = pstats.Stats(profiler)
+    cats = _category_times(stats)
+    total = stats.total_tt  # type: ignore[attr-defined]
+    shares = {c: t / total for c, t in cats.items()}
+    shares["other"] = max(0.0, 1.0 - sum(shares.values()))
+    rss_gb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024**2
+    return {"env": env, "algo": algo, "members": k, "aggregate_steps_per_s": steps / elapsed,
+            "per_member_steps_per_s": steps / elapsed / k, "window_s": elapsed, "window_steps": steps,
+            "warmup_s": warmup_s, "shares": shares, "peak_rss_gb": rss_gb}
+
+
+def machine_info() -> str:
+    import numpy
+    import torch
+
+    cpu = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return (f"- CPU: {cpu}, {os.cpu_count()} cores; Python {platform.python_version()}, torch {torch.__version__}, "
+            f"numpy {numpy.__version__}; one torch thread per process")
+
+
+def markdown(rows: list[dict], args: argparse.Namespace) -> str:
+    lines = [
+        "# Training throughput", "",
+        "Rebuilt by `python benchmarks/throughput.py` "
+        f"(`--members {' '.join(map(str, args.members))} --window-episodes {args.window_episodes}`).", "",
+        machine_info(),
+        "- Each row: one process alone, original hyperparameters, no evaluation, measured over "
+        f"{args.window_episodes} training rounds (episodes of every member, with their learning bursts) "
+        "after learning has started.",
+        f"- Platforms' 20 000-step `learning_starts` is capped at {args.max_learning_starts} for the warm-up.",
+        "- 'vs original': aggregate agent-env-steps/s over the original implementation's steps/s on this machine.", "",
+        "| env | algo | K | steps/s per member | aggregate steps/s | vs original | peak RSS (GB) | env | acting | replay+HER | sampling | updates | other |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        ref = ORIGINAL.get((r["env"], r["algo"]))
+        ratio = f"{r['aggregate_steps_per_s'] / ref[0]:.1f}×" if ref else "–"
+        s = r["shares"]
+        lines.append(
+            f"| {r['env']} | {r['algo']} | {r['members']} | {r['per_member_steps_per_s']:.0f} | "
+            f"{r['aggregate_steps_per_s']:.0f} | {ratio} | {r['peak_rss_gb']:.2f} | "
+            + " | ".join(f"{100 * s[c]:.0f}%" for c in ("env", "acting", "replay+HER", "sampling", "updates", "other"))
+            + " |")
+    lines += ["", "Reference (the original code here, one process, after learning started): "
+              + "; ".join(f"{e} {a}: {v[0]} steps/s, {v[1]} GB" for (e, a), v in ORIGINAL.items()), ""]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--envs", nargs="+", default=["drawbridge", "platforms", "pendulum", "ur5reacher"])
+    parser.add_argument("--algos", nargs="+", default=["hac", "hits"])
+    parser.add_argument("--members", nargs="+", type=int, default=[1, 5, 25])
+    parser.add_argument("--window-episodes", type=int, default=3)
+    parser.add_argument("--max-learning-starts", type=int, default=2000)
+    parser.add_argument("--out", type=Path, default=Path("results/benchmarks/throughput.md"))
+    parser.add_argument("--one", nargs=3, metavar=("ENV", "ALGO", "K"), help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.one:  # child process: one measurement, printed as JSON
+        env, algo, k = args.one
+        print(json.dumps(measure(env, algo, int(k), args.window_episodes, args.max_learning_starts)))
+        return
+    rows = []
+    for env in args.envs:
+        for algo in args.algos:
+            for k in args.members:
+                cmd = [sys.executable, __file__, "--one", env, algo, str(k), "--window-episodes",
+                       str(args.window_episodes), "--max-learning-starts", str(args.max_learning_starts)]
+                result = subprocess.run(cmd, capture_output=True, text=True, check=True)
+                row = json.loads(result.stdout.strip().splitlines()[-1])
+                rows.append(row)
+                print(f"{env:11s} {algo:4s} K={k:<3d} {row['per_member_steps_per_s']:8.0f} steps/s/member "
+                      f"{row['aggregate_steps_per_s']:8.0f} aggregate  RSS {row['peak_rss_gb']:.2f} GB", flush=True)
+                args.out.parent.mkdir(parents=True, exist_ok=True)
+                args.out.write_text(markdown(rows, args))
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
