@@ -8,6 +8,7 @@ Every output states the budget; ``budget.txt`` repeats it with the run counts.
 
 from __future__ import annotations
 
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -68,6 +69,20 @@ def render(plan: grid.Plan, sweep_dir: Path, out_dir: Path) -> Rendered:
     return Rendered(out_dir, files, results)
 
 
+def archive_sweep(sweep_dir: Path, archive_dir: Path) -> None:
+    """Copy a sweep folder without its checkpoints beside the rendered results.
+
+    The copy holds every finished run's config, metrics, subgoal records and summary, so the
+    results can be rebuilt from it alone: ``asrd reproduce ARTEFACT --budget B --sweep-dir ARCHIVE``
+    finds every run DONE, trains nothing, and renders again.
+    """
+    if sweep_dir.resolve() == archive_dir.resolve():
+        return
+    if archive_dir.exists():
+        shutil.rmtree(archive_dir)
+    shutil.copytree(sweep_dir, archive_dir, ignore=shutil.ignore_patterns("checkpoints", "*.lock"))
+
+
 def reproduce(artefact_or_spec: str | Path, budget: str, jobs: int = 1, sweep_dir: Path | None = None,
               results_dir: Path = Path("results"), backend: str = "local", retry_failed: bool = False,
               console: Console | None = None, **sweep_kwargs: Any) -> tuple[SweepResult, Rendered]:
@@ -77,5 +92,10 @@ def reproduce(artefact_or_spec: str | Path, budget: str, jobs: int = 1, sweep_di
     sweep_dir = sweep_dir or Path("sweeps") / spec.artefact
     result = run_sweep(plan, sweep_dir, jobs=jobs, backend=backend, retry_failed=retry_failed,
                        console=console, **sweep_kwargs)
-    rendered = render(plan, sweep_dir, Path(results_dir) / spec.artefact / budget)
+    out_dir = Path(results_dir) / spec.artefact / budget
+    archive_sweep(sweep_dir, out_dir / "sweep")
+    rendered = render(plan, out_dir / "sweep", out_dir)
+    with (out_dir / "budget.txt").open("a") as f:
+        f.write(f"rebuild from the files here: asrd reproduce {spec.artefact} --budget {budget} "
+                f"--sweep-dir {out_dir / 'sweep'}\n")
     return result, rendered
