@@ -67,30 +67,29 @@ def _concat(*rows: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     return {k: np.concatenate([r[k] for r in rows]) for k in rows[0]}
 
 
+def _pairs(n: int, draw: Callable[[int], np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """(source i, goal j) index arrays from ``draw(i)``, the goal indices of transition i."""
+    goals = [np.asarray(draw(i), np.int64) for i in range(n)]
+    if not goals:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    return np.repeat(np.arange(n, dtype=np.int64), [len(g) for g in goals]), np.concatenate(goals)
+
+
 def hac_goal_indices(n: int, strategy: str, k: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """(source i, goal j) pairs of HAC hindsight goals for an episode of n transitions.
 
     ``future``: j uniform with replacement from {i+1, …, n−1}, min(k, n−1−i) goals (the current
     transition is excluded, so the last one gets none). ``episode``: j uniform from {0, …, n−1},
     min(k, n) goals. ``final``: j = n−1, one goal per transition (the original's ``final`` crashes;
-    this is the intended behaviour).
+    this is its intended behaviour, without the original's "only if the env was done" condition).
     """
-    src, dst = [], []
-    for i in range(n):
-        if strategy == "future":
-            count = min(k, n - 1 - i)
-            js = rng.integers(i + 1, n, size=count) if count > 0 else np.zeros(0, np.int64)
-        elif strategy == "episode":
-            js = rng.integers(0, n, size=min(k, n))
-        elif strategy == "final":
-            js = np.array([n - 1])
-        else:
-            raise ValueError(f"her_strategy: unknown strategy {strategy!r}")
-        src.append(np.full(len(js), i))
-        dst.append(js)
-    if not src:
-        return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    return np.concatenate(src).astype(np.int64), np.concatenate(dst).astype(np.int64)
+    if strategy == "future":
+        return _pairs(n, lambda i: rng.integers(i + 1, n, size=min(k, n - 1 - i)) if i < n - 1 else [])
+    if strategy == "episode":
+        return _pairs(n, lambda i: rng.integers(0, n, size=min(k, n)))
+    if strategy == "final":
+        return _pairs(n, lambda i: [n - 1])
+    raise ValueError(f"her_strategy: unknown strategy {strategy!r}")
 
 
 def hits_goal_indices(n: int, strategy: str, k: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
@@ -100,21 +99,15 @@ def hits_goal_indices(n: int, strategy: str, k: int, rng: np.random.Generator) -
     j uniform with replacement from {i, …, n−1} (the current transition is included).
     ``final``: j = n−1 only.
     """
-    src, dst = [], []
-    for i in range(n):
-        if strategy == "future":
-            m = 2.0 * (n - i) / n * k
-            count = int(np.floor(m)) + int(rng.random() < m - np.floor(m))
-            js = rng.integers(i, n, size=count)
-        elif strategy == "final":
-            js = np.array([n - 1])
-        else:
-            raise ValueError(f"her_strategy: timed HER supports 'future' and 'final', not {strategy!r}")
-        src.append(np.full(len(js), i))
-        dst.append(js)
-    if not src:
-        return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    return np.concatenate(src).astype(np.int64), np.concatenate(dst).astype(np.int64)
+    def future(i: int) -> np.ndarray:
+        m = 2.0 * (n - i) / n * k
+        return rng.integers(i, n, size=int(np.floor(m)) + int(rng.random() < m - np.floor(m)))
+
+    if strategy == "future":
+        return _pairs(n, future)
+    if strategy == "final":
+        return _pairs(n, lambda i: [n - 1])
+    raise ValueError(f"her_strategy: timed HER supports 'future' and 'final', not {strategy!r}")
 
 
 def hac_low_transitions(ep: LowEpisode, criterion: Criterion, epsilon: np.ndarray, strategy: str,
