@@ -19,15 +19,11 @@ from rich.table import Table
 from asrd import config as asrd_config
 from asrd.experiments import aggregate, grid, plots, reproduce as reproduce_mod, sweep as sweep_mod
 from asrd.experiments.spec import SpecError, load_spec
+from asrd_cli.errors import fail
 
 T = TypeVar("T")
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
 out_console = Console(width=None if sys.stdout.isatty() else 160)
-
-
-def _fail(message: str) -> None:
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(2)
 
 
 def _guard(fn: Callable[[], T]) -> T:
@@ -35,11 +31,11 @@ def _guard(fn: Callable[[], T]) -> T:
     try:
         return fn()
     except SpecError as err:
-        _fail(str(err))
+        fail(str(err))
     except asrd_config.ConfigError as err:
-        _fail(str(err))
+        fail(str(err))
     except FileNotFoundError as err:
-        _fail(str(err))
+        fail(str(err))
     raise AssertionError("unreachable")
 
 
@@ -47,7 +43,7 @@ def _parse_params(items: list[str]) -> dict[str, Any]:
     out = {}
     for item in items:
         if "=" not in item:
-            _fail(f"--slurm-param: expected key=value, got '{item}'")
+            fail(f"--slurm-param: expected key=value, got '{item}'")
         k, v = item.split("=", 1)
         out[k.strip()] = yaml.safe_load(v)
     return out
@@ -119,7 +115,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Expand a spec into runs and train what is not finished yet (resume is the default)."""
         if backend not in ("local", "slurm"):
-            _fail(f"--backend: expected local or slurm, got '{backend}'")
+            fail(f"--backend: expected local or slurm, got '{backend}'")
         spec = _guard(lambda: load_spec(spec_path))
         b = _guard(lambda: spec.budget(budget))
         if members_per_process is not None:
@@ -149,9 +145,9 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Run (or finish) the sweep of one paper artefact, then aggregate and render it."""
         if artefact not in reproduce_mod.ARTEFACTS and not artefact.endswith((".yaml", ".yml")):
-            _fail(f"artefact: expected one of {', '.join(reproduce_mod.ARTEFACTS)} or a spec file, got '{artefact}'")
+            fail(f"artefact: expected one of {', '.join(reproduce_mod.ARTEFACTS)} or a spec file, got '{artefact}'")
         if backend not in ("local", "slurm"):
-            _fail(f"--backend: expected local or slurm, got '{backend}'")
+            fail(f"--backend: expected local or slurm, got '{backend}'")
         result, rendered = _guard(lambda: reproduce_mod.reproduce(
             artefact, budget, jobs=jobs, sweep_dir=sweep_dir, results_dir=results_dir, backend=backend,
             retry_failed=retry_failed, console=console))
@@ -175,7 +171,7 @@ def register(app: typer.Typer) -> None:
         """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant."""
         refs = _guard(lambda: aggregate.discover(paths))
         if not refs:
-            _fail(f"{paths[0]}: runs: expected at least one run, got none")
+            fail(f"{paths[0]}: runs: expected at least one run, got none")
         text = budget_text or _budget_text_of(refs)
         for f in plots.plot_curves(refs, out.with_suffix(""), title, text):
             out_console.print(f"wrote {f}")
@@ -192,7 +188,7 @@ def register(app: typer.Typer) -> None:
         """Normalised histograms of subgoal distance per training phase, baseline vs ASRD."""
         refs = _guard(lambda: aggregate.discover(paths))
         if not refs:
-            _fail(f"{paths[0]}: runs: expected at least one run, got none")
+            fail(f"{paths[0]}: runs: expected at least one run, got none")
         text = budget_text or _budget_text_of(refs)
         for f in plots.plot_histograms(refs, out.with_suffix(""), title, text, compare=compare, phases=phases):
             out_console.print(f"wrote {f}")
@@ -206,7 +202,7 @@ def register(app: typer.Typer) -> None:
         """Aggregate a sweep folder into the artefact's tables and figures (no training)."""
         spec_file = sweep_dir / "spec.yaml"
         if not spec_file.exists():
-            _fail(f"{sweep_dir}: spec.yaml: expected a sweep folder written by 'asrd sweep', got no spec.yaml")
+            fail(f"{sweep_dir}: spec.yaml: expected a sweep folder written by 'asrd sweep', got no spec.yaml")
         spec = _guard(lambda: load_spec(spec_file))
         name = budget or sweep_mod.last_budget(sweep_dir) or "paper"
         b = _guard(lambda: spec.budget(name))

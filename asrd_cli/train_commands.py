@@ -15,14 +15,9 @@ import envs
 from asrd import runs
 from asrd.config import ConfigError, parse_override, resolve, validate_quantile
 from asrd.trainer import CheckpointError
+from asrd_cli.errors import fail
 
 console = Console()
-
-
-def fail(message: str) -> None:
-    """Print a one-line error and exit with code 2."""
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(2)
 
 
 def parse_seeds(seed: int, seeds: str | None) -> list[int]:
