@@ -2,7 +2,8 @@
 
 Each function takes one *level episode* (for the low level: the pursuit of one subgoal; for the
 top level: one env episode) and returns the transitions the original writes at its end, as a
-dict of arrays ``obs, act, rew, done, obs_next``. Rewards are computed once, here, with the ε
+dict of arrays ``obs, act, rew, done, obs_next`` (the low level's also ``src``, the source step of
+each transition). Rewards are computed once, here, with the ε
 in force at the end of the level episode, and never recomputed (as in the original).
 
 Index draws are uniform with replacement from the member's own generator. Observations are the
@@ -119,11 +120,13 @@ def hac_low_transitions(ep: LowEpisode, criterion: Criterion, epsilon: np.ndarra
     all_src = np.concatenate([np.arange(n), src])
     all_goal = np.concatenate([goals, ep.achieved[dst]])
     reached = criterion.reached(ep.achieved[all_src], all_goal, epsilon)
-    return _pack(
+    out = _pack(
         np.concatenate([all_goal, ep.obs[all_src]], axis=1), ep.actions[all_src],
         reached.astype(np.float64) - 1.0, reached,
         np.concatenate([all_goal, ep.obs[all_src + 1]], axis=1),
     )
+    out["src"] = all_src
+    return out
 
 
 def convert_time(steps: np.ndarray | float, delta_t_max: float) -> np.ndarray:
@@ -149,6 +152,7 @@ def hits_low_transitions(ep: LowEpisode, criterion: Criterion, epsilon: np.ndarr
         ep.actions, reached, time_up,
         np.concatenate([convert_time(ep.time_left[1:], delta_t_max)[:, None], goals, ep.obs[1:]], axis=1),
     )
+    original["src"] = np.arange(n, dtype=np.int64)
     src, dst = hits_goal_indices(n, strategy, k, rng)
     if len(src) == 0:
         return original
@@ -163,6 +167,7 @@ def hits_low_transitions(ep: LowEpisode, criterion: Criterion, epsilon: np.ndarr
         ep.actions[src], her_reached, her_up,
         np.concatenate([convert_time(left_after, delta_t_max)[:, None], her_goal, ep.obs[src + 1]], axis=1),
     )
+    copies["src"] = src
     return _concat(original, copies)
 
 

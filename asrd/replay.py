@@ -60,7 +60,10 @@ class ReplayBuffer:
             self.cursor = int((self.cursor + n) % self.capacity)
 
     def sample(self, rng: np.random.Generator, batch_size: int) -> dict[str, np.ndarray]:
-        idx = rng.integers(0, self.size, size=batch_size)
+        """Uniform with replacement, as the original."""
+        return self.take(rng.integers(0, self.size, size=batch_size))
+
+    def take(self, idx: np.ndarray) -> dict[str, np.ndarray]:
         return {k: v[idx] for k, v in self.data.items()}
 
     def nbytes(self) -> int:
@@ -74,3 +77,81 @@ class ReplayBuffer:
         self.size = int(state["size"])
         self.cursor = int(state["cursor"])
         self.data = {k: np.asarray(state["data"][k]).copy() for k in self.fields}
+
+
+class LowLevelReplay:
+    """Compact replay of the low level: each partial observation is stored once.
+
+    A low-level transition's observation is ``[time_left,] subgoal, partial_obs`` and its next
+    observation the same with the next partial observation and, in HiTS, one step less time
+    (``time_left − 2/Δt_max`` in normalised units, for originals and timed-HER copies alike). So
+    the partial observations of a subgoal episode (n + 1 rows) go into a table once, and each
+    transition keeps only its table row, goal, time, action, reward and done flag. For Platforms
+    HiTS (20 million transitions at the original budget) this needs about 0.9 GB instead of 3.1 GB.
+
+    The table only grows; with the original buffer sizes the transition FIFO never wraps, so no
+    row is ever orphaned.
+    """
+
+    def __init__(self, capacity: int, partial_dim: int, goal_dim: int, act_dim: int,
+                 delta_t_max: float | None = None) -> None:
+        self.timed = delta_t_max is not None
+        self.time_step = 2.0 / delta_t_max if delta_t_max else 0.0
+        self.goal_dim = goal_dim
+        self.table = ReplayBuffer(2**31 - 1, {"obs": ((partial_dim,), np.dtype(np.float32))})
+        fields = {"row": ((), np.dtype(np.int32)), "goal": ((goal_dim,), np.dtype(np.float32)),
+                  "act": ((act_dim,), np.dtype(np.float32)), "rew": ((), np.dtype(np.int8)),
+                  "done": ((), np.dtype(np.uint8))}
+        if self.timed:
+            fields["time"] = ((), np.dtype(np.float32))
+        self.transitions = ReplayBuffer(capacity, fields)
+
+    def __len__(self) -> int:
+        return len(self.transitions)
+
+    @property
+    def data(self) -> dict[str, np.ndarray]:
+        return {**{k: v for k, v in self.transitions.data.items()}, "table": self.table.data["obs"]}
+
+    def add_episode(self, partial_obs: np.ndarray, transitions: dict[str, np.ndarray]) -> None:
+        """Store one subgoal episode: its n + 1 partial observations and its transitions.
+
+        ``transitions`` is the output of the low-level relabeling (``obs`` laid out as
+        ``[time,] goal, partial``, plus ``src``, the index of each transition's source step).
+        """
+        base = len(self.table)
+        self.table.add({"obs": np.asarray(partial_obs, np.float32)})
+        offset = 1 if self.timed else 0
+        rows = {"row": (base + transitions["src"]).astype(np.int32),
+                "goal": transitions["obs"][:, offset: offset + self.goal_dim],
+                "act": transitions["act"], "rew": transitions["rew"].astype(np.int8),
+                "done": transitions["done"].astype(np.uint8)}
+        if self.timed:
+            rows["time"] = transitions["obs"][:, 0]
+        self.transitions.add(rows)
+
+    def sample(self, rng: np.random.Generator, batch_size: int) -> dict[str, np.ndarray]:
+        """Uniform with replacement, as the original; the observations are reassembled."""
+        return self.take(rng.integers(0, len(self), size=batch_size))
+
+    def take(self, idx: np.ndarray) -> dict[str, np.ndarray]:
+        t = self.transitions.take(idx)
+        table = self.table.data["obs"]
+        now, nxt = table[t["row"]], table[t["row"] + 1]
+        parts_now, parts_next = [t["goal"], now], [t["goal"], nxt]
+        if self.timed:
+            time = t["time"][:, None]
+            parts_now.insert(0, time)
+            parts_next.insert(0, (time - np.float32(self.time_step)).astype(np.float32))
+        return {"obs": np.concatenate(parts_now, axis=1), "act": t["act"], "rew": t["rew"].astype(np.float32),
+                "done": t["done"].astype(np.float32), "obs_next": np.concatenate(parts_next, axis=1)}
+
+    def nbytes(self) -> int:
+        return self.table.nbytes() + self.transitions.nbytes()
+
+    def state_dict(self) -> dict:
+        return {"table": self.table.state_dict(), "transitions": self.transitions.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.table.load_state_dict(state["table"])
+        self.transitions.load_state_dict(state["transitions"])

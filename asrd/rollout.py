@@ -28,7 +28,7 @@ import numpy as np
 from asrd import her
 from asrd.config import MemberConfig, RunConfig
 from asrd.hierarchy import TwoLevels
-from asrd.replay import ReplayBuffer
+from asrd.replay import LowLevelReplay, ReplayBuffer
 from asrd.sac import BatchedSAC
 from asrd.srd import Criterion, SubgoalThreshold
 
@@ -43,7 +43,7 @@ class Member:
     env: Any
     eval_env: Any
     srd: SubgoalThreshold
-    replay_low: ReplayBuffer
+    replay_low: LowLevelReplay
     replay_top: ReplayBuffer
     total_step: int = 0
     last_learn_step: int | None = None
@@ -231,7 +231,7 @@ class Collector:
             ep = her.LowEpisode(np.asarray(s.low_obs), np.clip(np.asarray(s.low_actions), -1, 1),
                                 np.asarray(s.low_achieved), s.subgoal,
                                 np.asarray(s.low_time_left) if lv.timed else None)
-            member.replay_low.add(lv.low_transitions(ep, self.criterion, epsilon, self.cfg, member.rng))
+            member.replay_low.add_episode(ep.obs, lv.low_transitions(ep, self.criterion, epsilon, self.cfg, member.rng))
             s.top_actions.append(s.action)
             s.top_hindsight.append(lv.hindsight_action(achieved_sub, s.n_taken, member.rng.random() if lv.timed else 0.0))
             s.top_child_achieved.append(child_achieved)

@@ -32,7 +32,7 @@ from asrd import runs
 from asrd.config import RunConfig, buffer_sizes, from_dict
 from asrd.hierarchy import TwoLevels, two_levels
 from asrd.learner import learn
-from asrd.replay import ReplayBuffer
+from asrd.replay import LowLevelReplay, ReplayBuffer
 from asrd.rollout import Collector, EpisodeResult, Member
 from asrd.sac import BatchedSAC
 from asrd.srd import Criterion, SubgoalThreshold, make_criterion
@@ -92,7 +92,8 @@ class Trainer:
                 env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
                 eval_env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
                 srd=SubgoalThreshold(self.criterion.epsilon0, mc.srd_multiplier, mc.quantile, mc.window, cfg.srd_floor),
-                replay_low=ReplayBuffer(cap_low, _replay_fields(lv.low_obs_dim, lv.low_act_dim)),
+                replay_low=LowLevelReplay(cap_low, len(self.view.low_obs_indices), lv.subgoal_dim, lv.low_act_dim,
+                                          lv.delta_t_max if lv.timed else None),
                 replay_top=ReplayBuffer(cap_top, _replay_fields(lv.top_obs_dim, lv.top_act_dim)),
             ))
         k = cfg.n_members

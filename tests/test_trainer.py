@@ -81,7 +81,8 @@ def _final_state(run_dir: Path) -> dict[str, np.ndarray]:
     return {
         "low_actor": state["low"]["actor"].numpy(), "top_critic": state["top"]["critic"].numpy(),
         "low_adam_m": state["low"]["critic_opt"]["m"].numpy(),
-        "replay": state["members"][0]["replay_low"]["data"]["obs"],
+        "replay": state["members"][0]["replay_low"]["transitions"]["data"]["goal"],
+        "table": state["members"][0]["replay_low"]["table"]["data"]["obs"],
         "subgoal_delta": subgoals["delta"], "subgoal_step": subgoals["env_step"],
         "metrics": np.array([list(r.values()) for r in metrics]),
     }
