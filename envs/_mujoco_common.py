@@ -1,4 +1,5 @@
-"""Shared plumbing of the two MuJoCo envs: headless GL backend choice, lazy offscreen rendering, RNG state.
+"""Shared plumbing of the two MuJoCo envs: headless GL backend choice, model loading, lazy offscreen
+rendering and the env methods both envs share (state i/o, pickling, subgoal rendering input).
 
 Headless rendering: ``mujoco`` reads ``MUJOCO_GL`` once, when it is first imported. Importing this
 module before ``mujoco`` picks a backend that needs no display: ``egl`` when libEGL is present, else
@@ -13,7 +14,7 @@ import ctypes.util
 import os
 import sys
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Sequence
 
 ASSETS = Path(__file__).resolve().parent / "assets"
 
@@ -48,38 +49,14 @@ select_gl_backend()
 import mujoco  # noqa: E402  (must follow the backend choice)
 import numpy as np  # noqa: E402
 
+from envs.common import restore_rng, rng_state  # noqa: E402
+
 RGBA = tuple[float, float, float, float]
 
 
 def load_model(filename: str) -> mujoco.MjModel:
     """Load an MJCF file shipped in ``envs/assets`` (path relative to this module, not the cwd)."""
     return mujoco.MjModel.from_xml_path(str(ASSETS / filename))
-
-
-def check_ctor_args(render_mode: str | None, goal_tolerance_scale: float, modes: Sequence[str]) -> float:
-    """Validate the two common constructor arguments; returns the scale as a float."""
-    if render_mode is not None and render_mode not in modes:
-        raise ValueError(f"render_mode must be None or one of {list(modes)}, got {render_mode!r}")
-    try:
-        scale = float(goal_tolerance_scale)
-    except (TypeError, ValueError):
-        raise ValueError(f"goal_tolerance_scale must be a positive number, got {goal_tolerance_scale!r}") from None
-    if not np.isfinite(scale) or scale <= 0.0:
-        raise ValueError(f"goal_tolerance_scale must be > 0, got {goal_tolerance_scale!r}")
-    return scale
-
-
-def rng_state(rng: np.random.Generator) -> dict[str, Any]:
-    """A picklable deep copy of a generator's bit-generator state."""
-    state = rng.bit_generator.state
-    return {k: (dict(v) if isinstance(v, dict) else v) for k, v in state.items()}
-
-
-def restore_rng(state: dict[str, Any]) -> np.random.Generator:
-    """A fresh generator of the same bit-generator type, set to ``state``."""
-    bit_generator = getattr(np.random, state["bit_generator"])()
-    bit_generator.state = state
-    return np.random.Generator(bit_generator)
 
 
 class LazyRenderer:
@@ -113,6 +90,53 @@ class LazyRenderer:
             )
             scene.ngeom += 1
         return renderer.render().copy()
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+class MujocoGoalEnvMixin:
+    """The methods the MuJoCo envs share; an env sets ``_model``, ``_data``, ``_renderer``, ``_subgoal``
+    and ``_time_left`` in its constructor and calls ``_bind_views()`` once ``_data`` exists.
+    """
+
+    _VIEW_KEYS = ("_qpos", "_qvel", "_ctrl")
+
+    def _bind_views(self) -> None:
+        self._qpos = self._data.qpos
+        self._qvel = self._data.qvel
+        self._ctrl = self._data.ctrl
+
+    # ------------------------------------------------------------ state i/o
+    def get_state(self) -> dict:
+        """Only the RNG carries over between episodes (every reset starts from ``mj_resetData``)."""
+        return {"np_random": rng_state(self.np_random)}
+
+    def set_state(self, state: dict) -> None:
+        self.np_random = restore_rng(state["np_random"])
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        state["_renderer"] = None
+        for key in self._VIEW_KEYS:
+            state.pop(key, None)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind_views()
+
+    # ------------------------------------------------------------ rendering
+    def set_render_subgoal(self, subgoal: np.ndarray | None, time_left: float | None = None) -> None:
+        """Also draw this subgoal (and a time-left bar when ``time_left`` is given) in later renders."""
+        self._subgoal = None if subgoal is None else np.asarray(subgoal, dtype=np.float64).reshape(-1).copy()
+        self._time_left = None if time_left is None else float(time_left)
+
+    def _time_bar_fraction(self) -> float:
+        """``time_left`` in [-1, 1] mapped to the filled fraction of the time bar, clipped to [0, 1]."""
+        return min(max((self._time_left + 1.0) / 2.0, 0.0), 1.0)
 
     def close(self) -> None:
         if self._renderer is not None:

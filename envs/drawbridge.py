@@ -25,6 +25,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from envs.common import check_ctor_args, rng_state
 from envs.hierarchy import HierarchyView
 
 RIVER_LENGTH = 10.0
@@ -77,12 +78,9 @@ class DrawbridgeEnv(gymnasium.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, render_mode: str | None = None, goal_tolerance_scale: float = 1.0) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
-        if not (float(goal_tolerance_scale) > 0.0):
-            raise ValueError(f"goal_tolerance_scale must be > 0, got {goal_tolerance_scale!r}")
+        scale = check_ctor_args(render_mode, goal_tolerance_scale, self.metadata["render_modes"])
         self.render_mode = render_mode
-        self.goal_tolerance_scale = float(goal_tolerance_scale)
+        self.goal_tolerance_scale = scale
         self._tol = SUCCESS_TOL * self.goal_tolerance_scale
         self.observation_space = spaces.Dict(
             {
@@ -151,7 +149,7 @@ class DrawbridgeEnv(gymnasium.Env):
     def get_state(self) -> dict:
         """The np_random state plus the (deterministic) ship state; enough for identical continuation."""
         return {
-            "np_random": self.np_random.bit_generator.state,
+            "np_random": rng_state(self.np_random),
             "pos": self._pos, "vel": self._vel, "sails": self._sails, "step": self._step,
         }
 

@@ -24,7 +24,8 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from envs._mujoco_common import LazyRenderer, check_ctor_args, load_model, restore_rng, rng_state
+from envs._mujoco_common import LazyRenderer, MujocoGoalEnvMixin, load_model
+from envs.common import check_ctor_args, per_dim_goal_reward
 from envs.hierarchy import HierarchyView
 
 import mujoco  # noqa: E402  (imported after the GL backend choice in envs._mujoco_common)
@@ -90,7 +91,7 @@ def mass_position(angle: float) -> np.ndarray:
     return np.array([POLE_LENGTH * math.sin(angle), 0.0, POLE_LENGTH * math.cos(angle) + POLE_PIVOT_Z])
 
 
-class PendulumEnv(gymnasium.Env):
+class PendulumEnv(MujocoGoalEnvMixin, gymnasium.Env):
     """The HAC inverted pendulum as a gymnasium goal env (see the module docstring)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
@@ -125,11 +126,6 @@ class PendulumEnv(gymnasium.Env):
         self._subgoal: np.ndarray | None = None
         self._time_left: float | None = None
         self._renderer: LazyRenderer | None = None
-
-    def _bind_views(self) -> None:
-        self._qpos = self._data.qpos
-        self._qvel = self._data.qvel
-        self._ctrl = self._data.ctrl
 
     # ------------------------------------------------------------------ core
     def _obs(self) -> dict[str, np.ndarray]:
@@ -196,37 +192,15 @@ class PendulumEnv(gymnasium.Env):
 
     def compute_reward(self, achieved_goal, desired_goal, info=None):
         """0.0 where ``|d angle| <= 9.5 deg * s`` and ``|d vel| <= 0.6 * s`` (s = goal_tolerance_scale), else -1.0."""
-        diff = np.abs(np.asarray(achieved_goal, dtype=np.float64) - np.asarray(desired_goal, dtype=np.float64))
-        success = np.all(diff <= self._tol, axis=-1)
-        return np.where(success, 0.0, -1.0) if np.ndim(success) else (0.0 if success else -1.0)
-
-    # ------------------------------------------------------------ state i/o
-    def get_state(self) -> dict:
-        """Only the RNG carries over between episodes (every reset starts from ``mj_resetData``)."""
-        return {"np_random": rng_state(self.np_random)}
-
-    def set_state(self, state: dict) -> None:
-        self.np_random = restore_rng(state["np_random"])
-
-    def __getstate__(self) -> dict:
-        state = self.__dict__.copy()
-        state["_renderer"] = None
-        for key in ("_qpos", "_qvel", "_ctrl"):
-            state.pop(key, None)
-        return state
-
-    def __setstate__(self, state: dict) -> None:
-        self.__dict__.update(state)
-        self._bind_views()
+        return per_dim_goal_reward(achieved_goal, desired_goal, self._tol)
 
     # ------------------------------------------------------------ rendering
-    def set_render_subgoal(self, subgoal: np.ndarray | None, time_left: float | None = None) -> None:
-        """Also draw this subgoal ([angle, angular velocity]) as a magenta box where the mass would be."""
-        self._subgoal = None if subgoal is None else np.asarray(subgoal, dtype=np.float64).reshape(-1).copy()
-        self._time_left = None if time_left is None else float(time_left)
-
     def render(self):
-        """An RGB frame from a side camera: pendulum, yellow goal marker, magenta subgoal, time bar."""
+        """An RGB frame from a side camera: pendulum, yellow goal marker, magenta subgoal, time bar.
+
+        The subgoal ([angle, angular velocity], from ``set_render_subgoal``) is a magenta box where the
+        mass would be at its angle.
+        """
         if self.render_mode != "rgb_array":
             return None
         if self._renderer is None:
@@ -238,15 +212,10 @@ class PendulumEnv(gymnasium.Env):
             data.mocap_pos[self._subgoal_mocap] = mass_position(float(self._subgoal[0]))
             self._model.site_rgba[self._subgoal_site, 3] = 1.0
             if self._time_left is not None:
-                frac = min(max((self._time_left + 1.0) / 2.0, 0.0), 1.0)
+                frac = self._time_bar_fraction()
                 boxes.append((np.array([-0.5 + 0.5 * frac, 0.0, 1.3]), np.array([0.5 * frac + 1e-3, 0.01, 0.02]),
                               (1.0, 0.0, 1.0, 1.0)))
         else:
             self._model.site_rgba[self._subgoal_site, 3] = 0.0
         mujoco.mj_kinematics(self._model, data)
         return self._renderer.frame(data, boxes)
-
-    def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None

@@ -47,6 +47,7 @@ import numpy as np
 import pymunk
 from gymnasium import spaces
 
+from envs.common import check_ctor_args, rng_state
 from envs.hierarchy import HierarchyView
 from pymunk._chipmunk_cffi import ffi as _ffi, lib as _lib
 
@@ -135,12 +136,9 @@ class PlatformsEnv(gymnasium.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 60}
 
     def __init__(self, render_mode: str | None = None, goal_tolerance_scale: float = 1.0) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
-        if not (float(goal_tolerance_scale) > 0.0):
-            raise ValueError(f"goal_tolerance_scale must be > 0, got {goal_tolerance_scale!r}")
+        scale = check_ctor_args(render_mode, goal_tolerance_scale, self.metadata["render_modes"])
         self.render_mode = render_mode
-        self.goal_tolerance_scale = float(goal_tolerance_scale)
+        self.goal_tolerance_scale = scale
         self._tol = GOAL_RADIUS * self.goal_tolerance_scale
         inf = np.inf
         low = np.array([-1.0, -1.0, -1.0, -inf, -inf, -1.0, -1.0, -inf, -inf, -1.0, -1.0, -1.0, -1.0])
@@ -321,7 +319,7 @@ class PlatformsEnv(gymnasium.Env):
     def get_state(self) -> dict:
         """What carries over between episodes: np_random's state and the stale platform observation."""
         return {
-            "np_random": self.np_random.bit_generator.state,
+            "np_random": rng_state(self.np_random),
             "platform_obs": np.array(self._platform_obs, dtype=np.float64),
         }
 

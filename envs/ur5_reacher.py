@@ -29,7 +29,8 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from envs._mujoco_common import LazyRenderer, check_ctor_args, load_model, restore_rng, rng_state
+from envs._mujoco_common import LazyRenderer, MujocoGoalEnvMixin, load_model
+from envs.common import check_ctor_args, per_dim_goal_reward
 from envs.hierarchy import HierarchyView
 
 import mujoco  # noqa: E402  (imported after the GL backend choice in envs._mujoco_common)
@@ -111,7 +112,7 @@ _GOAL_MARKERS = ("end_goal_upper_arm", "end_goal_forearm", "end_goal_wrist")
 _SUBGOAL_MARKERS = ("subgoal_1_upper_arm", "subgoal_1_forearm", "subgoal_1_wrist")
 
 
-class UR5ReacherEnv(gymnasium.Env):
+class UR5ReacherEnv(MujocoGoalEnvMixin, gymnasium.Env):
     """The HAC UR5 reacher as a gymnasium goal env (see the module docstring)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 33}
@@ -142,11 +143,6 @@ class UR5ReacherEnv(gymnasium.Env):
         self._subgoal: np.ndarray | None = None
         self._time_left: float | None = None
         self._renderer: LazyRenderer | None = None
-
-    def _bind_views(self) -> None:
-        self._qpos = self._data.qpos
-        self._qvel = self._data.qvel
-        self._ctrl = self._data.ctrl
 
     # ------------------------------------------------------------------ core
     def _obs(self) -> dict[str, np.ndarray]:
@@ -206,37 +202,15 @@ class UR5ReacherEnv(gymnasium.Env):
 
     def compute_reward(self, achieved_goal, desired_goal, info=None):
         """0.0 where every ``|bound(q_i) - g_i| <= 10 deg * goal_tolerance_scale``, else -1.0."""
-        diff = np.abs(np.asarray(achieved_goal, dtype=np.float64) - np.asarray(desired_goal, dtype=np.float64))
-        success = np.all(diff <= self._tol, axis=-1)
-        return np.where(success, 0.0, -1.0) if np.ndim(success) else (0.0 if success else -1.0)
-
-    # ------------------------------------------------------------ state i/o
-    def get_state(self) -> dict:
-        """Only the RNG carries over between episodes (every reset starts from ``mj_resetData``)."""
-        return {"np_random": rng_state(self.np_random)}
-
-    def set_state(self, state: dict) -> None:
-        self.np_random = restore_rng(state["np_random"])
-
-    def __getstate__(self) -> dict:
-        state = self.__dict__.copy()
-        state["_renderer"] = None
-        for key in ("_qpos", "_qvel", "_ctrl"):
-            state.pop(key, None)
-        return state
-
-    def __setstate__(self, state: dict) -> None:
-        self.__dict__.update(state)
-        self._bind_views()
+        return per_dim_goal_reward(achieved_goal, desired_goal, self._tol)
 
     # ------------------------------------------------------------ rendering
-    def set_render_subgoal(self, subgoal: np.ndarray | None, time_left: float | None = None) -> None:
-        """Also draw this subgoal (its three joint angles) as magenta boxes at its joint positions."""
-        self._subgoal = None if subgoal is None else np.asarray(subgoal, dtype=np.float64).reshape(-1).copy()
-        self._time_left = None if time_left is None else float(time_left)
-
     def render(self):
-        """An RGB frame: the arm, yellow goal boxes, magenta subgoal boxes and a time-left bar."""
+        """An RGB frame: the arm, yellow goal boxes, magenta subgoal boxes and a time-left bar.
+
+        The subgoal's three joint angles (from ``set_render_subgoal``) are drawn as magenta boxes at
+        their joint positions.
+        """
         if self.render_mode != "rgb_array":
             return None
         if self._renderer is None:
@@ -249,14 +223,9 @@ class UR5ReacherEnv(gymnasium.Env):
             data.mocap_pos[self._subgoal_mocap] = joint_points(self._subgoal[:3])
             alpha = 1.0
             if self._time_left is not None:
-                frac = min(max((self._time_left + 1.0) / 2.0, 0.0), 1.0)
+                frac = self._time_bar_fraction()
                 boxes.append((np.array([-0.6, -0.6 + 0.6 * frac, 1.0]), np.array([0.01, 0.6 * frac + 1e-3, 0.02]),
                               (1.0, 0.0, 1.0, 1.0)))
         self._model.site_rgba[self._subgoal_sites, 3] = alpha
         mujoco.mj_kinematics(self._model, data)
         return self._renderer.frame(data, boxes)
-
-    def close(self) -> None:
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None

@@ -7,6 +7,7 @@ from typing import Callable
 
 import numpy as np
 
+from envs.checks._common import save_frame, steps_to_success
 from envs.drawbridge import DrawbridgeEnv, bridge_angle_deg
 from envs.fidelity import FidelityRow
 
@@ -46,15 +47,12 @@ def scripted_controller(env: DrawbridgeEnv | None = None) -> int | None:
     """
     env = env or DrawbridgeEnv()
     obs, _ = env.reset()
-    for k in range(env.max_episode_length):
+
+    def policy(k: int, obs: dict) -> np.ndarray:
         step_index = round((obs["observation"][0] + 1.0) * 500.0) + (1 if k > 0 else 0)
-        a = np.array([1.0 if step_index >= 254 else -1.0])
-        obs, _, terminated, truncated, _ = env.step(a)
-        if terminated:
-            return k + 1
-        if truncated:
-            return None
-    return None
+        return np.array([1.0 if step_index >= 254 else -1.0])
+
+    return steps_to_success(env, obs, policy, env.max_episode_length)
 
 
 def _nan(x) -> float:
@@ -85,15 +83,10 @@ def rows() -> list[FidelityRow]:
 
 def render_frame(path: str | Path = "results/envs/drawbridge.png") -> Path:
     """Write a mid-episode frame (ship waiting before the bridge opens) with a subgoal drawn."""
-    from PIL import Image
-
     env = DrawbridgeEnv(render_mode="rgb_array")
     env.reset(seed=0)
     policy = wait_then_sail(254)
     for k in range(560):
         env.step(np.array([policy(k)]))
     env.set_render_subgoal(np.array([0.9, 0.1, 0.8]), time_left=0.4)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(env.render()).save(path)
-    return path
+    return save_frame(env, path)

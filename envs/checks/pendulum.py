@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.checks._common import controller_rows as _controller_rows, save_frame, steps_to_success
 from envs.fidelity import FidelityRow
 from envs.pendulum import MAX_TORQUE, PendulumEnv, wrap_angle
 
@@ -86,24 +87,17 @@ def run_controller(seed: int, goal_tolerance_scale: float = 1.0) -> int | None:
     obs, _ = env.reset(seed=seed)
     goal = float(obs["desired_goal"][0])
     a = np.zeros(1)
-    for t in range(1, 1001):
+
+    def policy(k: int, obs: dict) -> np.ndarray:
         c, s, qd = obs["observation"]
         a[0] = controller_action(math.atan2(s, c), float(qd), goal)
-        obs, _, terminated, truncated, _ = env.step(a)
-        if terminated:
-            return t
-        if truncated:
-            return None
-    return None
+        return a
+
+    return steps_to_success(env, obs, policy, 1000)
 
 
 def controller_rows(seeds: tuple[int, ...] = (0, 1, 2, 3, 4)) -> list[FidelityRow]:
-    rows = []
-    for seed in seeds:
-        steps = run_controller(seed)
-        rows.append(FidelityRow(ENV, f"scripted swing-up reaches goal (seed {seed}, steps {steps})", 1.0,
-                                1.0 if steps is not None else 0.0, 0.0))
-    return rows
+    return _controller_rows(ENV, "scripted swing-up reaches goal", run_controller, seeds)
 
 
 def rows() -> list[FidelityRow]:
@@ -112,8 +106,6 @@ def rows() -> list[FidelityRow]:
 
 def render_frame(path: str | Path = "results/envs/pendulum.png") -> Path:
     """Write a mid-swing frame with goal (yellow) and a subgoal (magenta, with a time bar)."""
-    from PIL import Image
-
     env = PendulumEnv(render_mode="rgb_array")
     obs, _ = env.reset(seed=3)
     goal = float(obs["desired_goal"][0])
@@ -123,8 +115,4 @@ def render_frame(path: str | Path = "results/envs/pendulum.png") -> Path:
         a[0] = controller_action(math.atan2(s, c), float(qd), goal)
         obs, *_ = env.step(a)
     env.set_render_subgoal(np.array([2.2, 3.0]), time_left=0.3)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(env.render()).save(path)
-    env.close()
-    return path
+    return save_frame(env, path)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.checks._common import save_frame, steps_to_success
 from envs.fidelity import FidelityRow
 from envs.platforms import MAX_ACT_TIME, PlatformsEnv
 
@@ -149,14 +150,13 @@ def scripted_controller(env: PlatformsEnv | None = None, seed: int | None = 0) -
     obs, _ = env.reset(seed=seed)
     phase = "wait"
     act = np.zeros(1)
-    for k in range(env.max_episode_length):
+
+    def policy(k: int, obs: dict) -> np.ndarray:
+        nonlocal phase
         phase, act[0] = controller_action(phase, k, obs)
-        obs, _, terminated, truncated, _ = env.step(act)
-        if terminated:
-            return k + 1
-        if truncated:
-            return None
-    return None
+        return act
+
+    return steps_to_success(env, obs, policy, env.max_episode_length)
 
 
 # ------------------------------------------------------------------ rows
@@ -206,8 +206,6 @@ def rows() -> list[FidelityRow]:
 
 def render_frame(path: str | Path = "results/envs/platforms.png") -> Path:
     """Write a frame of the controller's run (ball riding platform1 up) with a timed subgoal drawn."""
-    from PIL import Image
-
     env = PlatformsEnv(render_mode="rgb_array")
     obs, _ = env.reset(seed=0)
     phase = "wait"
@@ -216,7 +214,4 @@ def render_frame(path: str | Path = "results/envs/platforms.png") -> Path:
         phase, act[0] = controller_action(phase, k, obs)
         obs, *_ = env.step(act)
     env.set_render_subgoal(np.array([-0.3, 0.455, -0.5, 0.0]), time_left=0.3)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(env.render()).save(path)
-    return path
+    return save_frame(env, path)

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from envs.checks._common import controller_rows as _controller_rows, save_frame, steps_to_success
 from envs.fidelity import FidelityRow
 from envs.ur5_reacher import (ACTION_HIGH, ACTION_LOW, INITIAL_ELBOW, INITIAL_LIFT, UR5ReacherEnv,
                               bound_angle, wrist_height)
@@ -90,23 +91,15 @@ def run_controller(seed: int, goal_tolerance_scale: float = 1.0) -> int | None:
     """Run the scripted controller on one seeded episode; steps to success or None."""
     env = UR5ReacherEnv(goal_tolerance_scale=goal_tolerance_scale)
     obs, _ = env.reset(seed=seed)
-    for t in range(1, 601):
-        a = controller_action(obs["observation"], obs["desired_goal"], env._data.qfrc_bias)
-        obs, _, terminated, truncated, _ = env.step(a)
-        if terminated:
-            return t
-        if truncated:
-            return None
-    return None
+
+    def policy(k: int, obs: dict) -> np.ndarray:
+        return controller_action(obs["observation"], obs["desired_goal"], env._data.qfrc_bias)
+
+    return steps_to_success(env, obs, policy, 600)
 
 
 def controller_rows(seeds: tuple[int, ...] = (0, 1, 2, 3, 4)) -> list[FidelityRow]:
-    rows = []
-    for seed in seeds:
-        steps = run_controller(seed)
-        rows.append(FidelityRow(ENV, f"scripted lift-then-pan reaches goal (seed {seed}, steps {steps})", 1.0,
-                                1.0 if steps is not None else 0.0, 0.0))
-    return rows
+    return _controller_rows(ENV, "scripted lift-then-pan reaches goal", run_controller, seeds)
 
 
 def rows() -> list[FidelityRow]:
@@ -115,8 +108,6 @@ def rows() -> list[FidelityRow]:
 
 def render_frame(path: str | Path = "results/envs/ur5reacher.png") -> Path:
     """Write a mid-episode frame: arm on its way, goal (yellow) and a subgoal (magenta) with a time bar."""
-    from PIL import Image
-
     env = UR5ReacherEnv(render_mode="rgb_array")
     obs, _ = env.reset(seed=2)
     goal = obs["desired_goal"]
@@ -125,8 +116,4 @@ def render_frame(path: str | Path = "results/envs/ur5reacher.png") -> Path:
         obs, *_ = env.step(a)
     sub = 0.5 * (bound_angle(obs["observation"][:3]) + goal)
     env.set_render_subgoal(np.concatenate([sub, np.zeros(3)]), time_left=0.2)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(env.render()).save(path)
-    env.close()
-    return path
+    return save_frame(env, path)
