@@ -107,6 +107,7 @@ class Trainer:
         self.wall_time = 0.0
         self.last_eval_wall = [0.0] * k
         self.last_eval_steps = [0] * k
+        self._reported_rows = 0
 
     # ----- the loop -----
 
@@ -185,6 +186,9 @@ class Trainer:
             self.finish()
 
     def progress_info(self) -> dict[str, Any]:
+        """Counters for progress displays; ``new_rows`` are the metric rows added since the last call."""
+        new_rows = self.metrics[self._reported_rows:]
+        self._reported_rows = len(self.metrics)
         steps = [m.total_step for m in self.members]
         last = {}
         for row in self.metrics[-len(self.members):]:
@@ -194,6 +198,7 @@ class Trainer:
             "eval_success": [last.get(i, {}).get("eval_success", float("nan")) for i in range(len(self.members))],
             "train_success": [last.get(i, {}).get("train_success", float("nan")) for i in range(len(self.members))],
             "epsilon": [m.srd.epsilon().tolist() for m in self.members],
+            "new_rows": new_rows,
         }
 
     # ----- the run folder -----

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
 import typer
 from rich.console import Console
@@ -101,6 +101,7 @@ def register(app: typer.Typer) -> None:
         set_: list[str] = typer.Option([], "--set", help="Override any preset value: key=value, e.g. low.lr=1e-3."),
         resume: Optional[Path] = typer.Option(None, help="Continue the run in this folder from its latest checkpoint."),
         quiet: bool = typer.Option(False, help="No live progress display."),
+        tensorboard: bool = typer.Option(False, help="Also log metrics to RUN_DIR/tensorboard (needs tensorboard)."),
     ) -> None:
         """Train HAC or HiTS (optionally with ASRD) with the original hyperparameters."""
         from asrd.trainer import train as run_training
@@ -131,15 +132,27 @@ def register(app: typer.Typer) -> None:
                 console.print(f"{run_dir} is already finished (DONE); nothing to do.")
                 return
             console.print(f"run folder: {run_dir}  ({cfg.n_members} member(s), {cfg.steps:,} steps each)")
-            if quiet:
-                run_training(cfg, run_dir, None, warn=console.print)
+            hooks: list[Callable[[dict[str, Any]], None]] = []
+            if tensorboard:
+                from asrd.tensorboard import TensorBoardLogger
+
+                hooks.append(TensorBoardLogger(run_dir / "tensorboard", cfg.n_members))
+            view = None if quiet else ProgressView(cfg.env, cfg.algo)
+            if view is not None:
+                hooks.append(view)
+
+            def progress(info: dict[str, Any]) -> None:
+                for hook in hooks:
+                    hook(info)
+
+            if view is None:
+                run_training(cfg, run_dir, progress, warn=console.print)
             else:
-                view = ProgressView(cfg.env, cfg.algo)
                 with view.live:
-                    run_training(cfg, run_dir, view, warn=console.print)
+                    run_training(cfg, run_dir, progress, warn=console.print)
         except (ConfigError, envs.UnknownEnvError, CheckpointError) as exc:
             fail(str(exc))
-        except ValueError as exc:
+        except (ValueError, RuntimeError) as exc:
             fail(str(exc).splitlines()[0])
         summary = runs.read_summary(run_dir)
         console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
