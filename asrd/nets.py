@@ -46,7 +46,7 @@ def mlp_forward(params: Sequence[torch.Tensor], x: torch.Tensor, n_layers: int |
     for i in range(n):
         x = torch.baddbmm(params[2 * i + 1], x, params[2 * i])
         if n_layers is not None or i < last:
-            x = torch.relu(x)
+            x = x.relu_()
     return x
 
 
@@ -66,7 +66,7 @@ def mlp_forward_cached(params: Sequence[torch.Tensor], x: torch.Tensor) -> tuple
     inputs = [x]
     n = len(params) // 2
     for i in range(n - 1):
-        x = torch.relu(torch.baddbmm(params[2 * i + 1], x, params[2 * i]))
+        x = torch.baddbmm(params[2 * i + 1], x, params[2 * i]).relu_()
         inputs.append(x)
     return torch.baddbmm(params[-1], x, params[-2]), inputs
 
