@@ -120,15 +120,14 @@ class Collector:
         self.low_idx = list(levels.view.low_obs_indices)
 
     def _reset(self, member: Member, training: bool) -> _Running:
+        """Reset the member's training or evaluation env; its first reset is seeded from the member's stream."""
         env = member.env if training else member.eval_env
-        if training and not member.env_seeded:
-            obs, _ = env.reset(seed=int(member.rng.integers(2**31)))
+        seeded = member.env_seeded if training else member.eval_env_seeded
+        obs, _ = env.reset() if seeded else env.reset(seed=int(member.rng.integers(2**31)))
+        if training:
             member.env_seeded = True
-        elif not training and not member.eval_env_seeded:
-            obs, _ = env.reset(seed=int(member.rng.integers(2**31)) + 1)
-            member.eval_env_seeded = True
         else:
-            obs, _ = env.reset()
+            member.eval_env_seeded = True
         return _Running(member=member, env=env, obs=obs)
 
     def run(self, members: list[Member], training: bool,
@@ -241,7 +240,7 @@ class Collector:
             member.subgoal_log.append((member.total_step, np.abs(achieved_sub - s.subgoal), child_achieved,
                                        epsilon.copy()))
             member.srd.record(distances)
-        top_done = bool(terminated) or env_done or (lv.top_budget is not None and s.n_subgoals >= lv.top_budget)
+        top_done = env_done or (lv.top_budget is not None and s.n_subgoals >= lv.top_budget)
         if not top_done:
             s.need_subgoal = True
             return
