@@ -1,6 +1,6 @@
 """PendulumHAC-v1: the HAC inverted pendulum (MuJoCo), swing up and hold near upright.
 
-Original behaviour (HAC ``Environment`` + ``GymWrapper`` on mujoco-py):
+Original behaviour:
 - One env step sets ``ctrl = a`` and runs 10 MuJoCo steps of 2 ms (0.02 s per env step).
 - q = 0 is upright, q = pi hangs down. The motor gives at most 2 N*m while gravity gives up to
   4.905 N*m, so the pendulum must be swung up.

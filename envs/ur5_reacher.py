@@ -1,6 +1,6 @@
 """UR5Reacher-v1: the HAC three-joint UR5 reacher (MuJoCo), reach target joint angles.
 
-Original behaviour (HAC ``Environment`` + ``GymWrapper`` on mujoco-py):
+Original behaviour:
 - One env step sets ``ctrl = a`` and runs 15 MuJoCo steps of 2 ms (0.03 s per env step).
 - The actuators are velocity servos: torque ``clamp(10 (u - qdot), +-150)`` plus a passive joint
   damping of ``10 qdot``, so an unloaded joint settles at ``qdot = u / 2``.

@@ -4,7 +4,7 @@
 # x SRD multiplier (the authors' SRD scaled by this factor). Window length 1000 throughout.
 # 4 envs x 2 algorithms x 4 SRD variants x 5 multipliers x 5 seeds = 800 runs.
 #
-# `reported` is read from the paper text (/work/shared/seeds/asrd-paper.txt, Table 1); the OCR mangles
+# `reported` is read from the text of the paper's Table 1; its text extraction mangles
 # several algorithm names ("IIITC", "HIIS", "нас", "IIAC", "inte", "mis") and the fixed-SRD marker of
 # two UR5Reacher rows ("•", "AIND"); the row order is Drawbridge HAC (-, .1, .25, .5), Drawbridge HiTS,
 # Pendulum HAC, Pendulum HiTS, Platforms HAC, Platforms HiTS, UR5Reacher HAC, UR5Reacher HiTS.

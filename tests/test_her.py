@@ -1,4 +1,4 @@
-"""Value tests of asrd.her and asrd.hierarchy against spec §2.2-§2.3, §3.3-§3.6 and P2-P7, P21.
+"""Value tests of asrd.her and asrd.hierarchy: every transition kind the original writes, by value.
 
 Episodes are hand-built with values that are exact in binary (multiples of 1/8), so the expected
 "reached" table is written out by hand. Each output row is decoded back to its source index i
@@ -421,7 +421,7 @@ def test_top_testing_transitions(timed: bool) -> None:
 
 @pytest.mark.parametrize("timed", [False, True])
 def test_top_testing_transition_done_when_env_goal_reached(timed: bool) -> None:
-    """P21: a flagged subgoal whose child 'failed' while the env goal was reached gets done = True."""
+    """A flagged subgoal whose child 'failed' while the env goal was reached gets done = True."""
     ep = top_episode(timed, [True, True, True])
     out = her.top_transitions(ep, env_goal_reached, "future", 0, np.random.default_rng(0), PENALTY, W, timed=timed)
     testing, _, _ = classify_top(out)

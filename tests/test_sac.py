@@ -1,8 +1,8 @@
-"""Value tests of asrd.sac and asrd.learner.grad_steps against spec §4 (P10, P11, P13).
+"""Value tests of asrd.sac and asrd.learner.grad_steps against the SAC the original runs used.
 
 The SAC step is compared with an independent reference written with plain torch tensors and
-torch.optim.Adam, following §4.3 literally (critic 1 and 2 on MSE, then the actor with the
-just-updated critics, then α, then Polyak).
+torch.optim.Adam, in the original order (critic 1 and 2 on MSE, then the actor with the
+just-updated critics, then α, then Polyak once per gradient step).
 """
 
 from __future__ import annotations
@@ -146,7 +146,7 @@ def test_masked_member_sac_state_unchanged() -> None:
 
 
 # =====================================================================================
-# One SAC step against an independent reference (§4.3)
+# One SAC step against an independent reference
 # =====================================================================================
 
 def _ref_mlp(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
@@ -160,7 +160,7 @@ def _ref_mlp(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
 
 
 class RefSAC:
-    """Plain single-member SAC (tianshou 0.3.1 order), initialised from a BatchedSAC's member 0."""
+    """Plain single-member SAC in the original's update order, initialised from a BatchedSAC's member 0."""
 
     def __init__(self, sac: BatchedSAC, cfg: LevelConfig) -> None:
         self.cfg = cfg
@@ -315,7 +315,7 @@ def test_force_negative_critics(bias: float) -> None:
 
 
 # =====================================================================================
-# learner.grad_steps (§4.6, P11)
+# learner.grad_steps: int(g · Δ) at the end of each training episode
 # =====================================================================================
 
 def replay_with(n: int) -> ReplayBuffer:

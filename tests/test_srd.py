@@ -1,4 +1,4 @@
-"""Value tests of asrd.srd against the ASRD paper (§4, Algorithm 1, Eq. 2) and spec §7.
+"""Value tests of asrd.srd against the ASRD paper (§4, Algorithm 1, Eq. 2).
 
 Every expected value is derived by hand in the test (numpy's default 'linear' quantile of the
 data 1..N at order q is 1 + (N − 1)·q), not by re-running the implementation's formula.
