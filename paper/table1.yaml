@@ -58,3 +58,13 @@ reported:
   - {env: ur5reacher, algo: hits, quantile: 0.1,  values: ["100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0"]}
   - {env: ur5reacher, algo: hits, quantile: 0.25, values: ["100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0"]}
   - {env: ur5reacher, algo: hits, quantile: 0.5,  values: ["100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0"]}
+budgets:
+  # One column of the table at the paper's budget that a 2-core machine affords in under an hour:
+  # Drawbridge HAC at SRD multiplier 1 (the paper's headline cell), all four SRD variants, 3 seeds,
+  # 12 members in one process.
+  drawbridge-hac-m1:
+    description: "paper steps; Drawbridge HAC, SRD multiplier 1 only, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {env: [drawbridge], algo: [hac], srd_multiplier: [1]}
+    members_per_process: 12

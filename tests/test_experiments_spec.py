@@ -182,7 +182,7 @@ def test_yaml_syntax_error_and_missing_file(tmp_path: Path) -> None:
 def test_unknown_budget_is_one_line(tmp_path: Path) -> None:
     result = CliRunner().invoke(app, ["sweep", str(PAPER / "table1.yaml"), "--budget", "smok", "--dry-run"])
     assert result.exit_code == 2
-    assert "budget: expected one of paper, short, smoke (did you mean 'smoke'?)" in result.output
+    assert "budget: expected one of paper, short, smoke, drawbridge-hac-m1 (did you mean 'smoke'?)" in result.output
 
 
 def test_dry_run_prints_grid_and_costs(tmp_path: Path) -> None:
@@ -192,3 +192,13 @@ def test_dry_run_prints_grid_and_costs(tmp_path: Path) -> None:
     assert "1,290,000,000" in result.output  # paper agent-env-steps
     for budget in ("paper", "short", "smoke"):
         assert budget in result.output
+
+
+def test_budget_can_restrict_env_and_algo() -> None:
+    spec = load_spec(paper_dir() / "table1.yaml")
+    plan = grid.expand(spec, spec.budget("drawbridge-hac-m1"))
+    cells = {(r.env, r.algo, r.member["quantile"], r.member["srd_multiplier"]) for r in plan.runs}
+    assert len(plan.runs) == 12 and len(plan.processes) == 1
+    assert cells == {("drawbridge", "hac", q, 1.0) for q in (None, 0.1, 0.25, 0.5)}
+    assert sorted({r.member["seed"] for r in plan.runs}) == [0, 1, 2]
+    assert all(r.steps == 500_000 for r in plan.runs)

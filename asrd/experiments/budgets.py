@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable
 
 MEMBER_AXES = ("quantile", "srd_multiplier", "window", "goal_tolerance_scale")
+RESTRICT_AXES = ("env", "algo") + MEMBER_AXES
 BUDGET_FIELDS = ("description", "steps", "steps_scale", "seeds", "restrict", "overrides", "members_per_process")
 
 
@@ -29,7 +30,7 @@ class Budget:
 
     ``steps`` (absolute env steps per run) wins over ``steps_scale`` (fraction of the preset's
     steps); ``seeds`` None keeps the spec's seeds, an int keeps the first n of them;
-    ``restrict`` maps a member axis to the values kept; ``overrides`` are dotted config keys
+    ``restrict`` maps a grid axis (env, algo or a member axis) to the values kept; ``overrides`` are dotted config keys
     applied to every run; ``members_per_process`` bounds the members of one trainer process.
     """
 
@@ -124,11 +125,11 @@ def parse_budget(name: str, data: Any, prefix: str, suggest: Callable[[str, list
         raise BudgetError(f"{prefix}.seeds", "null or a positive integer (keep the first n seeds)", seeds)
     restrict = data.get("restrict") or {}
     if not isinstance(restrict, dict):
-        raise BudgetError(f"{prefix}.restrict", "a mapping of member axis to a list of values", restrict)
+        raise BudgetError(f"{prefix}.restrict", "a mapping of grid axis to a list of values", restrict)
     parsed: dict[str, tuple[Any, ...]] = {}
     for axis, values in restrict.items():
-        if axis not in MEMBER_AXES:
-            raise BudgetError(f"{prefix}.restrict.{axis}", f"one of {', '.join(MEMBER_AXES)}{suggest(str(axis), list(MEMBER_AXES))}", axis)
+        if axis not in RESTRICT_AXES:
+            raise BudgetError(f"{prefix}.restrict.{axis}", f"one of {', '.join(RESTRICT_AXES)}{suggest(str(axis), list(RESTRICT_AXES))}", axis)
         if not isinstance(values, list) or not values:
             raise BudgetError(f"{prefix}.restrict.{axis}", "a non-empty list of values", values)
         parsed[axis] = tuple(values)

@@ -143,7 +143,10 @@ def run_id(env: str, algo: str, overrides: dict[str, Any], member: dict[str, Any
 
 def _keep(cell: dict[str, Any], budget: Budget) -> bool:
     for axis, values in budget.restrict.items():
-        allowed = [None if v is None else (float(v) if axis != "window" else int(v)) for v in values]
+        if axis in ("env", "algo"):
+            allowed: list[Any] = [str(v) for v in values]
+        else:
+            allowed = [None if v is None else (float(v) if axis != "window" else int(v)) for v in values]
         if cell[axis] not in allowed:
             return False
     return True
