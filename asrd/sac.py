@@ -20,7 +20,6 @@ its own batch mean; the losses are summed over members, which keeps the gradient
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -66,16 +65,25 @@ class MaskedAdam:
         self.step_count = torch.zeros(param.shape[0], 1, dtype=torch.float64)
 
     @torch.no_grad()
-    def step(self, grad: torch.Tensor, mask: torch.Tensor) -> None:
-        """Update the rows where ``mask`` (shape ``(M, 1)``, bool) is true; leave the others untouched."""
+    def step(self, grad: torch.Tensor, mask: torch.Tensor, all_active: bool = False) -> None:
+        """Update the rows where ``mask`` (shape ``(M, 1)``, bool) is true; leave the others untouched.
+
+        ``all_active`` (every row of ``mask`` true) takes an in-place path with fewer operations;
+        both paths evaluate the same expressions, so an active row gets the same bits either way.
+        """
         self.step_count += mask.double()
+        steps = self.step_count.clamp(min=1)
+        bc1 = (1 - self.b1 ** steps).float()
+        bc2_sqrt = (1 - self.b2 ** steps).sqrt().float()
+        if all_active:
+            self.m.lerp_(grad, 1 - self.b1)
+            self.v.mul_(self.b2).add_((1 - self.b2) * grad * grad)
+            self.param.sub_((self.lr / bc1) * self.m / (self.v.sqrt() / bc2_sqrt + self.eps))
+            return
         m_new = torch.lerp(self.m, grad, 1 - self.b1)
         v_new = self.v * self.b2 + (1 - self.b2) * grad * grad
         self.m = torch.where(mask, m_new, self.m)
         self.v = torch.where(mask, v_new, self.v)
-        steps = self.step_count.clamp(min=1)
-        bc1 = (1 - self.b1 ** steps).float()
-        bc2_sqrt = (1 - self.b2 ** steps).sqrt().float()
         update = (self.lr / bc1) * self.m / (self.v.sqrt() / bc2_sqrt + self.eps)
         self.param.sub_(torch.where(mask, update, torch.zeros_like(update)))
 
@@ -84,13 +92,6 @@ class MaskedAdam:
 
     def load_state_dict(self, state: dict) -> None:
         self.m, self.v, self.step_count = state["m"].clone(), state["v"].clone(), state["step"].clone()
-
-
-@dataclass
-class UpdateStats:
-    critic_loss: float
-    actor_loss: float
-    alpha: float
 
 
 class BatchedSAC:
@@ -181,6 +182,7 @@ class BatchedSAC:
         cfg, k, n_act = self.cfg, self.k, self.act_dim
         mask_k = torch.as_tensor(mask, dtype=torch.bool).view(k, 1)
         mask_2k = mask_k.repeat_interleave(2, dim=0)
+        all_active = bool(np.all(mask))
         obs, act, rew, done, obs_next = batch["obs"], batch["act"], batch["rew"], batch["done"], batch["obs_next"]
         batch_size = obs.shape[1]
         actor_p, critic_p = self.actor.views(), self.critic.views()
@@ -198,7 +200,7 @@ class BatchedSAC:
         if cfg.force_negative:
             dz = dz * torch.sigmoid(-z)
         grad_critic, _ = mlp_backward(critic_p, inputs, dz.unsqueeze(-1))
-        self.critic_opt.step(grad_critic, mask_2k)
+        self.critic_opt.step(grad_critic, mask_2k, all_active)
 
         # actor: mean(α log π(ã|s) − min Q(s, ã)) with the just-updated critics
         out, actor_inputs = mlp_forward_cached(actor_p, obs)
@@ -225,18 +227,21 @@ class BatchedSAC:
         d_sigma = d_x * noise_now - alpha_b / sigma
         d_s = d_sigma * s_exp * ((s_exp >= SIGMA_MIN) & (s_exp <= SIGMA_MAX))
         grad_actor, _ = mlp_backward(actor_p, actor_inputs, torch.cat([d_mu, d_s], dim=-1))
-        self.actor_opt.step(grad_actor, mask_k)
+        self.actor_opt.step(grad_actor, mask_k, all_active)
         self._numpy_actor = None
 
         # α: loss −mean(log α · (log π + H_target)), log π detached
         if self.alpha_opt is not None:
             grad_alpha = -(logp + self.target_entropy).mean(dim=-1, keepdim=True)
-            self.alpha_opt.step(grad_alpha, mask_k)
+            self.alpha_opt.step(grad_alpha, mask_k, all_active)
             self.alpha = self.log_alpha.exp()
 
         # Polyak averaging of the target critics, once per gradient step
-        polyak = torch.lerp(self.critic_target, self.critic.flat, cfg.tau)
-        self.critic_target = torch.where(mask_2k, polyak, self.critic_target)
+        if all_active:
+            self.critic_target.lerp_(self.critic.flat, cfg.tau)
+        else:
+            polyak = torch.lerp(self.critic_target, self.critic.flat, cfg.tau)
+            self.critic_target = torch.where(mask_2k, polyak, self.critic_target)
 
     # ----- checkpointing -----
 
