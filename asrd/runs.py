@@ -167,3 +167,9 @@ def list_checkpoints(run_dir: Path) -> list[CheckpointRef]:
 def prune_checkpoints(run_dir: Path, keep: int = 2) -> None:
     for ref in list_checkpoints(run_dir)[keep:]:
         ref.path.unlink(missing_ok=True)
+
+
+def window_means(rows: list[dict[str, float]], member: int, lo: float, hi: float, key: str) -> float:
+    """Mean of ``key`` over a member's evaluation rows with ``lo ≤ env_steps ≤ hi``."""
+    values = [r[key] for r in rows if r["member"] == member and lo <= r["env_steps"] <= hi and r[key] == r[key]]
+    return float(np.mean(values)) if values else float("nan")

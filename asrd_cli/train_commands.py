@@ -184,3 +184,32 @@ def register(app: typer.Typer) -> None:
         if gif is not None:
             n = record_gif(trainer, gif)
             console.print(f"wrote {gif} ({n} frames)")
+
+    @app.command()
+    def summarize(
+        run_dirs: list[Path] = typer.Argument(..., help="Run folders written by asrd train."),
+        from_step: Optional[int] = typer.Option(None, help="Window start (env steps); default: the last 10%."),
+        to_step: Optional[int] = typer.Option(None, help="Window end (env steps); default: the run's steps."),
+        out: Optional[Path] = typer.Option(None, help="Also write the table as Markdown here."),
+    ) -> None:
+        """Per member: mean eval and train success over a window of env steps (default: the paper's last 10%)."""
+        lines = ["| run | member | seed | quantile | window (env steps) | evaluations | mean eval success | mean train success |",
+                 "|---|---|---|---|---|---|---|---|"]
+        for run_dir in run_dirs:
+            if not (run_dir / "config.yaml").exists():
+                fail(f"run_dirs: {run_dir} is not a run folder (no config.yaml)")
+            config = runs.read_config(run_dir)
+            rows = runs.read_metrics(run_dir)
+            hi = to_step if to_step is not None else config["steps"]
+            lo = from_step if from_step is not None else (1 - runs.FINAL_FRACTION) * config["steps"]
+            for i, member in enumerate(config["members"]):
+                n = sum(1 for r in rows if r["member"] == i and lo <= r["env_steps"] <= hi)
+                ev = runs.window_means(rows, i, lo, hi, "eval_success")
+                tr = runs.window_means(rows, i, lo, hi, "train_success")
+                lines.append(f"| {run_dir.name} | {i} | {member['seed']} | {member['quantile']} | {lo:,.0f}–{hi:,.0f} | "
+                             f"{n} | {ev:.3f} | {tr:.3f} |")
+        text = "\n".join(lines) + "\n"
+        typer.echo(text)
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(text)

@@ -52,3 +52,23 @@ def test_tensorboard_logging_writes_eval_scalars(tmp_path: Path) -> None:
     assert "charts/eval_success_rate" in tags and "asrd/epsilon_0" in tags
     steps = [e.step for e in acc.Scalars("charts/eval_success_rate")]
     assert steps == sorted(steps) and steps[-1] == 2000
+
+
+def test_summarize_averages_a_window_of_evaluations(tmp_path: Path) -> None:
+    from asrd import runs
+
+    cfg = resolve("drawbridge", "hits", {"steps": 1000}, [{"seed": 7}])
+    runs.write_config(tmp_path, cfg.to_dict())
+    rows = [{"member": 0, "round": i, "env_steps": s, "train_episodes": i, "eval_success": e, "train_success": t,
+             "eval_return": -1.0, "n_subgoals": 5.0, "mean_subgoal_distance": 0.1, "steps_per_s": 1.0,
+             "wall_time_s": 1.0, "eps_0": 0.1, "eps_1": 0.05, "eps_2": 0.2}
+            for i, (s, e, t) in enumerate([(500, 1.0, 0.0), (850, 0.0, 0.5), (900, 1.0, 1.0), (1000, 1.0, 0.5)])]
+    runs.write_metrics(tmp_path, rows, 3)
+    out = tmp_path / "window.md"
+    result = CliRunner().invoke(app, ["summarize", str(tmp_path), "--from-step", "800", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    line = [ln for ln in out.read_text().splitlines() if ln.startswith(f"| {tmp_path.name} ")][0]
+    cells = [c.strip() for c in line.strip("|").split("|")]
+    assert cells[5] == "3" and cells[6] == "0.667" and cells[7] == "0.667"
+    default = CliRunner().invoke(app, ["summarize", str(tmp_path)])  # the paper's last 10%: 900 and 1000
+    assert "| 2 | 1.000 | 0.750 |" in default.output
