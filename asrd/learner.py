@@ -6,8 +6,8 @@ learn call (Δ = 1 on the first call; the fraction is dropped, not carried over)
 only if the level's buffer holds at least ``batch_size`` transitions and the member's total step
 count exceeds ``learning_starts``; a skipped call is not made up later.
 
-With K members, member k needs n_k steps; ``max(n_k)`` batched steps run, each with a mask, and a
-masked-out member's parameters, optimiser state and random stream stay untouched.
+With K members, member k needs n_k steps per level; step u runs batched for the members with
+n_k > u. A member that takes no part keeps its parameters, optimiser state and random stream.
 """
 
 from __future__ import annotations
@@ -53,25 +53,32 @@ def _batch(members: list[Member], replay_of, active: np.ndarray, batch_size: int
     return batch, torch.from_numpy(noise_next), torch.from_numpy(noise_now)
 
 
-def learn_level(members: list[Member], counts: np.ndarray, sac: BatchedSAC, level: LevelConfig, replay_of) -> None:
-    """Run ``max(counts)`` masked batched SAC steps; member k takes part in its first counts[k]."""
-    for step in range(int(counts.max(initial=0))):
-        active = counts > step
-        batch, noise_next, noise_now = _batch(members, replay_of, active, level.batch_size, sac.obs_dim,
-                                              sac.act_dim, sac)
-        sac.update(batch, noise_next, noise_now, active)
+def update_once(members: list[Member], active: np.ndarray, sac: BatchedSAC, level: LevelConfig, replay_of) -> None:
+    """One masked batched SAC step of one level for the members where ``active`` is true."""
+    batch, noise_next, noise_now = _batch(members, replay_of, active, level.batch_size, sac.obs_dim, sac.act_dim, sac)
+    sac.update(batch, noise_next, noise_now, active)
+
+
+def burst_sizes(member: Member, top_cfg: LevelConfig, low_cfg: LevelConfig) -> tuple[int, int]:
+    """(low, top) gradient steps of a member at the end of a training episode; records the learn call."""
+    counts = (grad_steps(low_cfg, member.replay_low, member.total_step, member.last_learn_step),
+              grad_steps(top_cfg, member.replay_top, member.total_step, member.last_learn_step))
+    member.last_learn_step = member.total_step
+    return counts
 
 
 def learn(members: list[Member], trained: list[bool], top: BatchedSAC, low: BatchedSAC,
           top_cfg: LevelConfig, low_cfg: LevelConfig) -> None:
-    """The end-of-episode learning burst of every member that trained in this round."""
-    k = len(members)
-    counts_low, counts_top = np.zeros(k, np.int64), np.zeros(k, np.int64)
+    """The end-of-episode learning burst of every member that trained in this round.
+
+    Member k takes its n_k steps per level; step u of a level runs for the members with n_k > u,
+    batched together, so the burst costs Σ n_k member-steps, not K · max n_k.
+    """
+    counts = np.zeros((2, len(members)), np.int64)
     for m in members:
-        if not trained[m.index]:
-            continue
-        counts_low[m.index] = grad_steps(low_cfg, m.replay_low, m.total_step, m.last_learn_step)
-        counts_top[m.index] = grad_steps(top_cfg, m.replay_top, m.total_step, m.last_learn_step)
-        m.last_learn_step = m.total_step
-    learn_level(members, counts_low, low, low_cfg, lambda m: m.replay_low)
-    learn_level(members, counts_top, top, top_cfg, lambda m: m.replay_top)
+        if trained[m.index]:
+            counts[:, m.index] = burst_sizes(m, top_cfg, low_cfg)
+    for level, sac, cfg, replay_of in ((0, low, low_cfg, lambda m: m.replay_low),
+                                       (1, top, top_cfg, lambda m: m.replay_top)):
+        for step in range(int(counts[level].max(initial=0))):
+            update_once(members, counts[level] > step, sac, cfg, replay_of)

@@ -73,10 +73,10 @@ def mlp_forward_cached(params: Sequence[torch.Tensor], x: torch.Tensor) -> tuple
 
 def mlp_backward(params: Sequence[torch.Tensor], inputs: Sequence[torch.Tensor], grad_out: torch.Tensor,
                  input_columns: slice | None = None,
-                 param_grads: bool = True) -> tuple[torch.Tensor | None, torch.Tensor | None]:
+                 param_grads: bool = True) -> tuple[list[torch.Tensor] | None, torch.Tensor | None]:
     """Hand-written backward pass of ``mlp_forward_cached``.
 
-    Returns the parameter gradients flattened like ``FlatParams`` (``(M, P)``, or None when
+    Returns the parameter gradients ``[dW0, db0, ...]`` each flattened to ``(M, size)`` (None when
     ``param_grads`` is false) and, if ``input_columns`` is given, the gradient with respect to those
     columns of the input. A ReLU passes gradient where its output is positive, as autograd's does.
     """
@@ -93,4 +93,4 @@ def mlp_backward(params: Sequence[torch.Tensor], inputs: Sequence[torch.Tensor],
             dz = torch.ops.aten.threshold_backward(torch.bmm(dz, params[2 * i].transpose(1, 2)), inputs[i], 0.0)
         elif input_columns is not None:
             grad_input = torch.bmm(dz, params[0][:, input_columns, :].transpose(1, 2))
-    return (torch.cat(grads, dim=1) if param_grads else None), grad_input
+    return (grads if param_grads else None), grad_input

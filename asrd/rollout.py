@@ -69,12 +69,13 @@ class EpisodeResult:
 
 
 @dataclass
-class _Running:
-    """One member's state within the current episode."""
+class Running:
+    """One member's state within its current episode (training or evaluation)."""
 
     member: Member
     env: Any
     obs: dict
+    training: bool
     ep_step: int = 0
     env_return: float = 0.0
     success: bool = False
@@ -102,6 +103,10 @@ class _Running:
     done: bool = False
     budget_exhausted: bool = False
 
+    def result(self) -> EpisodeResult:
+        return EpisodeResult(self.member.index, self.success, self.env_return, self.ep_step, self.n_subgoals,
+                             self.distances, self.budget_exhausted)
+
 
 def _top_observation(obs: dict) -> np.ndarray:
     return np.concatenate([obs["desired_goal"], obs["observation"]])
@@ -118,8 +123,12 @@ class Collector:
         self.act_scale = (levels.env_act_high - levels.env_act_low) / 2
         self.act_mid = (levels.env_act_high + levels.env_act_low) / 2
         self.low_idx = list(levels.view.low_obs_indices)
+        self.top_obs_buf = np.zeros((self.k, levels.top_obs_dim), np.float32)
+        self.low_obs_buf = np.zeros((self.k, levels.low_obs_dim), np.float32)
+        self.top_noise = np.zeros((self.k, levels.top_act_dim), np.float32)
+        self.low_noise = np.zeros((self.k, levels.low_act_dim), np.float32)
 
-    def _reset(self, member: Member, training: bool) -> _Running:
+    def start(self, member: Member, training: bool) -> Running:
         """Reset the member's training or evaluation env; its first reset is seeded from the member's stream."""
         env = member.env if training else member.eval_env
         seeded = member.env_seeded if training else member.eval_env_seeded
@@ -128,57 +137,59 @@ class Collector:
             member.env_seeded = True
         else:
             member.eval_env_seeded = True
-        return _Running(member=member, env=env, obs=obs)
+        return Running(member=member, env=env, obs=obs, training=training)
 
     def run(self, members: list[Member], training: bool,
             observer: Callable[[Any], None] | None = None) -> list[EpisodeResult]:
-        """One episode of each given member; training episodes store, evaluation ones do not.
+        """One episode of each given member, in lockstep; training episodes store, evaluation ones do not.
 
         ``observer``, if given, is called after every env step with the member's running state
         (its ``env``, ``subgoal`` and ``time_left``), e.g. to render frames.
         """
-        cfg, lv = self.cfg, self.levels
-        states = [self._reset(m, training) for m in members]
-        top_obs_buf = np.zeros((self.k, lv.top_obs_dim), np.float32)
-        low_obs_buf = np.zeros((self.k, lv.low_obs_dim), np.float32)
-        top_noise = np.zeros((self.k, lv.top_act_dim), np.float32)
-        low_noise = np.zeros((self.k, lv.low_act_dim), np.float32)
+        states = [self.start(m, training) for m in members]
         while True:
             running = [s for s in states if not s.done]
             if not running:
-                break
-            # 1. who acts: the top level for members whose subgoal ended
-            choosing = [s for s in running if s.need_subgoal]
-            if choosing:
-                for s in choosing:
-                    top_obs_buf[s.member.index] = _top_observation(s.obs)
-                    if training:
-                        top_noise[s.member.index] = s.member.rng.standard_normal(lv.top_act_dim)
-                actions = self.top.act(top_obs_buf, top_noise if training else None)
-                for s in choosing:
-                    self._new_subgoal(s, actions[s.member.index], training)
-            # the low level acts for every running member
-            for s in running:
-                i = s.member.index
-                low_obs_buf[i] = lv.low_observation(s.subgoal, s.obs["observation"], s.time_left)
-                if training:
-                    low_noise[i] = 0.0 if s.deterministic_child else s.member.rng.standard_normal(lv.low_act_dim)
-            low_actions = self.low.act(low_obs_buf, low_noise if training else None)
-            # 2. the envs step; 3./4. who ended, and what each level records
-            for s in running:
-                u = low_actions[s.member.index]
-                if training and not s.deterministic_child and s.member.rng.random() < cfg.fully_random_fraction:
-                    u = s.member.rng.uniform(-1.0, 1.0, lv.low_act_dim)
-                self._env_step(s, np.asarray(u, np.float64), training)
-                if observer is not None:
-                    observer(s)
-        return [EpisodeResult(s.member.index, s.success, s.env_return, s.ep_step, s.n_subgoals, s.distances,
-                              s.budget_exhausted) for s in states]
+                return [s.result() for s in states]
+            self.step(running, observer)
 
-    def _new_subgoal(self, s: _Running, action: np.ndarray, training: bool) -> None:
+    def step(self, running: list[Running], observer: Callable[[Any], None] | None = None) -> None:
+        """One env step of every given running episode; each is a training or an evaluation episode.
+
+        Evaluation rows act deterministically (tanh μ) and never take random actions.
+        """
+        lv = self.levels
+        # 1. who acts: the top level for members whose subgoal ended
+        choosing = [s for s in running if s.need_subgoal]
+        if choosing:
+            for s in choosing:
+                i = s.member.index
+                self.top_obs_buf[i] = _top_observation(s.obs)
+                self.top_noise[i] = s.member.rng.standard_normal(lv.top_act_dim) if s.training else 0.0
+            actions = self.top.act(self.top_obs_buf, self.top_noise)
+            for s in choosing:
+                self._new_subgoal(s, actions[s.member.index])
+        # the low level acts for every running member
+        for s in running:
+            i = s.member.index
+            self.low_obs_buf[i] = lv.low_observation(s.subgoal, s.obs["observation"], s.time_left)
+            stochastic = s.training and not s.deterministic_child
+            self.low_noise[i] = s.member.rng.standard_normal(lv.low_act_dim) if stochastic else 0.0
+        low_actions = self.low.act(self.low_obs_buf, self.low_noise)
+        # 2. the envs step; 3./4. who ended, and what each level records
+        for s in running:
+            u = low_actions[s.member.index]
+            if s.training and not s.deterministic_child and s.member.rng.random() < self.cfg.fully_random_fraction:
+                u = s.member.rng.uniform(-1.0, 1.0, lv.low_act_dim)
+            self._env_step(s, np.asarray(u, np.float64))
+            if observer is not None:
+                observer(s)
+
+    def _new_subgoal(self, s: Running, action: np.ndarray) -> None:
         cfg, lv = self.cfg, self.levels
         rng = s.member.rng
         action = np.asarray(action, np.float64)
+        training = s.training
         s.test_flag = False
         if training:
             if rng.random() < cfg.fully_random_fraction:
@@ -196,8 +207,8 @@ class Collector:
             s.low_actions, s.low_achieved = [], []
             s.low_time_left = [s.time_left]
 
-    def _env_step(self, s: _Running, u: np.ndarray, training: bool) -> None:
-        lv, member = self.levels, s.member
+    def _env_step(self, s: Running, u: np.ndarray) -> None:
+        lv, member, training = self.levels, s.member, s.training
         env_action = u * self.act_scale + self.act_mid
         obs, reward, terminated, truncated, _ = s.env.step(env_action)
         s.obs = obs

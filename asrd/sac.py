@@ -1,4 +1,4 @@
-"""Batched SAC over members: acting and the gradient step, with a masked per-member Adam.
+"""Batched SAC over members: acting and the gradient step, with a per-member Adam.
 
 It reproduces the SAC the original runs used:
 - twin critics on concat(obs, normalised action), a ReLU MLP each, optionally wrapped in
@@ -12,9 +12,11 @@ It reproduces the SAC the original runs used:
 - evaluation acts with tanh(μ).
 
 All networks of all members live in flat ``(M, P)`` parameter tensors (critics: M = 2K, the two
-critics of member k in rows 2k and 2k+1). Adam runs on the flat tensors with a member mask, so a
-masked-out member's parameters *and* optimiser state stay exactly unchanged. Each member's loss is
-its own batch mean; the losses are summed over members, which keeps the gradients independent.
+critics of member k in rows 2k and 2k+1), and Adam runs on them row by row. Each member's loss is
+its own batch mean and its gradient involves only its own rows, so members stay independent. A
+step for a subset of the members gathers their rows, steps them and writes them back: the others'
+parameters *and* optimiser state are never touched, and the step costs only what the active
+members need.
 """
 
 from __future__ import annotations
@@ -35,14 +37,35 @@ TANH_EPS = float(np.finfo(np.float32).eps)
 LOG_SQRT_2PI = 0.5 * math.log(2 * math.pi)
 
 
+ROW_ALIGN = 64
+
+
 class FlatParams:
-    """The parameters of M batched networks as one leaf tensor ``(M, P)`` and shaped views of it."""
+    """The parameters of M batched networks as one tensor ``(M, P)`` and shaped views of it.
+
+    P is padded with zeros to a multiple of ``ROW_ALIGN`` floats. Elementwise CPU kernels treat
+    the last partial vector of a tensor differently (a scalar tail loop, without fused multiply-add),
+    so without the padding a member's last parameters would round differently depending on how many
+    members share the tensor. With it, every member's row is computed the same way for any K.
+    """
 
     def __init__(self, tensors: Sequence[torch.Tensor]) -> None:
         self.shapes = [tuple(t.shape[1:]) for t in tensors]
         self.sizes = [int(np.prod(s)) for s in self.shapes]
         m = tensors[0].shape[0]
-        self.flat = torch.cat([t.reshape(m, -1) for t in tensors], dim=1).contiguous()
+        self.pad = -sum(self.sizes) % ROW_ALIGN
+        parts = [t.reshape(m, -1) for t in tensors] + [torch.zeros(m, self.pad)]
+        self.flat = torch.cat(parts, dim=1).contiguous()
+
+    def flatten_grads(self, grads: Sequence[torch.Tensor]) -> torch.Tensor:
+        """Per-parameter gradients ``(M, size_i)`` -> one ``(M, P)`` gradient, zero on the padding."""
+        return torch.cat([*grads, grads[0].new_zeros(grads[0].shape[0], self.pad)], dim=1)
+
+    def with_flat(self, flat: torch.Tensor) -> "FlatParams":
+        """The same layout over another ``(M', P)`` tensor (e.g. a subset of the members)."""
+        other = object.__new__(FlatParams)
+        other.shapes, other.sizes, other.pad, other.flat = self.shapes, self.sizes, self.pad, flat
+        return other
 
     def views(self, source: torch.Tensor | None = None) -> list[torch.Tensor]:
         src = self.flat if source is None else source
@@ -86,6 +109,17 @@ class MaskedAdam:
         self.v = torch.where(mask, v_new, self.v)
         update = (self.lr / bc1) * self.m / (self.v.sqrt() / bc2_sqrt + self.eps)
         self.param.sub_(torch.where(mask, update, torch.zeros_like(update)))
+
+    def rows(self, idx: torch.Tensor, param: torch.Tensor) -> "MaskedAdam":
+        """An optimiser over ``param`` (the rows ``idx`` of this one's parameter) with those rows' state."""
+        other = MaskedAdam.__new__(MaskedAdam)
+        other.param, other.lr, other.b1, other.b2, other.eps = param, self.lr, self.b1, self.b2, self.eps
+        other.m, other.v, other.step_count = self.m[idx], self.v[idx], self.step_count[idx]
+        return other
+
+    def set_rows(self, idx: torch.Tensor, other: "MaskedAdam") -> None:
+        self.param[idx] = other.param
+        self.m[idx], self.v[idx], self.step_count[idx] = other.m, other.v, other.step_count
 
     def state_dict(self) -> dict:
         return {"m": self.m.clone(), "v": self.v.clone(), "step": self.step_count.clone()}
@@ -175,14 +209,58 @@ class BatchedSAC:
         """One SAC gradient step for the members where ``mask`` is true.
 
         ``batch`` holds ``obs``, ``act``, ``rew``, ``done``, ``obs_next`` as ``(K, B, ·)`` tensors;
-        the two noise tensors are standard normal ``(K, B, act_dim)``. Gradients are computed by a
-        hand-written backward pass (``nets.mlp_backward``), which gives the same values as autograd
-        on these losses with far fewer operations.
+        the two noise tensors are standard normal ``(K, B, act_dim)``. When only some members take
+        part, their rows are gathered, stepped as a smaller batch and written back, so the step
+        costs what the active members need and the others' state is never touched.
+        """
+        mask = np.asarray(mask, bool)
+        if mask.all():
+            self._step(batch, noise_next, noise_now)
+            return
+        if not mask.any():
+            return
+        idx = torch.as_tensor(np.flatnonzero(mask))
+        sub = self.rows(idx)
+        sub._step({k: v[idx] for k, v in batch.items()}, noise_next[idx], noise_now[idx])
+        self.set_rows(idx, sub)
+        self._numpy_actor = None
+
+    def rows(self, idx: torch.Tensor) -> "BatchedSAC":
+        """A BatchedSAC over the members ``idx`` (copies of their parameters and optimiser state)."""
+        idx2 = torch.stack([2 * idx, 2 * idx + 1], dim=1).reshape(-1)
+        sub = object.__new__(BatchedSAC)
+        sub.__dict__.update(self.__dict__)
+        sub.k = len(idx)
+        sub.actor = self.actor.with_flat(self.actor.flat[idx])
+        sub.critic = self.critic.with_flat(self.critic.flat[idx2])
+        sub.critic_target = self.critic_target[idx2]
+        sub.actor_opt = self.actor_opt.rows(idx, sub.actor.flat)
+        sub.critic_opt = self.critic_opt.rows(idx2, sub.critic.flat)
+        sub.log_alpha = self.log_alpha[idx]
+        sub.alpha = self.alpha[idx]
+        sub.alpha_opt = None if self.alpha_opt is None else self.alpha_opt.rows(idx, sub.log_alpha)
+        sub._numpy_actor = None
+        return sub
+
+    def set_rows(self, idx: torch.Tensor, sub: "BatchedSAC") -> None:
+        """Write the state of ``sub`` (made by ``rows(idx)``) back into the rows ``idx``."""
+        idx2 = torch.stack([2 * idx, 2 * idx + 1], dim=1).reshape(-1)
+        self.actor_opt.set_rows(idx, sub.actor_opt)
+        self.critic_opt.set_rows(idx2, sub.critic_opt)
+        self.critic_target[idx2] = sub.critic_target
+        if self.alpha_opt is not None and sub.alpha_opt is not None:
+            self.alpha_opt.set_rows(idx, sub.alpha_opt)
+            self.alpha = self.log_alpha.exp()
+
+    def _step(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor, noise_now: torch.Tensor) -> None:
+        """The gradient step of every member of this batch (see ``update``).
+
+        Gradients are computed by a hand-written backward pass (``nets.mlp_backward``), which gives
+        the same values as autograd on these losses with far fewer operations.
         """
         cfg, k, n_act = self.cfg, self.k, self.act_dim
-        mask_k = torch.as_tensor(mask, dtype=torch.bool).view(k, 1)
-        mask_2k = mask_k.repeat_interleave(2, dim=0)
-        all_active = bool(np.all(mask))
+        every_k = torch.ones(k, 1, dtype=torch.bool)
+        every_2k = torch.ones(2 * k, 1, dtype=torch.bool)
         obs, act, rew, done, obs_next = batch["obs"], batch["act"], batch["rew"], batch["done"], batch["obs_next"]
         batch_size = obs.shape[1]
         actor_p, critic_p = self.actor.views(), self.critic.views()
@@ -199,8 +277,8 @@ class BatchedSAC:
         dz = (2.0 / batch_size) * (q - target.repeat_interleave(2, dim=0))
         if cfg.force_negative:
             dz = dz * torch.sigmoid(-z)
-        grad_critic, _ = mlp_backward(critic_p, inputs, dz.unsqueeze(-1))
-        self.critic_opt.step(grad_critic, mask_2k, all_active)
+        grad_critic = self.critic.flatten_grads(mlp_backward(critic_p, inputs, dz.unsqueeze(-1))[0])
+        self.critic_opt.step(grad_critic, every_2k, all_active=True)
 
         # actor: mean(α log π(ã|s) − min Q(s, ã)) with the just-updated critics
         out, actor_inputs = mlp_forward_cached(actor_p, obs)
@@ -226,22 +304,18 @@ class BatchedSAC:
         d_mu = d_x * ((mu_raw >= -MU_CLAMP) & (mu_raw <= MU_CLAMP))
         d_sigma = d_x * noise_now - alpha_b / sigma
         d_s = d_sigma * s_exp * ((s_exp >= SIGMA_MIN) & (s_exp <= SIGMA_MAX))
-        grad_actor, _ = mlp_backward(actor_p, actor_inputs, torch.cat([d_mu, d_s], dim=-1))
-        self.actor_opt.step(grad_actor, mask_k, all_active)
+        grad_actor = self.actor.flatten_grads(mlp_backward(actor_p, actor_inputs, torch.cat([d_mu, d_s], dim=-1))[0])
+        self.actor_opt.step(grad_actor, every_k, all_active=True)
         self._numpy_actor = None
 
         # α: loss −mean(log α · (log π + H_target)), log π detached
         if self.alpha_opt is not None:
             grad_alpha = -(logp + self.target_entropy).mean(dim=-1, keepdim=True)
-            self.alpha_opt.step(grad_alpha, mask_k, all_active)
+            self.alpha_opt.step(grad_alpha, every_k, all_active=True)
             self.alpha = self.log_alpha.exp()
 
         # Polyak averaging of the target critics, once per gradient step
-        if all_active:
-            self.critic_target.lerp_(self.critic.flat, cfg.tau)
-        else:
-            polyak = torch.lerp(self.critic_target, self.critic.flat, cfg.tau)
-            self.critic_target = torch.where(mask_2k, polyak, self.critic_target)
+        self.critic_target.lerp_(self.critic.flat, cfg.tau)
 
     # ----- checkpointing -----
 

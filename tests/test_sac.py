@@ -15,7 +15,7 @@ import torch
 import torch.nn.functional as F
 
 from asrd.config import LevelConfig
-from asrd.learner import grad_steps, learn
+from asrd.learner import burst_sizes, grad_steps
 from asrd.replay import ReplayBuffer
 from asrd.rollout import Member
 from asrd.sac import BatchedSAC, MaskedAdam
@@ -356,13 +356,13 @@ def test_grad_steps_zero_until_after_learning_starts() -> None:
 
 
 def test_skipped_learn_call_is_not_made_up() -> None:
-    """learn() records the call even when it is skipped, so the next Δ starts from it."""
+    """burst_sizes() records the learn call even when it is skipped, so the next Δ starts from it."""
     low = level_cfg(batch_size=50)
     top = level_cfg(batch_size=50)
     member = Member(index=0, cfg=None, rng=np.random.default_rng(0), env=None, eval_env=None,  # type: ignore[arg-type]
                     srd=SubgoalThreshold(np.array([0.1])), replay_low=replay_with(5), replay_top=replay_with(5))
     member.total_step = 300
-    learn([member], [True], None, None, top, low)  # type: ignore[arg-type]  # nothing to learn: buffers < batch
+    assert burst_sizes(member, top, low) == (0, 0)  # nothing to learn: buffers < batch
     assert member.last_learn_step == 300
     member.total_step = 340
     assert grad_steps(low, replay_with(60), member.total_step, member.last_learn_step) == 40

@@ -13,8 +13,9 @@ from asrd.config import resolve
 from asrd.trainer import Trainer, train
 
 # Small batches so both levels learn within a few episodes; both algorithms are exercised.
+# Batch sizes are multiples of 32 floats, as in every preset (see asrd.sac.FlatParams on alignment).
 SMALL = {"steps": 3000, "test_frequency": 2, "n_test_episodes": 1, "checkpoint_every": 2,
-         "low.batch_size": 64, "top.batch_size": 8, "low.grad_steps_per_env_step": 0.05,
+         "low.batch_size": 64, "top.batch_size": 32, "low.grad_steps_per_env_step": 0.05,
          "top.grad_steps_per_env_step": 0.05}
 
 
@@ -54,7 +55,7 @@ def test_changing_member_1_leaves_member_0_bit_identical(algo: str) -> None:
     t1.run()
     t2.run()
     assert t1.members[0].total_step == base.steps
-    assert len(t1.members[0].replay_top) > 8, "the top level must have learned in this test"
+    assert len(t1.members[0].replay_top) > 32, "the top level must have learned in this test"
     assert_same(member_view(t1, 0), member_view(t2, 0))
     # and the change did reach member 1
     assert not np.array_equal(member_view(t1, 1)["low_actor"], member_view(t2, 1)["low_actor"])
@@ -65,13 +66,7 @@ def test_single_member_run_equals_member_0_of_a_batched_run() -> None:
     two = Trainer(resolve("drawbridge", "hac", SMALL, [{"seed": 5}, {"seed": 6}]))
     one.run()
     two.run()
-    a, b = member_view(one, 0), member_view(two, 0)
-    # replay, ASRD and metrics are produced by numpy code per member: exactly equal
-    for key in a:
-        if key.startswith("replay") or key in ("srd", "metrics"):
-            np.testing.assert_array_equal(a[key], b[key], err_msg=key)
-        else:  # batched matmuls of another batch count may round differently in the last bit
-            np.testing.assert_allclose(a[key], b[key], rtol=1e-4, atol=1e-6, err_msg=key)
+    assert_same(member_view(one, 0), member_view(two, 0))
 
 
 def _final_state(run_dir: Path) -> dict[str, np.ndarray]:
