@@ -1,0 +1,73 @@
+env: drawbridge
+algo: hits
+steps: 200000
+test_frequency: 10
+n_test_episodes: 10
+seed: 434866
+top_budget: 5
+child_failure_penalty: -5.0
+delta_t_aux_weight: 2.2554846119988454
+testing_fraction: 0.3
+fully_random_fraction: 0.05
+low:
+  gamma: 0.99
+  alpha: 0.05413320369694484
+  tau: 0.3143822236379807
+  lr: 7.227658105394519e-05
+  hidden:
+  - 32
+  - 32
+  batch_size: 256
+  grad_steps_per_env_step: 1.0
+  learning_starts: 0
+  her_strategy: future
+  n_hindsight_goals: 3
+  force_negative: false
+  buffer_size: null
+top:
+  gamma: 0.97
+  alpha: 0.020709754482693517
+  tau: 0.3143822236379807
+  lr: 7.227658105394519e-05
+  hidden:
+  - 32
+  - 32
+  batch_size: 256
+  grad_steps_per_env_step: 1.0
+  learning_starts: 0
+  her_strategy: future
+  n_hindsight_goals: 3
+  force_negative: true
+  buffer_size: null
+members:
+- seed: 0
+  quantile: null
+  window: 1000
+  srd_multiplier: 1.0
+  goal_tolerance_scale: 1.0
+- seed: 1
+  quantile: null
+  window: 1000
+  srd_multiplier: 1.0
+  goal_tolerance_scale: 1.0
+- seed: 2
+  quantile: null
+  window: 1000
+  srd_multiplier: 1.0
+  goal_tolerance_scale: 1.0
+low_budget: null
+delta_t_max: null
+deterministic_subgoal_tests: false
+srd_criterion: grouped
+srd_floor: 1.0e-06
+checkpoint_every: 20
+eval_first: false
+versions:
+  python: 3.11.7
+  platform: Linux-6.18.44-fc-v1607-x86_64-with-glibc2.36
+  asrd: 0.1.0
+  torch: 2.13.0+cpu
+  numpy: 2.4.6
+  gymnasium: 1.4.0
+  mujoco: 4.0.1
+  pymunk: 7.3.1
