@@ -1,9 +1,11 @@
 """Replay memory of one level of one member: named arrays that grow as data arrives.
 
 The original preallocates FIFO buffers sized for the whole run (up to 20 million transitions for
-Platforms). Here each field is a numpy array that grows in chunks (doubling, up to ``capacity``)
-and then becomes a FIFO ring of ``capacity`` rows. Sampling is uniform with replacement, as in
-the original, using the member's own random generator.
+Platforms). Here each field is a numpy array that grows as data arrives (doubling, up to
+``capacity``) and then becomes a FIFO ring of ``capacity`` rows. Growing resizes the array in place
+(``realloc``, which remaps large blocks instead of copying them), so a buffer never holds two
+copies of its data. Sampling is uniform with replacement, as in the original, using the member's
+own random generator.
 """
 
 from __future__ import annotations
@@ -31,10 +33,8 @@ class ReplayBuffer:
         if needed <= allocated:
             return
         new = min(self.capacity, max(needed, 2 * allocated, MIN_CHUNK))
-        for k, arr in self.data.items():
-            grown = np.zeros((new, *arr.shape[1:]), arr.dtype)
-            grown[: self.size] = arr[: self.size]
-            self.data[k] = grown
+        for arr in self.data.values():
+            arr.resize((new, *arr.shape[1:]), refcheck=False)  # in place; new rows are zero
 
     def add(self, rows: dict[str, np.ndarray]) -> None:
         """Append rows (every field with the same leading length); the oldest rows go first when full."""
