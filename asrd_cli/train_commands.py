@@ -150,9 +150,11 @@ def register(app: typer.Typer) -> None:
             else:
                 with view.live:
                     run_training(cfg, run_dir, progress, warn=console.print)
+        except typer.Exit:
+            raise
         except (ConfigError, envs.UnknownEnvError, CheckpointError) as exc:
             fail(str(exc))
-        except (ValueError, RuntimeError) as exc:
+        except (ValueError, RuntimeError) as exc:  # e.g. a run folder of another config, no tensorboard
             fail(str(exc).splitlines()[0])
         summary = runs.read_summary(run_dir)
         console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
