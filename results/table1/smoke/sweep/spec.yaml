@@ -4,7 +4,7 @@
 # x SRD multiplier (the authors' SRD scaled by this factor). Window length 1000 throughout.
 # 4 envs x 2 algorithms x 4 SRD variants x 5 multipliers x 5 seeds = 800 runs.
 #
-# `reported` is read from the paper text (/work/shared/seeds/asrd-paper.txt, Table 1); the OCR mangles
+# `reported` is read from the text of the paper's Table 1; its text extraction mangles
 # several algorithm names ("IIITC", "HIIS", "нас", "IIAC", "inte", "mis") and the fixed-SRD marker of
 # two UR5Reacher rows ("•", "AIND"); the row order is Drawbridge HAC (-, .1, .25, .5), Drawbridge HiTS,
 # Pendulum HAC, Pendulum HiTS, Platforms HAC, Platforms HiTS, UR5Reacher HAC, UR5Reacher HiTS.
@@ -58,3 +58,13 @@ reported:
   - {env: ur5reacher, algo: hits, quantile: 0.1,  values: ["100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0"]}
   - {env: ur5reacher, algo: hits, quantile: 0.25, values: ["100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0"]}
   - {env: ur5reacher, algo: hits, quantile: 0.5,  values: ["100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0"]}
+budgets:
+  # One column of the table at the paper's budget that a 2-core machine affords in under an hour:
+  # Drawbridge HAC at SRD multiplier 1 (the paper's headline cell), all four SRD variants, 3 seeds,
+  # 12 members in one process.
+  drawbridge-hac-m1:
+    description: "paper steps; Drawbridge HAC, SRD multiplier 1 only, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {env: [drawbridge], algo: [hac], srd_multiplier: [1]}
+    members_per_process: 12
