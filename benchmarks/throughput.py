@@ -2,9 +2,10 @@
 
 For each env x algorithm (original hyperparameters) and each K in ``--members``, in a fresh
 process with one torch thread:
-1. warm up until every member's buffers can feed a batch and ``learning_starts`` has passed (the
-   Platforms presets wait 20 000 steps; ``--max-learning-starts`` caps that wait so the benchmark
-   stays affordable, which changes nothing about the cost of a step once learning runs);
+1. warm up by collecting training episodes without learning until every member's buffers can feed
+   a batch and ``learning_starts`` has passed (the Platforms presets wait 20 000 steps;
+   ``--max-learning-starts`` caps that wait), then count learning from there: the cost of a step
+   once learning runs is what is measured;
 2. time ``--window-episodes`` training rounds with their learning bursts (no evaluation);
 3. profile one more round with cProfile to split the time into env stepping, acting, replay + HER,
    sampling and gradient updates;
@@ -82,8 +83,10 @@ def measure(env: str, algo: str, k: int, window_rounds: int, max_ls: int) -> dic
 
     warm_start = time.perf_counter()
     while not learning_everywhere():
-        trainer.train_round()
-    trainer.train_round()  # one full burst after learning started
+        trainer.collector.run(trainer.members, training=True)
+    for m in trainer.members:
+        m.last_learn_step = m.total_step
+    trainer.train_round()  # one full round with its bursts, after learning started
     warmup_s = time.perf_counter() - warm_start
     steps0 = sum(m.total_step for m in trainer.members)
     start = time.perf_counter()
