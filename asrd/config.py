@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import resources
 from typing import Any, Sequence
 
@@ -103,17 +103,12 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def preset_path_text(env: str, algo: str) -> str:
-    name = f"{envs.entry(env).name}_{algo}.yaml"
-    return resources.files("asrd.presets").joinpath(name).read_text()
-
-
 def load_preset(env: str, algo: str) -> dict[str, Any]:
     """The original hyperparameters of ``algo`` on ``env`` as a plain nested dict."""
     if algo not in ALGOS:
         raise ConfigError(f"algo: unknown algorithm '{algo}'; expected one of {', '.join(ALGOS)}")
     env_name = envs.entry(env).name
-    data = yaml.safe_load(preset_path_text(env_name, algo))
+    data = yaml.safe_load(resources.files("asrd.presets").joinpath(f"{env_name}_{algo}.yaml").read_text())
     data["env"] = env_name
     return data
 
@@ -142,8 +137,8 @@ def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str
     return out
 
 
-_OPTIONAL_KEYS = {f.name for f in dataclasses.fields(RunConfig) if f.default is not dataclasses.MISSING}
-_OPTIONAL_KEYS |= {"buffer_size"}
+_OPTIONAL_KEYS = {f.name for cls in (RunConfig, LevelConfig) for f in dataclasses.fields(cls)
+                  if f.default is not dataclasses.MISSING}
 
 
 def _check(cond: bool, fieldname: str, expected: str, value: Any) -> None:
@@ -164,7 +159,7 @@ def _level(data: Any, prefix: str) -> LevelConfig:
     names = {f.name for f in dataclasses.fields(LevelConfig)}
     for key in data:
         _check(key in names, f"{prefix}.{key}", f"one of {sorted(names)}", key)
-    for name in names - {"buffer_size"}:
+    for name in names - _OPTIONAL_KEYS:
         _check(name in data, f"{prefix}.{name}", "a value (missing key)", None)
     alpha = data["alpha"]
     if isinstance(alpha, (list, tuple)):

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from asrd.her import convert_time
 from asrd.trainer import Trainer
 
 
@@ -50,7 +51,8 @@ def record_gif(trainer: Trainer, path: Path, member: int = 0, every: int = 2, fp
     def observe(state) -> None:
         steps[0] += 1
         if steps[0] % every == 0:
-            subgoal_time = (2.0 * state.time_left / trainer.levels.delta_t_max - 1.0) if trainer.levels.timed else None
+            subgoal_time = (float(convert_time(state.time_left, trainer.levels.delta_t_max))
+                            if trainer.levels.timed else None)
             state.env.set_render_subgoal(state.subgoal, subgoal_time)
             frames.append(state.env.render())
 

@@ -75,7 +75,7 @@ class TwoLevels:
         lo, hi = self.view.subgoal_low, self.view.subgoal_high
         g = (achieved - (hi + lo) / 2) / ((hi - lo) / 2)
         if self.timed:
-            g = np.concatenate([[2.0 * (steps_run - u) / self.delta_t_max - 1.0], g])
+            g = np.concatenate([[her.convert_time(steps_run - u, self.delta_t_max)], g])
         return np.clip(g, -1.0, 1.0)
 
     # ----- the low level -----
@@ -83,7 +83,7 @@ class TwoLevels:
     def low_observation(self, subgoal: np.ndarray, env_obs: np.ndarray, time_left: float) -> np.ndarray:
         partial = env_obs[list(self.view.low_obs_indices)]
         if self.timed:
-            return np.concatenate([[2.0 * time_left / self.delta_t_max - 1.0], subgoal, partial])
+            return np.concatenate([[her.convert_time(time_left, self.delta_t_max)], subgoal, partial])
         return np.concatenate([subgoal, partial])
 
     def low_step_end(self, reached_now: bool, n_taken: int, time_left: float, env_done: bool) -> tuple[bool, bool]:

@@ -16,12 +16,12 @@ import numpy as np
 import torch
 
 from asrd.config import LevelConfig
-from asrd.replay import ReplayBuffer
+from asrd.replay import LowLevelReplay, ReplayBuffer
 from asrd.rollout import Member
 from asrd.sac import BatchedSAC
 
 
-def grad_steps(level: LevelConfig, replay: ReplayBuffer, total_step: int, last_learn_step: int | None) -> int:
+def grad_steps(level: LevelConfig, replay: ReplayBuffer | LowLevelReplay, total_step: int, last_learn_step: int | None) -> int:
     """Number of gradient steps of one level of one member at the end of an episode."""
     delta = 1 if last_learn_step is None else total_step - last_learn_step
     if len(replay) < level.batch_size or total_step <= level.learning_starts:
@@ -30,7 +30,7 @@ def grad_steps(level: LevelConfig, replay: ReplayBuffer, total_step: int, last_l
 
 
 def _batch(members: list[Member], replay_of, active: np.ndarray, batch_size: int, obs_dim: int,
-           act_dim: int, sac: BatchedSAC) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor]:
+           act_dim: int) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor]:
     k = len(members)
     obs = np.zeros((k, batch_size, obs_dim), np.float32)
     obs_next = np.zeros_like(obs)
@@ -55,7 +55,7 @@ def _batch(members: list[Member], replay_of, active: np.ndarray, batch_size: int
 
 def update_once(members: list[Member], active: np.ndarray, sac: BatchedSAC, level: LevelConfig, replay_of) -> None:
     """One masked batched SAC step of one level for the members where ``active`` is true."""
-    batch, noise_next, noise_now = _batch(members, replay_of, active, level.batch_size, sac.obs_dim, sac.act_dim, sac)
+    batch, noise_next, noise_now = _batch(members, replay_of, active, level.batch_size, sac.obs_dim, sac.act_dim)
     sac.update(batch, noise_next, noise_now, active)
 
 

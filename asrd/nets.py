@@ -35,28 +35,22 @@ def init_mlp(generators: Sequence[torch.Generator], sizes: Sequence[int]) -> lis
     return params
 
 
-def mlp_forward(params: Sequence[torch.Tensor], x: torch.Tensor, n_layers: int | None = None) -> torch.Tensor:
-    """ReLU MLP over ``(M, B, in)``; the last layer has no activation.
-
-    ``n_layers`` limits the pass to the first layers (all of them followed by ReLU), which gives
-    the shared body of the actor.
-    """
-    n = len(params) // 2 if n_layers is None else n_layers
-    last = len(params) // 2 - 1
+def mlp_forward(params: Sequence[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
+    """ReLU MLP over ``(M, B, in)``; the last layer has no activation."""
+    n = len(params) // 2
     for i in range(n):
         x = torch.baddbmm(params[2 * i + 1], x, params[2 * i])
-        if n_layers is not None or i < last:
+        if i < n - 1:
             x = x.relu_()
     return x
 
 
-def mlp_forward_numpy(params: Sequence[np.ndarray], x: np.ndarray, n_layers: int | None = None) -> np.ndarray:
+def mlp_forward_numpy(params: Sequence[np.ndarray], x: np.ndarray) -> np.ndarray:
     """The same MLP in numpy, for acting one step at a time without autograd overhead."""
-    n = len(params) // 2 if n_layers is None else n_layers
-    last = len(params) // 2 - 1
+    n = len(params) // 2
     for i in range(n):
         x = np.matmul(x, params[2 * i]) + params[2 * i + 1]
-        if n_layers is not None or i < last:
+        if i < n - 1:
             np.maximum(x, 0.0, out=x)
     return x
 

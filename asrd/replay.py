@@ -111,7 +111,7 @@ class LowLevelReplay:
 
     @property
     def data(self) -> dict[str, np.ndarray]:
-        return {**{k: v for k, v in self.transitions.data.items()}, "table": self.table.data["obs"]}
+        return {**self.transitions.data, "table": self.table.data["obs"]}
 
     def add_episode(self, partial_obs: np.ndarray, transitions: dict[str, np.ndarray]) -> None:
         """Store one subgoal episode: its n + 1 partial observations and its transitions.
@@ -145,9 +145,6 @@ class LowLevelReplay:
             parts_next.insert(0, (time - np.float32(self.time_step)).astype(np.float32))
         return {"obs": np.concatenate(parts_now, axis=1), "act": t["act"], "rew": t["rew"].astype(np.float32),
                 "done": t["done"].astype(np.float32), "obs_next": np.concatenate(parts_next, axis=1)}
-
-    def nbytes(self) -> int:
-        return self.table.nbytes() + self.transitions.nbytes()
 
     def state_dict(self) -> dict:
         return {"table": self.table.state_dict(), "transitions": self.transitions.state_dict()}

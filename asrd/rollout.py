@@ -12,7 +12,8 @@ Per env step, from the top down (the original's forward pass, env step, then bac
    ends when the env goal is reached, when its action budget is used, or when the env ends.
 4. **What each level records** (training only). At a low-level end its subgoal episode is
    relabeled and stored; the top level registers one transition (child achieved?, the child's
-   achieved goal, test flag), and ASRD gets one sample |achieved − subgoal|. At a top-level end
+   achieved goal, test flag), and ASRD gets one sample, the per-group distances between the
+   achieved state and the subgoal (``Criterion.distances``). At a top-level end
    the env episode's top transitions are relabeled and stored.
 
 A member whose training budget runs out stops at once, mid-episode, as the original does.
@@ -220,7 +221,8 @@ class Collector:
         s.n_taken += 1
         s.time_left -= 1.0
         epsilon = member.srd.epsilon()
-        reached_now = bool(self.criterion.reached(achieved_sub, s.subgoal, epsilon))
+        distances = self.criterion.distances(achieved_sub, s.subgoal)
+        reached_now = bool(np.all(distances < epsilon))  # Criterion.reached, reusing the distances
         child_achieved, low_ended = lv.low_step_end(reached_now, s.n_taken, s.time_left, env_done)
         if training:
             s.low_obs.append(obs["observation"][self.low_idx])
@@ -234,7 +236,6 @@ class Collector:
         if not low_ended:
             return
         # the low level's episode ended: flush it, then the top level registers its transition
-        distances = self.criterion.distances(achieved_sub, s.subgoal)
         s.n_subgoals += 1
         s.distances.append(float(np.linalg.norm(achieved_sub - s.subgoal)))
         if training:

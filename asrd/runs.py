@@ -126,9 +126,7 @@ def read_subgoals(run_dir: Path) -> dict[str, np.ndarray]:
 def final_success(rows: list[dict[str, float]], member: int, total_steps: int,
                   fraction: float = FINAL_FRACTION) -> float:
     """The paper's metric: mean eval success over evaluations in the last ``fraction`` of training steps."""
-    threshold = (1.0 - fraction) * total_steps
-    values = [r["eval_success"] for r in rows if r["member"] == member and r["env_steps"] >= threshold]
-    return float(np.mean(values)) if values else float("nan")
+    return window_means(rows, member, (1.0 - fraction) * total_steps, float("inf"), "eval_success")
 
 
 def write_summary(run_dir: Path, summary: dict[str, Any]) -> None:

@@ -135,15 +135,13 @@ class BatchedSAC:
                  generators: Sequence[torch.Generator]) -> None:
         self.k, self.obs_dim, self.act_dim, self.cfg = n_members, obs_dim, act_dim, cfg
         hidden = list(cfg.hidden)
-        self.n_hidden = len(hidden)
         self.actor = FlatParams(init_mlp(generators, [obs_dim, *hidden, 2 * act_dim]))
         critic_gens = [g for g in generators for _ in range(2)]
         self.critic = FlatParams(init_mlp(critic_gens, [obs_dim + act_dim, *hidden, 1]))
         self.critic_target = self.critic.flat.detach().clone()
         self.actor_opt = MaskedAdam(self.actor.flat, cfg.lr)
         self.critic_opt = MaskedAdam(self.critic.flat, cfg.lr)
-        self.auto_alpha = isinstance(cfg.alpha, tuple)
-        if self.auto_alpha:
+        if isinstance(cfg.alpha, tuple):
             target, log_alpha0, alpha_lr = cfg.alpha  # type: ignore[misc]
             self.target_entropy = float(target)
             self.log_alpha = torch.full((n_members, 1), float(log_alpha0))
@@ -195,12 +193,12 @@ class BatchedSAC:
         ``noise`` is standard normal ``(K, act_dim)`` for the stochastic policy, or None for the
         deterministic tanh(μ). Rows of members that do not act may hold anything.
         """
-        out = mlp_forward_numpy(self.numpy_actor(), obs.astype(np.float32)[:, None, :])[:, 0, :]
+        out = mlp_forward_numpy(self.numpy_actor(), np.asarray(obs, np.float32)[:, None, :])[:, 0, :]
         mu = np.clip(out[:, : self.act_dim], -MU_CLAMP, MU_CLAMP)
         if noise is None:
             return np.tanh(mu)
         sigma = np.clip(np.exp(out[:, self.act_dim:]), SIGMA_MIN, SIGMA_MAX)
-        return np.clip(np.tanh(mu + sigma * noise.astype(np.float32)), -1.0, 1.0)
+        return np.clip(np.tanh(mu + sigma * np.asarray(noise, np.float32)), -1.0, 1.0)
 
     # ----- learning -----
 
@@ -225,9 +223,14 @@ class BatchedSAC:
         self.set_rows(idx, sub)
         self._numpy_actor = None
 
+    @staticmethod
+    def _critic_rows(idx: torch.Tensor) -> torch.Tensor:
+        """The critic rows (2k, 2k + 1) of the members ``idx``."""
+        return torch.stack([2 * idx, 2 * idx + 1], dim=1).reshape(-1)
+
     def rows(self, idx: torch.Tensor) -> "BatchedSAC":
         """A BatchedSAC over the members ``idx`` (copies of their parameters and optimiser state)."""
-        idx2 = torch.stack([2 * idx, 2 * idx + 1], dim=1).reshape(-1)
+        idx2 = self._critic_rows(idx)
         sub = object.__new__(BatchedSAC)
         sub.__dict__.update(self.__dict__)
         sub.k = len(idx)
@@ -244,7 +247,7 @@ class BatchedSAC:
 
     def set_rows(self, idx: torch.Tensor, sub: "BatchedSAC") -> None:
         """Write the state of ``sub`` (made by ``rows(idx)``) back into the rows ``idx``."""
-        idx2 = torch.stack([2 * idx, 2 * idx + 1], dim=1).reshape(-1)
+        idx2 = self._critic_rows(idx)
         self.actor_opt.set_rows(idx, sub.actor_opt)
         self.critic_opt.set_rows(idx2, sub.critic_opt)
         self.critic_target[idx2] = sub.critic_target
@@ -339,10 +342,9 @@ class BatchedSAC:
         self.critic_target = state["critic_target"].clone()
         self.actor_opt.load_state_dict(state["actor_opt"])
         self.critic_opt.load_state_dict(state["critic_opt"])
-        if self.auto_alpha:
+        if self.alpha_opt is not None:
             with torch.no_grad():
                 self.log_alpha.copy_(state["log_alpha"])
-        if self.alpha_opt is not None:
             self.alpha_opt.load_state_dict(state["alpha_opt"])
             self.alpha = self.log_alpha.exp()
         self._numpy_actor = None

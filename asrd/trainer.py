@@ -281,7 +281,8 @@ class Trainer:
     def load_latest_checkpoint(self, warn: Callable[[str], None] = print) -> bool:
         """Resume from the newest readable checkpoint; a corrupt one is reported and skipped."""
         assert self.run_dir is not None
-        for ref in runs.list_checkpoints(self.run_dir):
+        refs = runs.list_checkpoints(self.run_dir)
+        for ref in refs:
             try:
                 state = torch.load(ref.path, weights_only=False)
                 self.load_state_dict(state)
@@ -290,7 +291,7 @@ class Trainer:
                 continue
             runs.drop_subgoal_parts_after(self.run_dir, self.round)
             return True
-        if runs.list_checkpoints(self.run_dir):
+        if refs:
             raise CheckpointError(f"checkpoints: no readable checkpoint in {self.run_dir / 'checkpoints'}")
         return False
 
@@ -314,9 +315,7 @@ def train(cfg: RunConfig, run_dir: Path, progress: ProgressHook | None = None,
     run_dir.mkdir(parents=True, exist_ok=True)
     config_path = run_dir / "config.yaml"
     if config_path.exists():
-        stored = runs.read_config(run_dir)
-        stored.pop("versions", None)
-        if from_dict(stored) != cfg:
+        if read_run_config(run_dir) != cfg:
             raise ValueError(f"config: {run_dir} holds a run with another configuration; use a new --out")
     else:
         runs.write_config(run_dir, {**cfg.to_dict(), "versions": versions()})
@@ -326,12 +325,15 @@ def train(cfg: RunConfig, run_dir: Path, progress: ProgressHook | None = None,
     return trainer
 
 
+def read_run_config(run_dir: Path) -> RunConfig:
+    """The validated ``RunConfig`` stored in a run folder (its ``versions`` record is ignored)."""
+    return from_dict(runs.read_config(run_dir))
+
+
 def load_trainer(run_dir: Path) -> Trainer:
     """The trainer of a run folder at its latest checkpoint (for evaluation)."""
     run_dir = Path(run_dir)
-    stored = runs.read_config(run_dir)
-    stored.pop("versions", None)
-    trainer = Trainer(from_dict(stored), run_dir)
+    trainer = Trainer(read_run_config(run_dir), run_dir)
     if not trainer.load_latest_checkpoint():
         raise CheckpointError(f"checkpoints: {run_dir} has no checkpoint yet")
     return trainer

@@ -14,7 +14,8 @@ from rich.table import Table
 import envs
 from asrd import runs
 from asrd.config import ConfigError, parse_override, resolve, validate_quantile
-from asrd.trainer import CheckpointError
+from asrd.trainer import CheckpointError, load_trainer, read_run_config
+from asrd.trainer import train as run_training
 from asrd_cli.errors import fail
 
 console = Console()
@@ -104,17 +105,11 @@ def register(app: typer.Typer) -> None:
         tensorboard: bool = typer.Option(False, help="Also log metrics to RUN_DIR/tensorboard (needs tensorboard)."),
     ) -> None:
         """Train HAC or HiTS (optionally with ASRD) with the original hyperparameters."""
-        from asrd.trainer import train as run_training
-
         try:
             if resume is not None:
                 if not (resume / "config.yaml").exists():
                     fail(f"--resume: {resume} is not a run folder (no config.yaml)")
-                from asrd.config import from_dict
-
-                stored = runs.read_config(resume)
-                stored.pop("versions", None)
-                cfg = from_dict(stored)
+                cfg = read_run_config(resume)
                 run_dir = resume
             else:
                 overrides = dict(parse_override(s) for s in set_)
@@ -167,7 +162,6 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Report success with deterministic policies at every level, from the latest checkpoint."""
         from asrd.evaluation import evaluate_run, record_gif
-        from asrd.trainer import load_trainer
 
         if not (run_dir / "config.yaml").exists():
             fail(f"run_dir: {run_dir} is not a run folder (no config.yaml)")
