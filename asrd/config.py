@@ -85,7 +85,7 @@ class RunConfig:
     srd_criterion: str = "grouped"
     srd_floor: float = 1e-6
     checkpoint_every: int = 20
-    eval_first: bool = False
+    eval_first: bool = False  # also evaluate the untrained members, at env step 0
 
     @property
     def n_members(self) -> int:

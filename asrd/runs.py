@@ -113,7 +113,8 @@ def read_subgoals(run_dir: Path) -> dict[str, np.ndarray]:
 
     Fields: ``member`` (int), ``env_step`` (the member's training env step at the subgoal's end),
     ``delta`` (|achieved − subgoal| per subgoal dimension), ``achieved`` (bool), ``epsilon``
-    (the SRD per norm group in force when the subgoal ended).
+    (the SRD in force when the subgoal ended: one value per norm group, or per dimension with
+    ``srd_criterion: box``).
     """
     parts = sorted((Path(run_dir) / "subgoals").glob("part_*.npz"))
     if not parts:

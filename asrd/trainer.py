@@ -108,6 +108,7 @@ class Trainer:
         self.last_eval_wall = [0.0] * k
         self.last_eval_steps = [0] * k
         self._reported_rows = 0
+        self._latest_row: dict[int, dict[str, Any]] = {}
 
     # ----- the loop -----
 
@@ -164,6 +165,8 @@ class Trainer:
     def run(self, progress: ProgressHook | None = None, stop_after_rounds: int | None = None) -> None:
         """Train until every member used its budget (or ``stop_after_rounds`` rounds ran in this call)."""
         rounds_here = 0
+        if self.cfg.eval_first and self.round == 0 and not self.metrics:
+            self.metrics += self._metric_rows(self.evaluate(self.members))
         while self.active_members():
             start = time.perf_counter()
             self.train_round()
@@ -189,10 +192,10 @@ class Trainer:
         """Counters for progress displays; ``new_rows`` are the metric rows added since the last call."""
         new_rows = self.metrics[self._reported_rows:]
         self._reported_rows = len(self.metrics)
+        for row in new_rows:
+            self._latest_row[row["member"]] = row
         steps = [m.total_step for m in self.members]
-        last = {}
-        for row in self.metrics[-len(self.members):]:
-            last[row["member"]] = row
+        last = self._latest_row
         return {
             "round": self.round, "env_steps": steps, "total_steps": self.cfg.steps, "wall_time": self.wall_time,
             "eval_success": [last.get(i, {}).get("eval_success", float("nan")) for i in range(len(self.members))],

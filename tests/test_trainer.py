@@ -129,3 +129,15 @@ def test_run_folder_is_self_describing(tmp_path: Path) -> None:
     assert summary["final_success"][0] == pytest.approx(runs.final_success(rows, 0, cfg.steps))
     assert runs.is_done(tmp_path)
     assert train(cfg, tmp_path) is None  # DONE: nothing to do
+
+
+def test_eval_first_evaluates_the_untrained_members_and_progress_reports_each_member() -> None:
+    cfg = resolve("drawbridge", "hac", {**SMALL, "eval_first": True, "steps": 1500}, [{"seed": 1}, {"seed": 2}])
+    trainer = Trainer(cfg)
+    seen: list[dict] = []
+    trainer.run(progress=seen.append)
+    first = [r for r in trainer.metrics if r["env_steps"] == 0]
+    assert sorted(r["member"] for r in first) == [0, 1]
+    latest = seen[-1]["eval_success"]
+    for i in range(2):
+        assert latest[i] == [r for r in trainer.metrics if r["member"] == i][-1]["eval_success"]
