@@ -29,34 +29,21 @@ def grad_steps(level: LevelConfig, replay: ReplayBuffer | LowLevelReplay, total_
     return int(level.grad_steps_per_env_step * delta)
 
 
-def _batch(members: list[Member], replay_of, active: np.ndarray, batch_size: int, obs_dim: int,
+def _batch(members: list[Member], replay_of, batch_size: int,
            act_dim: int) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor]:
-    k = len(members)
-    obs = np.zeros((k, batch_size, obs_dim), np.float32)
-    obs_next = np.zeros_like(obs)
-    act = np.zeros((k, batch_size, act_dim), np.float32)
-    rew = np.zeros((k, batch_size), np.float32)
-    done = np.zeros((k, batch_size), np.float32)
-    noise_next = np.zeros((k, batch_size, act_dim), np.float32)
-    noise_now = np.zeros_like(noise_next)
-    for m in members:
-        if not active[m.index]:
-            continue
-        sample = replay_of(m).sample(m.rng, batch_size)
-        i = m.index
-        obs[i], act[i], rew[i], done[i], obs_next[i] = (sample["obs"], sample["act"], sample["rew"],
-                                                        sample["done"], sample["obs_next"])
-        noise_next[i] = m.rng.standard_normal((batch_size, act_dim), dtype=np.float32)
-        noise_now[i] = m.rng.standard_normal((batch_size, act_dim), dtype=np.float32)
-    batch = {"obs": torch.from_numpy(obs), "act": torch.from_numpy(act), "rew": torch.from_numpy(rew),
-             "done": torch.from_numpy(done), "obs_next": torch.from_numpy(obs_next)}
-    return batch, torch.from_numpy(noise_next), torch.from_numpy(noise_now)
+    """A batch ``(A, B, ·)`` for the given members: each samples from its own replay with its own stream."""
+    samples = [replay_of(m).sample(m.rng, batch_size) for m in members]
+    noise = [(m.rng.standard_normal((batch_size, act_dim), dtype=np.float32),
+              m.rng.standard_normal((batch_size, act_dim), dtype=np.float32)) for m in members]
+    batch = {k: torch.from_numpy(np.stack([s[k] for s in samples])) for k in ("obs", "act", "rew", "done", "obs_next")}
+    return batch, torch.from_numpy(np.stack([n[0] for n in noise])), torch.from_numpy(np.stack([n[1] for n in noise]))
 
 
 def update_once(members: list[Member], active: np.ndarray, sac: BatchedSAC, level: LevelConfig, replay_of) -> None:
-    """One masked batched SAC step of one level for the members where ``active`` is true."""
-    batch, noise_next, noise_now = _batch(members, replay_of, active, level.batch_size, sac.obs_dim, sac.act_dim)
-    sac.update(batch, noise_next, noise_now, active)
+    """One batched SAC step of one level for the members where ``active`` is true."""
+    stepping = [m for m in members if active[m.index]]
+    batch, noise_next, noise_now = _batch(stepping, replay_of, level.batch_size, sac.act_dim)
+    sac.update_members(np.array([m.index for m in stepping], np.int64), batch, noise_next, noise_now)
 
 
 def burst_sizes(member: Member, top_cfg: LevelConfig, low_cfg: LevelConfig) -> tuple[int, int]:

@@ -215,11 +215,20 @@ class BatchedSAC:
         if mask.all():
             self._step(batch, noise_next, noise_now)
             return
-        if not mask.any():
+        idx = np.flatnonzero(mask)
+        self.update_members(idx, {k: v[idx] for k, v in batch.items()}, noise_next[idx], noise_now[idx])
+
+    def update_members(self, members: np.ndarray, batch: dict[str, torch.Tensor], noise_next: torch.Tensor,
+                       noise_now: torch.Tensor) -> None:
+        """``update`` for the members ``members`` (sorted indices), with batch rows for those members only."""
+        if len(members) == 0:
             return
-        idx = torch.as_tensor(np.flatnonzero(mask))
+        if len(members) == self.k:
+            self._step(batch, noise_next, noise_now)
+            return
+        idx = torch.as_tensor(members)
         sub = self.rows(idx)
-        sub._step({k: v[idx] for k, v in batch.items()}, noise_next[idx], noise_now[idx])
+        sub._step(batch, noise_next, noise_now)
         self.set_rows(idx, sub)
         self._numpy_actor = None
 
