@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import io
 import platform
+import subprocess
 import sys
 import time
 from importlib import metadata
@@ -44,8 +45,21 @@ class CheckpointError(RuntimeError):
     """No usable checkpoint in a run folder."""
 
 
+def _git_commit() -> str:
+    """The commit of the asrd checkout (``+dirty`` with uncommitted changes), or ``unknown``."""
+    root = Path(__file__).resolve().parents[1]
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True,
+                                timeout=5, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
+                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return commit + ("+dirty" if dirty else "")
+
+
 def versions() -> dict[str, str]:
-    out = {"python": sys.version.split()[0], "platform": platform.platform()}
+    out = {"python": sys.version.split()[0], "platform": platform.platform(), "asrd_commit": _git_commit()}
     for pkg in ("asrd", "torch", "numpy", "gymnasium", "mujoco", "pymunk"):
         try:
             out[pkg] = metadata.version(pkg)
