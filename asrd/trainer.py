@@ -30,6 +30,7 @@ import torch
 
 import envs
 from asrd import runs
+from asrd.allocator import retain_freed_memory
 from asrd.config import RunConfig, buffer_sizes, from_dict
 from asrd.hierarchy import TwoLevels, two_levels
 from asrd.learner import learn
@@ -86,6 +87,7 @@ class Trainer:
 
     def __init__(self, cfg: RunConfig, run_dir: Path | None = None) -> None:
         torch.set_num_threads(1)
+        retain_freed_memory()
         self.cfg = cfg
         self.run_dir = None if run_dir is None else Path(run_dir)
         self.view = envs.hierarchy_view(cfg.env)
