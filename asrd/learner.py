@@ -31,12 +31,25 @@ def grad_steps(level: LevelConfig, replay: ReplayBuffer | LowLevelReplay, total_
 
 def _batch(members: list[Member], replay_of, batch_size: int,
            act_dim: int) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor]:
-    """A batch ``(A, B, ·)`` for the given members: each samples from its own replay with its own stream."""
-    samples = [replay_of(m).sample(m.rng, batch_size) for m in members]
-    noise = [(m.rng.standard_normal((batch_size, act_dim), dtype=np.float32),
-              m.rng.standard_normal((batch_size, act_dim), dtype=np.float32)) for m in members]
-    batch = {k: torch.from_numpy(np.stack([s[k] for s in samples])) for k in ("obs", "act", "rew", "done", "obs_next")}
-    return batch, torch.from_numpy(np.stack([n[0] for n in noise])), torch.from_numpy(np.stack([n[1] for n in noise]))
+    """A batch ``(A, B, ·)`` for the given members: each samples from its own replay with its own stream.
+
+    Each member's rows are written straight into the stacked arrays: first its transitions, then
+    the two noise draws (target action, then actor-loss action).
+    """
+    a = len(members)
+    first = replay_of(members[0])
+    obs_dim = first.obs_dim
+    batch = {"obs": np.empty((a, batch_size, obs_dim), np.float32), "act": np.empty((a, batch_size, act_dim), np.float32),
+             "rew": np.empty((a, batch_size), np.float32), "done": np.empty((a, batch_size), np.float32),
+             "obs_next": np.empty((a, batch_size, obs_dim), np.float32)}
+    noise_next = np.empty((a, batch_size, act_dim), np.float32)
+    noise_now = np.empty((a, batch_size, act_dim), np.float32)
+    for j, m in enumerate(members):
+        replay_of(m).sample(m.rng, {k: v[j] for k, v in batch.items()})
+        m.rng.standard_normal(out=noise_next[j], dtype=np.float32)
+        m.rng.standard_normal(out=noise_now[j], dtype=np.float32)
+    return ({k: torch.from_numpy(v) for k, v in batch.items()}, torch.from_numpy(noise_next),
+            torch.from_numpy(noise_now))
 
 
 def update_once(members: list[Member], active: np.ndarray, sac: BatchedSAC, level: LevelConfig, replay_of) -> None:

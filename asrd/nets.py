@@ -65,16 +65,17 @@ def mlp_forward_cached(params: Sequence[torch.Tensor], x: torch.Tensor) -> tuple
     return torch.baddbmm(params[-1], x, params[-2]), inputs
 
 
-def mlp_backward(params: Sequence[torch.Tensor], inputs: Sequence[torch.Tensor], grad_out: torch.Tensor,
+def mlp_backward(weights_t: Sequence[torch.Tensor], inputs: Sequence[torch.Tensor], grad_out: torch.Tensor,
                  input_columns: slice | None = None,
                  param_grads: bool = True) -> tuple[list[torch.Tensor] | None, torch.Tensor | None]:
     """Hand-written backward pass of ``mlp_forward_cached``.
 
-    Returns the parameter gradients ``[dW0, db0, ...]`` each flattened to ``(M, size)`` (None when
-    ``param_grads`` is false) and, if ``input_columns`` is given, the gradient with respect to those
-    columns of the input. A ReLU passes gradient where its output is positive, as autograd's does.
+    ``weights_t`` are the layers' weights transposed, ``(M, out, in)`` each. Returns the parameter
+    gradients ``[dW0, db0, ...]`` each flattened to ``(M, size)`` (None when ``param_grads`` is
+    false) and, if ``input_columns`` is given, the gradient with respect to those columns of the
+    input. A ReLU passes gradient where its output is positive, as autograd's does.
     """
-    n = len(params) // 2
+    n = len(weights_t)
     grads: list[torch.Tensor] = [torch.empty(0)] * (2 * n)
     dz = grad_out
     grad_input = None
@@ -84,7 +85,7 @@ def mlp_backward(params: Sequence[torch.Tensor], inputs: Sequence[torch.Tensor],
             grads[2 * i] = torch.bmm(inputs[i].transpose(1, 2), dz).reshape(m, -1)
             grads[2 * i + 1] = dz.sum(dim=1)
         if i > 0:
-            dz = torch.ops.aten.threshold_backward(torch.bmm(dz, params[2 * i].transpose(1, 2)), inputs[i], 0.0)
+            dz = torch.ops.aten.threshold_backward(torch.bmm(dz, weights_t[i]), inputs[i], 0.0)
         elif input_columns is not None:
-            grad_input = torch.bmm(dz, params[0][:, input_columns, :].transpose(1, 2))
+            grad_input = torch.bmm(dz, weights_t[0][:, :, input_columns])
     return (grads if param_grads else None), grad_input

@@ -28,6 +28,10 @@ class ReplayBuffer:
     def __len__(self) -> int:
         return self.size
 
+    @property
+    def obs_dim(self) -> int:
+        return int(np.prod(self.fields["obs"][0]))
+
     def _grow(self, needed: int) -> None:
         allocated = len(next(iter(self.data.values())))
         if needed <= allocated:
@@ -59,11 +63,14 @@ class ReplayBuffer:
                 self.data[k][idx] = rows[k]
             self.cursor = int((self.cursor + n) % self.capacity)
 
-    def sample(self, rng: np.random.Generator, batch_size: int) -> dict[str, np.ndarray]:
-        """Uniform with replacement, as the original."""
-        return self.take(rng.integers(0, self.size, size=batch_size))
+    def sample(self, rng: np.random.Generator, out: dict[str, np.ndarray]) -> None:
+        """Uniform with replacement, as the original, into ``out`` (arrays of the batch's shapes)."""
+        idx = rng.integers(0, self.size, size=len(out["obs"]))
+        for k, v in self.data.items():
+            np.take(v, idx, axis=0, out=out[k])
 
     def take(self, idx: np.ndarray) -> dict[str, np.ndarray]:
+        """The rows ``idx`` of every field."""
         return {k: v[idx] for k, v in self.data.items()}
 
     def nbytes(self) -> int:
@@ -110,6 +117,11 @@ class LowLevelReplay:
         return len(self.transitions)
 
     @property
+    def obs_dim(self) -> int:
+        """``[time_left,] goal, partial_obs``."""
+        return int(self.timed) + self.goal_dim + self.table.obs_dim
+
+    @property
     def data(self) -> dict[str, np.ndarray]:
         return {**self.transitions.data, "table": self.table.data["obs"]}
 
@@ -130,11 +142,29 @@ class LowLevelReplay:
             rows["time"] = transitions["obs"][:, 0]
         self.transitions.add(rows)
 
-    def sample(self, rng: np.random.Generator, batch_size: int) -> dict[str, np.ndarray]:
-        """Uniform with replacement, as the original; the observations are reassembled."""
-        return self.take(rng.integers(0, len(self), size=batch_size))
+    def sample(self, rng: np.random.Generator, out: dict[str, np.ndarray]) -> None:
+        """Uniform with replacement, as the original, into ``out`` (float32 arrays of the batch's
+        shapes); the observations are reassembled as ``take`` does."""
+        idx = rng.integers(0, len(self), size=len(out["obs"]))
+        data, table = self.transitions.data, self.table.data["obs"]
+        rows = data["row"][idx]
+        obs, obs_next = out["obs"], out["obs_next"]
+        start = 1 if self.timed else 0
+        goal_end = start + self.goal_dim
+        obs[:, start:goal_end] = data["goal"][idx]
+        obs_next[:, start:goal_end] = obs[:, start:goal_end]
+        obs[:, goal_end:] = table[rows]
+        obs_next[:, goal_end:] = table[rows + 1]
+        if self.timed:
+            time = data["time"][idx]
+            obs[:, 0] = time
+            obs_next[:, 0] = time - np.float32(self.time_step)
+        np.take(data["act"], idx, axis=0, out=out["act"])
+        out["rew"][:] = data["rew"][idx]
+        out["done"][:] = data["done"][idx]
 
     def take(self, idx: np.ndarray) -> dict[str, np.ndarray]:
+        """The transitions ``idx`` with their observations reassembled."""
         t = self.transitions.take(idx)
         table = self.table.data["obs"]
         now, nxt = table[t["row"]], table[t["row"] + 1]

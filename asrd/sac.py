@@ -47,6 +47,9 @@ class FlatParams:
     the last partial vector of a tensor differently (a scalar tail loop, without fused multiply-add),
     so without the padding a member's last parameters would round differently depending on how many
     members share the tensor. With it, every member's row is computed the same way for any K.
+
+    The views (and the transposed weights the backward pass needs) are made once per tensor: a
+    gradient step then spends no operations on slicing.
     """
 
     def __init__(self, tensors: Sequence[torch.Tensor]) -> None:
@@ -56,6 +59,7 @@ class FlatParams:
         self.pad = -sum(self.sizes) % ROW_ALIGN
         parts = [t.reshape(m, -1) for t in tensors] + [torch.zeros(m, self.pad)]
         self.flat = torch.cat(parts, dim=1).contiguous()
+        self._cache: dict[int, tuple[torch.Tensor, list[torch.Tensor], list[torch.Tensor]]] = {}
 
     def flatten_grads(self, grads: Sequence[torch.Tensor]) -> torch.Tensor:
         """Per-parameter gradients ``(M, size_i)`` -> one ``(M, P)`` gradient, zero on the padding."""
@@ -65,19 +69,39 @@ class FlatParams:
         """The same layout over another ``(M', P)`` tensor (e.g. a subset of the members)."""
         other = object.__new__(FlatParams)
         other.shapes, other.sizes, other.pad, other.flat = self.shapes, self.sizes, self.pad, flat
+        other._cache = {}
         return other
 
-    def views(self, source: torch.Tensor | None = None) -> list[torch.Tensor]:
-        src = self.flat if source is None else source
-        out, start = [], 0
+    def _views_of(self, src: torch.Tensor) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+        hit = self._cache.get(id(src))
+        if hit is not None and hit[0] is src:
+            return hit[1], hit[2]
+        views, start = [], 0
         for shape, size in zip(self.shapes, self.sizes):
-            out.append(src[:, start:start + size].view(src.shape[0], *shape))
+            views.append(src[:, start:start + size].view(src.shape[0], *shape))
             start += size
-        return out
+        weights_t = [w.transpose(1, 2) for w in views[0::2]]
+        if len(self._cache) > 4:
+            self._cache.clear()
+        self._cache[id(src)] = (src, views, weights_t)
+        return views, weights_t
+
+    def views(self, source: torch.Tensor | None = None) -> list[torch.Tensor]:
+        """``[W0, b0, W1, b1, ...]`` as views of ``source`` (default: this object's own tensor)."""
+        return self._views_of(self.flat if source is None else source)[0]
+
+    def transposed_weights(self, source: torch.Tensor | None = None) -> list[torch.Tensor]:
+        """``[W0ᵀ, W1ᵀ, ...]`` as views of ``source`` (default: this object's own tensor)."""
+        return self._views_of(self.flat if source is None else source)[1]
 
 
-class MaskedAdam:
-    """Adam (PyTorch's formula, default betas and eps) on a ``(M, P)`` tensor with a member mask."""
+class RowAdam:
+    """Adam (PyTorch's formula, default betas and eps) on a ``(M, P)`` tensor, with a step count per row.
+
+    Every row is one member's network. A step updates all rows; ``rows`` and ``set_rows`` let a
+    subset of the members step on its own (their state is gathered, stepped and written back), so
+    the rows of the other members, parameters and moments alike, are never touched.
+    """
 
     def __init__(self, param: torch.Tensor, lr: float, betas: tuple[float, float] = (0.9, 0.999),
                  eps: float = 1e-8) -> None:
@@ -88,36 +112,24 @@ class MaskedAdam:
         self.step_count = torch.zeros(param.shape[0], 1, dtype=torch.float64)
 
     @torch.no_grad()
-    def step(self, grad: torch.Tensor, mask: torch.Tensor, all_active: bool = False) -> None:
-        """Update the rows where ``mask`` (shape ``(M, 1)``, bool) is true; leave the others untouched.
+    def step(self, grad: torch.Tensor) -> None:
+        """θ ← θ − lr/(1 − β1ᵗ) · m / (√v / √(1 − β2ᵗ) + ε), with t counted per row."""
+        self.step_count += 1.0
+        step_size = (self.lr / (1 - self.b1 ** self.step_count)).float()
+        bc2_sqrt = (1 - self.b2 ** self.step_count).sqrt_().float()
+        self.m.lerp_(grad, 1 - self.b1)
+        self.v.mul_(self.b2).addcmul_(grad, grad, value=1 - self.b2)
+        denom = self.v.sqrt().div_(bc2_sqrt).add_(self.eps)
+        self.param.addcdiv_(self.m * step_size, denom, value=-1.0)
 
-        ``all_active`` (every row of ``mask`` true) takes an in-place path with fewer operations;
-        both paths evaluate the same expressions, so an active row gets the same bits either way.
-        """
-        self.step_count += mask.double()
-        steps = self.step_count.clamp(min=1)
-        bc1 = (1 - self.b1 ** steps).float()
-        bc2_sqrt = (1 - self.b2 ** steps).sqrt().float()
-        if all_active:
-            self.m.lerp_(grad, 1 - self.b1)
-            self.v.mul_(self.b2).add_((1 - self.b2) * grad * grad)
-            self.param.sub_((self.lr / bc1) * self.m / (self.v.sqrt() / bc2_sqrt + self.eps))
-            return
-        m_new = torch.lerp(self.m, grad, 1 - self.b1)
-        v_new = self.v * self.b2 + (1 - self.b2) * grad * grad
-        self.m = torch.where(mask, m_new, self.m)
-        self.v = torch.where(mask, v_new, self.v)
-        update = (self.lr / bc1) * self.m / (self.v.sqrt() / bc2_sqrt + self.eps)
-        self.param.sub_(torch.where(mask, update, torch.zeros_like(update)))
-
-    def rows(self, idx: torch.Tensor, param: torch.Tensor) -> "MaskedAdam":
+    def rows(self, idx: torch.Tensor, param: torch.Tensor) -> "RowAdam":
         """An optimiser over ``param`` (the rows ``idx`` of this one's parameter) with those rows' state."""
-        other = MaskedAdam.__new__(MaskedAdam)
+        other = RowAdam.__new__(RowAdam)
         other.param, other.lr, other.b1, other.b2, other.eps = param, self.lr, self.b1, self.b2, self.eps
         other.m, other.v, other.step_count = self.m[idx], self.v[idx], self.step_count[idx]
         return other
 
-    def set_rows(self, idx: torch.Tensor, other: "MaskedAdam") -> None:
+    def set_rows(self, idx: torch.Tensor, other: "RowAdam") -> None:
         self.param[idx] = other.param
         self.m[idx], self.v[idx], self.step_count[idx] = other.m, other.v, other.step_count
 
@@ -139,13 +151,13 @@ class BatchedSAC:
         critic_gens = [g for g in generators for _ in range(2)]
         self.critic = FlatParams(init_mlp(critic_gens, [obs_dim + act_dim, *hidden, 1]))
         self.critic_target = self.critic.flat.detach().clone()
-        self.actor_opt = MaskedAdam(self.actor.flat, cfg.lr)
-        self.critic_opt = MaskedAdam(self.critic.flat, cfg.lr)
+        self.actor_opt = RowAdam(self.actor.flat, cfg.lr)
+        self.critic_opt = RowAdam(self.critic.flat, cfg.lr)
         if isinstance(cfg.alpha, tuple):
             target, log_alpha0, alpha_lr = cfg.alpha  # type: ignore[misc]
             self.target_entropy = float(target)
             self.log_alpha = torch.full((n_members, 1), float(log_alpha0))
-            self.alpha_opt: MaskedAdam | None = MaskedAdam(self.log_alpha, float(alpha_lr))
+            self.alpha_opt: RowAdam | None = RowAdam(self.log_alpha, float(alpha_lr))
             self.alpha = self.log_alpha.exp()
         else:
             self.log_alpha = torch.full((n_members, 1), math.log(max(float(cfg.alpha), 1e-300)))
@@ -271,11 +283,9 @@ class BatchedSAC:
         the same values as autograd on these losses with far fewer operations.
         """
         cfg, k, n_act = self.cfg, self.k, self.act_dim
-        every_k = torch.ones(k, 1, dtype=torch.bool)
-        every_2k = torch.ones(2 * k, 1, dtype=torch.bool)
         obs, act, rew, done, obs_next = batch["obs"], batch["act"], batch["rew"], batch["done"], batch["obs_next"]
         batch_size = obs.shape[1]
-        actor_p, critic_p = self.actor.views(), self.critic.views()
+        actor_p, critic_p, critic_t = self.actor.views(), self.critic.views(), self.critic.transposed_weights()
 
         # target: y = r + γ(1 − done)(min Q′(s′, a′) − α log π(a′|s′)), a′ sampled from the current actor
         a_next, logp_next = self._sample(obs_next, noise_next, actor_p)
@@ -289,8 +299,8 @@ class BatchedSAC:
         dz = (2.0 / batch_size) * (q - target.repeat_interleave(2, dim=0))
         if cfg.force_negative:
             dz = dz * torch.sigmoid(-z)
-        grad_critic = self.critic.flatten_grads(mlp_backward(critic_p, inputs, dz.unsqueeze(-1))[0])
-        self.critic_opt.step(grad_critic, every_2k, all_active=True)
+        grad_critic = self.critic.flatten_grads(mlp_backward(critic_t, inputs, dz.unsqueeze(-1))[0])
+        self.critic_opt.step(grad_critic)
 
         # actor: mean(α log π(ã|s) − min Q(s, ã)) with the just-updated critics
         out, actor_inputs = mlp_forward_cached(actor_p, obs)
@@ -300,7 +310,6 @@ class BatchedSAC:
         sigma = s_exp.clamp(SIGMA_MIN, SIGMA_MAX)
         tanh_x = torch.tanh(mu + sigma * noise_now)
         one_minus = 1 - tanh_x * tanh_x + TANH_EPS
-        logp = (-0.5 * noise_now * noise_now - sigma.log() - LOG_SQRT_2PI).sum(-1) - one_minus.log().sum(-1)
         zq, q_inputs = mlp_forward_cached(critic_p, self._critic_input(obs, tanh_x.clamp(-1.0, 1.0)))
         zq = zq.squeeze(-1)
         qa = (F.logsigmoid(zq) if cfg.force_negative else zq).view(k, 2, batch_size)
@@ -308,7 +317,7 @@ class BatchedSAC:
         dq = torch.stack([first, ~first], dim=1).to(zq.dtype).mul_(-1.0 / batch_size).view(2 * k, batch_size)
         if cfg.force_negative:
             dq = dq * torch.sigmoid(-zq)
-        _, d_action = mlp_backward(critic_p, q_inputs, dq.unsqueeze(-1), slice(self.obs_dim, self.obs_dim + n_act),
+        _, d_action = mlp_backward(critic_t, q_inputs, dq.unsqueeze(-1), slice(self.obs_dim, self.obs_dim + n_act),
                                    param_grads=False)
         alpha_b = (self.alpha / batch_size).unsqueeze(-1)
         d_tanh = d_action.view(k, 2, batch_size, n_act).sum(dim=1) + alpha_b * 2.0 * tanh_x / one_minus
@@ -316,14 +325,16 @@ class BatchedSAC:
         d_mu = d_x * ((mu_raw >= -MU_CLAMP) & (mu_raw <= MU_CLAMP))
         d_sigma = d_x * noise_now - alpha_b / sigma
         d_s = d_sigma * s_exp * ((s_exp >= SIGMA_MIN) & (s_exp <= SIGMA_MAX))
-        grad_actor = self.actor.flatten_grads(mlp_backward(actor_p, actor_inputs, torch.cat([d_mu, d_s], dim=-1))[0])
-        self.actor_opt.step(grad_actor, every_k, all_active=True)
+        grad_actor = self.actor.flatten_grads(mlp_backward(self.actor.transposed_weights(), actor_inputs,
+                                                            torch.cat([d_mu, d_s], dim=-1))[0])
+        self.actor_opt.step(grad_actor)
         self._numpy_actor = None
 
         # α: loss −mean(log α · (log π + H_target)), log π detached
         if self.alpha_opt is not None:
+            logp = (-0.5 * noise_now * noise_now - sigma.log() - LOG_SQRT_2PI).sum(-1) - one_minus.log().sum(-1)
             grad_alpha = -(logp + self.target_entropy).mean(dim=-1, keepdim=True)
-            self.alpha_opt.step(grad_alpha, every_k, all_active=True)
+            self.alpha_opt.step(grad_alpha)
             self.alpha = self.log_alpha.exp()
 
         # Polyak averaging of the target critics, once per gradient step

@@ -57,6 +57,37 @@ def test_compact_low_replay_reassembles_every_transition(timed: bool) -> None:
         np.testing.assert_array_equal(got["obs_next"], want["obs_next"])
 
 
+def _batch_arrays(batch_size: int, obs_dim: int, act_dim: int) -> dict[str, np.ndarray]:
+    return {"obs": np.full((batch_size, obs_dim), np.nan, np.float32), "act": np.empty((batch_size, act_dim), np.float32),
+            "rew": np.empty(batch_size, np.float32), "done": np.empty(batch_size, np.float32),
+            "obs_next": np.full((batch_size, obs_dim), np.nan, np.float32)}
+
+
+@pytest.mark.parametrize("timed", [False, True])
+def test_sampling_draws_uniform_indices_and_fills_the_batch_as_take_does(timed: bool) -> None:
+    rng = np.random.default_rng(3)
+    crit = Criterion(((0,), (1,)), np.array([0.3, 0.3]), ("a", "b"))
+    low = LowLevelReplay(1000, 5, 2, 1, 20.0 if timed else None)
+    for n in (5, 3, 8):
+        ep = _episode(n, rng, timed)
+        out = (her.hits_low_transitions(ep, crit, crit.epsilon0, "future", 3, rng, 20.0) if timed
+               else her.hac_low_transitions(ep, crit, crit.epsilon0, "future", 3, rng))
+        low.add_episode(ep.obs, out)
+    top = ReplayBuffer(1000, {"obs": ((4,), np.dtype(np.float32)), "act": ((2,), np.dtype(np.float32)),
+                              "rew": ((), np.dtype(np.float32)), "done": ((), np.dtype(np.float32)),
+                              "obs_next": ((4,), np.dtype(np.float32))})
+    top.add({"obs": rng.normal(size=(30, 4)), "act": rng.normal(size=(30, 2)), "rew": -rng.integers(0, 2, 30),
+             "done": rng.integers(0, 2, 30), "obs_next": rng.normal(size=(30, 4))})
+    for replay, act_dim in ((low, 1), (top, 2)):
+        batch = _batch_arrays(64, replay.obs_dim, act_dim)
+        draw = np.random.default_rng(11)
+        replay.sample(draw, batch)
+        idx = np.random.default_rng(11).integers(0, len(replay), size=64)  # the same stream, the same draws
+        want = replay.take(idx)
+        for key in batch:
+            np.testing.assert_array_equal(batch[key], want[key], err_msg=key)
+
+
 def test_compact_low_replay_needs_less_memory() -> None:
     rng = np.random.default_rng(1)
     crit = Criterion(((0, 1), (2, 3)), np.array([0.05, 0.2]), ("p", "v"))

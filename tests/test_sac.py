@@ -18,7 +18,7 @@ from asrd.config import LevelConfig
 from asrd.learner import burst_sizes, grad_steps
 from asrd.replay import ReplayBuffer
 from asrd.rollout import Member
-from asrd.sac import BatchedSAC, MaskedAdam
+from asrd.sac import BatchedSAC, RowAdam
 from asrd.srd import SubgoalThreshold
 
 OBS_DIM, ACT_DIM, BATCH = 5, 2, 16
@@ -54,20 +54,22 @@ def stack_members(parts: list[tuple[dict, torch.Tensor, torch.Tensor]]) -> tuple
 
 
 # =====================================================================================
-# MaskedAdam
+# RowAdam
 # =====================================================================================
 
-def test_masked_adam_leaves_masked_rows_bit_identical() -> None:
-    """Row 1 takes part in step 1 only; afterwards its params, m, v and step count never change."""
+def test_row_adam_subset_step_leaves_other_rows_bit_identical() -> None:
+    """Rows 0 and 2 step on their own (gathered, stepped, written back); row 1 never changes."""
     g = torch.Generator().manual_seed(0)
     param = torch.randn(3, 7, generator=g)
-    opt = MaskedAdam(param, lr=0.1)
-    opt.step(torch.randn(3, 7, generator=g), torch.tensor([[True], [True], [True]]))
+    opt = RowAdam(param, lr=0.1)
+    opt.step(torch.randn(3, 7, generator=g))
     frozen = (param[1].clone(), opt.m[1].clone(), opt.v[1].clone(), opt.step_count[1].clone())
     before_others = param[[0, 2]].clone()
-    mask = torch.tensor([[True], [False], [True]])
+    idx = torch.tensor([0, 2])
     for _ in range(3):
-        opt.step(torch.randn(3, 7, generator=g) * 5, mask)
+        sub = opt.rows(idx, param[idx])
+        sub.step(torch.randn(2, 7, generator=g) * 5)
+        opt.set_rows(idx, sub)
     assert torch.equal(param[1], frozen[0])
     assert torch.equal(opt.m[1], frozen[1])
     assert torch.equal(opt.v[1], frozen[2])
@@ -76,27 +78,30 @@ def test_masked_adam_leaves_masked_rows_bit_identical() -> None:
     assert opt.step_count.flatten().tolist() == [4.0, 1.0, 4.0]
 
 
-def test_masked_adam_never_touched_row_keeps_zero_state() -> None:
+def test_row_adam_rows_with_different_step_counts_use_their_own_bias_correction() -> None:
+    """A row's first step moves by lr·sign(grad) (up to eps), whatever the other rows' step counts."""
     param = torch.ones(2, 3)
-    opt = MaskedAdam(param, lr=0.1)
-    opt.step(torch.full((2, 3), 2.0), torch.tensor([[False], [True]]))
-    assert torch.equal(param[0], torch.ones(3))
-    assert torch.equal(opt.m[0], torch.zeros(3)) and torch.equal(opt.v[0], torch.zeros(3))
-    # Adam's first step moves by lr·sign(grad) (up to eps): 1 − 0.1
-    torch.testing.assert_close(param[1], torch.full((3,), 0.9), rtol=0, atol=1e-6)
+    opt = RowAdam(param, lr=0.1)
+    idx = torch.tensor([1])
+    sub = opt.rows(idx, param[idx])
+    sub.step(torch.full((1, 3), 7.0))
+    opt.set_rows(idx, sub)
+    opt.step(torch.full((2, 3), 2.0))  # row 0's first step, row 1's second
+    torch.testing.assert_close(param[0], torch.full((3,), 0.9), rtol=0, atol=1e-6)
+    assert opt.step_count.flatten().tolist() == [1.0, 2.0]
 
 
-def test_masked_adam_matches_torch_adam_when_unmasked() -> None:
-    """All rows unmasked: the same trajectory as torch.optim.Adam (default betas, eps)."""
+def test_row_adam_matches_torch_adam() -> None:
+    """The same trajectory as torch.optim.Adam (default betas, eps)."""
     g = torch.Generator().manual_seed(1)
     start = torch.randn(2, 6, generator=g)
     grads = [torch.randn(2, 6, generator=g) for _ in range(5)]
     mine = start.clone()
-    opt = MaskedAdam(mine, lr=0.03)
+    opt = RowAdam(mine, lr=0.03)
     ref = start.clone().requires_grad_(True)
     ref_opt = torch.optim.Adam([ref], lr=0.03)
     for grad in grads:
-        opt.step(grad, torch.ones(2, 1, dtype=torch.bool))
+        opt.step(grad)
         ref.grad = grad.clone()
         ref_opt.step()
     torch.testing.assert_close(mine, ref.detach(), rtol=1e-6, atol=1e-7)
