@@ -2,10 +2,10 @@
 
 A gradient step allocates and frees activation tensors of a few MB each. By default glibc serves
 blocks that large with fresh ``mmap`` calls and returns freed heap tops to the OS, so every step
-pays page faults on memory it used a moment ago; with 25 members and 1024-sample batches that is
-about a fifth of the step's time. Raising the mmap threshold to its maximum (32 MiB) and the trim
-threshold to 512 MiB lets the heap keep and reuse those blocks. Blocks above 32 MiB (the replay
-buffers) are still mapped on their own.
+pays page faults on memory it used a moment ago: with 25 members and 1024-sample batches, about
+17 % of the step's time on a 2-core Xeon. Raising the mmap threshold to its maximum (32 MiB) and
+the trim threshold to 512 MiB lets the heap keep and reuse those blocks. Blocks above 32 MiB (the
+replay buffers) are still mapped on their own.
 """
 
 from __future__ import annotations

@@ -35,10 +35,8 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-ORIGINAL = {  # the original code on this machine, 1 torch thread, after learning started
-    ("drawbridge", "hits"): (140, 0.92), ("drawbridge", "hac"): (944, 0.79),
-    ("platforms", "hits"): (190, 6.5), ("platforms", "hac"): (153, 6.2),
-}
+from reference import ORIGINAL  # noqa: E402  (benchmarks/reference.py)
+
 CATEGORIES = {
     "env": ("envs/",),
     "acting": ("sac.py:act", "nets.py:mlp_forward_numpy"),
@@ -131,7 +129,7 @@ def markdown(rows: list[dict], args: argparse.Namespace) -> str:
         "Rebuilt by `python benchmarks/throughput.py` "
         f"(`--members {' '.join(map(str, args.members))} --window-episodes {args.window_episodes}`).", "",
         machine_info(),
-        "- Each row: one process alone, original hyperparameters, no evaluation, measured over "
+        "- Each row: a fresh process with one torch thread, original hyperparameters, no evaluation, measured over "
         f"{args.window_episodes} training rounds (episodes of every member, with their learning bursts) "
         "after learning has started.",
         f"- Platforms' 20 000-step `learning_starts` is capped at {args.max_learning_starts} for the warm-up.",
