@@ -68,6 +68,7 @@ eval_first: false
 versions:
   python: 3.11.7
   platform: Linux-6.18.44-fc-v1607-x86_64-with-glibc2.36
+  asrd_commit: 36c2f7a799017353649640263bf3f5d5fd97cdac
   asrd: 0.1.0
   torch: 2.13.0+cpu
   numpy: 2.4.6
