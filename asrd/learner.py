@@ -36,9 +36,7 @@ def _batch(members: list[Member], replay_of, batch_size: int,
     Each member's rows are written straight into the stacked arrays: first its transitions, then
     the two noise draws (target action, then actor-loss action).
     """
-    a = len(members)
-    first = replay_of(members[0])
-    obs_dim = first.obs_dim
+    a, obs_dim = len(members), replay_of(members[0]).obs_dim
     batch = {"obs": np.empty((a, batch_size, obs_dim), np.float32), "act": np.empty((a, batch_size, act_dim), np.float32),
              "rew": np.empty((a, batch_size), np.float32), "done": np.empty((a, batch_size), np.float32),
              "obs_next": np.empty((a, batch_size, obs_dim), np.float32)}
