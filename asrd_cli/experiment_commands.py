@@ -95,6 +95,11 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
     out_console.print(bt)
 
 
+def _check_backend(backend: str) -> None:
+    if backend not in ("local", "slurm"):
+        fail(f"--backend: expected local or slurm, got '{backend}'")
+
+
 def register(app: typer.Typer) -> None:
     """Add ``sweep``, ``reproduce`` and the ``plot`` sub-app to the ``asrd`` app."""
 
@@ -114,8 +119,7 @@ def register(app: typer.Typer) -> None:
         slurm_param: list[str] = typer.Option([], "--slurm-param", help="submitit parameter key=value, repeatable."),
     ) -> None:
         """Expand a spec into runs and train what is not finished yet (resume is the default)."""
-        if backend not in ("local", "slurm"):
-            fail(f"--backend: expected local or slurm, got '{backend}'")
+        _check_backend(backend)
         spec = _guard(lambda: load_spec(spec_path))
         b = _guard(lambda: spec.budget(budget))
         if members_per_process is not None:
@@ -146,8 +150,7 @@ def register(app: typer.Typer) -> None:
         """Run (or finish) the sweep of one paper artefact, then aggregate and render it."""
         if artefact not in reproduce_mod.ARTEFACTS and not artefact.endswith((".yaml", ".yml")):
             fail(f"artefact: expected one of {', '.join(reproduce_mod.ARTEFACTS)} or a spec file, got '{artefact}'")
-        if backend not in ("local", "slurm"):
-            fail(f"--backend: expected local or slurm, got '{backend}'")
+        _check_backend(backend)
         result, rendered = _guard(lambda: reproduce_mod.reproduce(
             artefact, budget, jobs=jobs, sweep_dir=sweep_dir, results_dir=results_dir, backend=backend,
             retry_failed=retry_failed, console=console))

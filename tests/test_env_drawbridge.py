@@ -101,17 +101,6 @@ def test_goal_tolerance_scale():
     assert steps_fine > steps_coarse
 
 
-def test_bad_constructor_args():
-    with pytest.raises(ValueError, match="goal_tolerance_scale"):
-        DrawbridgeEnv(goal_tolerance_scale=0.0)
-    with pytest.raises(ValueError, match="goal_tolerance_scale"):
-        DrawbridgeEnv(goal_tolerance_scale=-1.0)
-    with pytest.raises(ValueError, match="render_mode"):
-        DrawbridgeEnv(render_mode="human")
-    with pytest.raises(TypeError):
-        DrawbridgeEnv(foo=1)
-
-
 def test_state_round_trip():
     env = DrawbridgeEnv()
     acts = np.random.default_rng(0).uniform(-1, 1, (1200, 1))

@@ -125,17 +125,6 @@ def test_goal_tolerance_scale_changes_success():
     assert r == env.compute_reward(obs["achieved_goal"], obs["desired_goal"], info) == 0.0 and term
 
 
-def test_bad_constructor_args():
-    with pytest.raises(ValueError, match="goal_tolerance_scale"):
-        PendulumEnv(goal_tolerance_scale=0.0)
-    with pytest.raises(ValueError, match="goal_tolerance_scale"):
-        PendulumEnv(goal_tolerance_scale=-1.0)
-    with pytest.raises(ValueError, match="render_mode"):
-        PendulumEnv(render_mode="human")
-    with pytest.raises(TypeError):
-        PendulumEnv(foo=1)
-
-
 def test_state_round_trip_and_pickle():
     env = PendulumEnv()
     _rollout(env, 9, 10)

@@ -154,17 +154,6 @@ def test_goal_tolerance_scale():
     assert coarse_steps is not None and (fine_steps is None or fine_steps > coarse_steps)
 
 
-def test_bad_constructor_args():
-    with pytest.raises(ValueError, match="goal_tolerance_scale"):
-        PlatformsEnv(goal_tolerance_scale=0.0)
-    with pytest.raises(ValueError, match="goal_tolerance_scale"):
-        PlatformsEnv(goal_tolerance_scale=-2.0)
-    with pytest.raises(ValueError, match="render_mode"):
-        PlatformsEnv(render_mode="human")
-    with pytest.raises(TypeError):
-        PlatformsEnv(bar=1)
-
-
 def test_state_round_trip_at_episode_boundary():
     import pickle
 

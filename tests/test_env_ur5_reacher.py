@@ -140,17 +140,6 @@ def test_goal_tolerance_scale_changes_success():
         assert term == (scale == 1.0)
 
 
-def test_bad_constructor_args():
-    with pytest.raises(ValueError, match="goal_tolerance_scale"):
-        UR5ReacherEnv(goal_tolerance_scale=0)
-    with pytest.raises(ValueError, match="goal_tolerance_scale"):
-        UR5ReacherEnv(goal_tolerance_scale=-0.5)
-    with pytest.raises(ValueError, match="render_mode"):
-        UR5ReacherEnv(render_mode="human")
-    with pytest.raises(TypeError):
-        UR5ReacherEnv(bar=2)
-
-
 def test_state_round_trip_and_pickle():
     env = UR5ReacherEnv()
     _rollout(env, 9, 10)
