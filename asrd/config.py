@@ -86,6 +86,7 @@ class RunConfig:
     srd_floor: float = 1e-6
     checkpoint_every: int = 20
     eval_first: bool = False  # also evaluate the untrained members, at env step 0
+    capacity_steps: int | None = None  # env steps the replay capacities derive from (None: see capacity_steps())
 
     @property
     def n_members(self) -> int:
@@ -252,6 +253,9 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
     _check(low_budget is None or (_is_int(low_budget) and low_budget > 0), "low_budget", "null or a positive integer", low_budget)
     dtm = data.get("delta_t_max")
     _check(dtm is None or (_is_num(dtm) and dtm > 0), "delta_t_max", "null or a positive number", dtm)
+    cap_steps = data.get("capacity_steps")
+    _check(cap_steps is None or (_is_int(cap_steps) and cap_steps > 0), "capacity_steps",
+           "null or a positive integer", cap_steps)
     if budget is None:
         _check(data["algo"] == "hits" and dtm is not None, "top_budget",
                "a budget (null is allowed only for HiTS with an explicit delta_t_max)", budget)
@@ -272,7 +276,7 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         low_budget=low_budget, delta_t_max=None if dtm is None else float(dtm),
         deterministic_subgoal_tests=bool(data.get("deterministic_subgoal_tests", False)),
         srd_criterion=crit, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),
-        eval_first=bool(data.get("eval_first", False)),
+        eval_first=bool(data.get("eval_first", False)), capacity_steps=cap_steps,
     )
     return cfg
 
@@ -304,19 +308,33 @@ def delta_t_max(cfg: RunConfig) -> float:
     return envs.entry(cfg.env).episode_length / cfg.top_budget
 
 
+def capacity_steps(cfg: RunConfig) -> int:
+    """Env steps the replay capacities are derived from.
+
+    The preset's (the original's) step count, or the run's own where it is longer, so that a run
+    shorter than the original is the start of the original run: its buffers neither wrap earlier
+    nor hold fewer rows than a batch. ``capacity_steps`` in the config overrides it.
+    """
+    if cfg.capacity_steps is not None:
+        return cfg.capacity_steps
+    return max(cfg.steps, int(load_preset(cfg.env, cfg.algo)["steps"]))
+
+
 def buffer_sizes(cfg: RunConfig) -> tuple[int, int]:
     """(low, top) replay capacities as the original derives them from steps and budgets.
 
-    HAC level i: int(steps / L · Π_{l≥i} budget_l) · (k_i + 1); HiTS top: int(steps / L · budget) · (k + 1);
-    HiTS low: steps · (k + 1). The buffers are FIFO; memory grows as data arrives.
+    HAC level i: int(S / L · Π_{l≥i} budget_l) · (k_i + 1); HiTS top: int(S / L · budget) · (k + 1);
+    HiTS low: S · (k + 1), with S = ``capacity_steps(cfg)``. The buffers are FIFO; memory grows as
+    data arrives.
     """
     length = envs.entry(cfg.env).episode_length
+    steps = capacity_steps(cfg)
     top_budget = cfg.top_budget if cfg.top_budget is not None else length
     low_k, top_k = cfg.low.n_hindsight_goals, cfg.top.n_hindsight_goals
     if cfg.algo == "hac":
         low_per_top = cfg.low_budget if cfg.low_budget is not None else length / top_budget
-        low = int(cfg.steps / length * top_budget * low_per_top + 1e-6) * (low_k + 1)
+        low = int(steps / length * top_budget * low_per_top + 1e-6) * (low_k + 1)
     else:
-        low = cfg.steps * (low_k + 1)
-    top = int(cfg.steps / length * top_budget + 1e-6) * (top_k + 1)
+        low = steps * (low_k + 1)
+    top = int(steps / length * top_budget + 1e-6) * (top_k + 1)
     return (cfg.low.buffer_size or low, cfg.top.buffer_size or top)

@@ -19,3 +19,6 @@ render:
   kind: curves
   panels: algo
   lines: [quantile, goal_tolerance_scale]
+budgets:
+  paper:
+    members_per_process: 5   # UR5Reacher trains fastest per core at K = 5 (results/benchmarks/throughput.md)

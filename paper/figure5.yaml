@@ -18,3 +18,23 @@ render:
   panels: algo
   compare: quantile
   phases: 3
+budgets:
+  # The Platforms runs at the paper's step counts; the same runs (same ids) are Table 1's
+  # platforms-m1 cells. HiTS is trained first, then HAC, each algorithm's 6 members in one process.
+  paper-3seeds:
+    description: "paper steps; first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    members_per_process: 6
+  hits-3seeds:
+    description: "paper steps; HiTS only, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {algo: [hits]}
+    members_per_process: 6
+  hac-3seeds:
+    description: "paper steps; HAC only, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {algo: [hac]}
+    members_per_process: 6

@@ -68,3 +68,32 @@ budgets:
     seeds: 3
     restrict: {env: [drawbridge], algo: [hac], srd_multiplier: [1]}
     members_per_process: 12
+  # The reproduction campaign at the paper's step counts (see results/REPORT.md). Members per
+  # process follow the fastest K of results/benchmarks/throughput.md for each env.
+  drawbridge-hac:
+    description: "paper steps; Drawbridge HAC, the whole block (every SRD variant and multiplier), 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [drawbridge], algo: [hac]}
+    members_per_process: 25
+  pendulum-m1:
+    description: "paper steps; Pendulum HAC and HiTS, SRD multiplier 1 only, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [pendulum], srd_multiplier: [1]}
+    members_per_process: 20
+  drawbridge-hits-m1:
+    description: "paper steps; Drawbridge HiTS, SRD multiplier 1 only, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [1]}
+    members_per_process: 6
+  platforms-m1:
+    description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.5, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {env: [platforms], srd_multiplier: [1], quantile: [null, 0.5]}
+    members_per_process: 6
+  ur5reacher-m1:
+    description: "paper steps; UR5Reacher HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.1 (Figure 4's tolerance x 1 runs), 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [ur5reacher], srd_multiplier: [1], quantile: [null, 0.1]}
+    members_per_process: 5

@@ -41,3 +41,11 @@ reported:
   - {env: platforms,  algo: hits, values: ["99.3 ± 0.2", "64.0 ± 45.3", "75.7 ± 22.8"]}
   - {env: ur5reacher, algo: hac,  values: ["99.8 ± 0.1", "99.5 ± 0.2", "99.8 ± 0.1"]}
   - {env: ur5reacher, algo: hits, values: ["100.0 ± 0.0", "100.0 ± 0.0", "100.0 ± 0.0"]}
+budgets:
+  # The reproduction campaign: windows 50 and 500 are trained here; window 1000 is the same run
+  # (same id) as Table 1's Drawbridge HAC q = 0.1, multiplier 1 cell of budget drawbridge-hac.
+  drawbridge-hac:
+    description: "paper steps; Drawbridge HAC (q = 0.1, multiplier 1), windows 50, 500 and 1000, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [drawbridge], algo: [hac]}
+    members_per_process: 5

@@ -182,7 +182,10 @@ def test_yaml_syntax_error_and_missing_file(tmp_path: Path) -> None:
 def test_unknown_budget_is_one_line(tmp_path: Path) -> None:
     result = CliRunner().invoke(app, ["sweep", str(PAPER / "table1.yaml"), "--budget", "smok", "--dry-run"])
     assert result.exit_code == 2
-    assert "budget: expected one of paper, short, smoke, drawbridge-hac-m1 (did you mean 'smoke'?)" in result.output
+    line = result.output.strip()
+    assert "\n" not in line and line.startswith("error: ") and line.endswith("got 'smok'")
+    assert "budget: expected one of paper, short, smoke, drawbridge-hac-m1, " in line
+    assert "(did you mean 'smoke'?)" in line
 
 
 def test_dry_run_prints_grid_and_costs(tmp_path: Path) -> None:
