@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import io
 import platform
+import resource
 import subprocess
 import sys
 import time
@@ -67,6 +68,11 @@ def versions() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             out[pkg] = "not installed"
     return out
+
+
+def peak_rss_mb() -> float:
+    """Peak resident memory of this process so far, in MB (Linux reports kilobytes)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
 def _seed_streams(seed: int) -> tuple[np.random.Generator, torch.Generator]:
@@ -121,6 +127,8 @@ class Trainer:
         self.window_train: list[list[EpisodeResult]] = [[] for _ in range(k)]
         self.finished_eval = [False] * k
         self.wall_time = 0.0
+        self.cpu_time = 0.0  # CPU seconds of this run's processes, summed over resumes
+        self.peak_rss_mb = 0.0  # the largest peak RSS of any of them
         self.last_eval_wall = [0.0] * k
         self.last_eval_steps = [0] * k
         self._reported_rows = 0
@@ -184,7 +192,7 @@ class Trainer:
         if self.cfg.eval_first and self.round == 0 and not self.metrics:
             self.metrics += self._metric_rows(self.evaluate(self.members))
         while self.active_members():
-            start = time.perf_counter()
+            start, cpu_start = time.perf_counter(), time.process_time()
             self.train_round()
             due = [m for m in self.members if not self.finished_eval[m.index] and
                    (m.total_step >= self.cfg.steps or self.round % self.cfg.test_frequency == 0)]
@@ -194,6 +202,8 @@ class Trainer:
                     if m.total_step >= self.cfg.steps:
                         self.finished_eval[m.index] = True
             self.wall_time += time.perf_counter() - start
+            self.cpu_time += time.process_time() - cpu_start
+            self.peak_rss_mb = max(self.peak_rss_mb, peak_rss_mb())
             rounds_here += 1
             if progress is not None:
                 progress(self.progress_info())
@@ -229,6 +239,8 @@ class Trainer:
             "members": [dict(vars(m.cfg)) for m in self.members],
             "env_steps": [m.total_step for m in self.members],
             "wall_time_s": self.wall_time,
+            "cpu_time_s": self.cpu_time,
+            "peak_rss_mb": self.peak_rss_mb,
             "metric": "mean eval success over evaluations in the last 10% of training steps",
         }
 
@@ -257,6 +269,7 @@ class Trainer:
     def state_dict(self) -> dict[str, Any]:
         return {
             "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
+            "cpu_time": self.cpu_time, "peak_rss_mb": self.peak_rss_mb,
             "top": self.top.state_dict(), "low": self.low.state_dict(),
             "finished_eval": self.finished_eval, "last_eval_wall": self.last_eval_wall,
             "last_eval_steps": self.last_eval_steps,
@@ -271,6 +284,7 @@ class Trainer:
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         self.round, self.wall_time, self.metrics = state["round"], state["wall_time"], state["metrics"]
+        self.cpu_time, self.peak_rss_mb = state.get("cpu_time", 0.0), state.get("peak_rss_mb", 0.0)
         self.top.load_state_dict(state["top"])
         self.low.load_state_dict(state["low"])
         self.finished_eval = list(state["finished_eval"])

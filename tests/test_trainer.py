@@ -128,6 +128,7 @@ def test_run_folder_is_self_describing(tmp_path: Path) -> None:
     assert not np.allclose(subgoals["epsilon"][-1], [0.1, 0.05, 0.2])
     summary = runs.read_summary(tmp_path)
     assert summary["final_success"][0] == pytest.approx(runs.final_success(rows, 0, cfg.steps))
+    assert 0 < summary["cpu_time_s"] <= summary["wall_time_s"] * 1.5 and summary["peak_rss_mb"] > 50
     assert runs.is_done(tmp_path)
     assert train(cfg, tmp_path) is None  # DONE: nothing to do
 
