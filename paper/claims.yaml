@@ -13,11 +13,23 @@
 #   With 5 seeds a side the smallest p is 1/252; with 3 seeds a side it is 1/20 = 0.05.
 #   A `difference` side (a - b) pairs the seeds of a and b by seed number.
 #   An `at_least` claim holds when every listed cell's mean is at least `value` (no test).
+#   A claim over several training phases (`phases`, thirds of training by env steps) is reproduced
+#   when every phase is, not reproduced when no phase has the paper's sign, and partly otherwise.
+#   Subgoal-distance metrics are per seed: the mean, std or 90th percentile of the l2 distance
+#   between achieved state and subgoal at the end of every high-level action in the phase.
 # - hypothesis: reproduced when every claim of it that has results is reproduced; not reproduced
 #   when none is reproduced or partly; partly otherwise. Claims without results say "not run".
 cell_slack: 1.0
 alpha: 0.05
 metric_reading: eval   # verdicts use evaluation success; REPORT.md gives training-episode success beside it
+# The campaign's items: the compute section of REPORT.md sums CPU time over their runs.
+items:
+  - {label: "1. Table 1, Drawbridge HAC, whole block", artefact: table1, budget: drawbridge-hac}
+  - {label: "2. Figure 4, UR5Reacher", artefact: figure4, budget: paper}
+  - {label: "3. Table 1, Pendulum, multiplier 1", artefact: table1, budget: pendulum-m1}
+  - {label: "4. Table 2, Drawbridge HAC windows", artefact: table2, budget: drawbridge-hac}
+  - {label: "5. Table 1, Drawbridge HiTS, multiplier 1", artefact: table1, budget: drawbridge-hits-m1}
+  - {label: "Platforms: Figure 5 and Table 1's Platforms cells", artefact: figure5, budget: paper-3seeds}
 hypotheses:
   H0: "Performance is highly sensitive to the env's goal required distance, and ASRD helps when the goal must be reached more precisely (Figure 4)."
   H1: "ASRD makes training robust to the SRD multiplier; in particular it rescues HAC on Drawbridge at the authors' SRD (Table 1)."
