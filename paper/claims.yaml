@@ -30,6 +30,16 @@ items:
   - {label: "4. Table 2, Drawbridge HAC windows", artefact: table2, budget: drawbridge-hac}
   - {label: "5. Table 1, Drawbridge HiTS, multiplier 1", artefact: table1, budget: drawbridge-hits-m1}
   - {label: "Platforms: Figure 5 and Table 1's Platforms cells", artefact: figure5, budget: paper-3seeds}
+# The cell tables of each hypothesis in REPORT.md (ours beside the paper's numbers).
+tables:
+  - {hypothesis: H0, artefact: figure4, budget: paper}
+  - {hypothesis: H1, artefact: table1, budget: drawbridge-hac}
+  - {hypothesis: H1, artefact: table1, budget: drawbridge-hits-m1}
+  - {hypothesis: H1, artefact: table1, budget: pendulum-m1}
+  - {hypothesis: H1, artefact: table1, budget: platforms-m1}
+  - {hypothesis: H1, artefact: table1, budget: ur5reacher-m1}
+  - {hypothesis: H2, artefact: table2, budget: drawbridge-hac}
+  - {hypothesis: H2, artefact: figure5, budget: paper-3seeds}
 hypotheses:
   H0: "Performance is highly sensitive to the env's goal required distance, and ASRD helps when the goal must be reached more precisely (Figure 4)."
   H1: "ASRD makes training robust to the SRD multiplier; in particular it rescues HAC on Drawbridge at the authors' SRD (Table 1)."
