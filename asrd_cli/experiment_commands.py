@@ -17,7 +17,7 @@ from rich.console import Console
 from rich.table import Table
 
 from asrd import config as asrd_config
-from asrd.experiments import aggregate, grid, plots, reproduce as reproduce_mod, sweep as sweep_mod
+from asrd.experiments import aggregate, committed, cost, grid, plots, reproduce as reproduce_mod, sweep as sweep_mod
 from asrd.experiments.spec import SpecError, load_spec
 from asrd_cli.errors import fail
 
@@ -95,6 +95,39 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
     out_console.print(bt)
 
 
+def _hours(h: float | None) -> str:
+    return "unknown" if h is None else f"{h:.1f} h" if h >= 0.1 else f"{h * 60:.0f} min"
+
+
+def print_coverage(cov: committed.Coverage, jobs: int, speeds: cost.Speeds) -> None:
+    """Which runs of a plan the results hold, per env and algorithm, and what the missing ones cost."""
+    plan = cov.plan
+    out_console.print(f"[bold]{plan.spec.artefact}[/]: {plan.budget.describe()}")
+    done_ids = {r.run_id for r in cov.done}
+    t = Table(title="runs the results hold, and what the missing ones cost")
+    for col in ("env", "algo", "cells complete", "runs done", "missing agent-env-steps",
+                f"time here (-j {jobs})", "time on a cluster"):
+        t.add_column(col)
+    by_pair: dict[tuple[str, str], list[grid.Run]] = {}
+    for r in plan.runs:
+        by_pair.setdefault((r.env, r.algo), []).append(r)
+    for (env, algo), pair_runs in by_pair.items():
+        cells: dict[tuple, list[bool]] = {}
+        for r in pair_runs:
+            cells.setdefault(grid.cell_of(plan.spec, r), []).append(r.run_id in done_ids)
+        missing = [r for r in pair_runs if r.run_id not in done_ids]
+        here, cluster = cost.estimate(grid.group(missing, plan.budget.members_per_process), jobs, speeds)
+        t.add_row(env, algo, f"{sum(all(v) for v in cells.values())}/{len(cells)}",
+                  f"{len(pair_runs) - len(missing)}/{len(pair_runs)}", f"{sum(r.steps for r in missing):,}",
+                  _hours(here), _hours(cluster))
+    out_console.print(t)
+    here, cluster = cost.estimate(cov.missing_processes, jobs, speeds)
+    out_console.print(f"{len(cov.done)} of {len(plan.runs)} runs done; {len(cov.missing)} missing "
+                      f"({cov.missing_agent_env_steps:,} agent-env-steps): about {_hours(here)} here on {jobs} "
+                      f"core(s), {_hours(cluster)} on a cluster with one core per process "
+                      "(from results/benchmarks/throughput.md)")
+
+
 def _check_backend(backend: str) -> None:
     if backend not in ("local", "slurm"):
         fail(f"--backend: expected local or slurm, got '{backend}'")
@@ -140,38 +173,79 @@ def register(app: typer.Typer) -> None:
     @app.command("reproduce")
     def reproduce_cmd(
         artefact: str = typer.Argument(..., help="table1, table2, figure4 or figure5 (or a spec YAML)."),
-        budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke."),
+        budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke or the spec's own."),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes."),
-        backend: str = typer.Option("local", "--backend", help="local or slurm."),
-        sweep_dir: Optional[Path] = typer.Option(None, "--sweep-dir", help="[default: sweeps/<artefact>]"),
-        results_dir: Path = typer.Option(Path("results"), "--results-dir", help="Outputs go to <dir>/<artefact>/<budget>/."),
+        backend: str = typer.Option("local", "--backend", help="local or slurm (slurm submits the missing runs)."),
+        sweep_dir: Optional[Path] = typer.Option(None, "--sweep-dir", help="Where missing runs train [default: sweeps/<artefact>]."),
+        results_dir: Path = typer.Option(Path("results"), "--results-dir", help="Committed results; outputs go to <dir>/<artefact>/<budget>/."),
+        yes: bool = typer.Option(False, "--yes", "-y", help="Train the missing runs here without asking."),
         retry_failed: bool = typer.Option(False, "--retry-failed", help="Rerun processes recorded as failed."),
+        slurm_param: list[str] = typer.Option([], "--slurm-param", help="submitit parameter key=value, repeatable."),
     ) -> None:
-        """Run (or finish) the sweep of one paper artefact, then aggregate and render it."""
+        """Show which runs of an artefact the committed results hold, train the missing ones if asked, and render."""
         if artefact not in reproduce_mod.ARTEFACTS and not artefact.endswith((".yaml", ".yml")):
             fail(f"artefact: expected one of {', '.join(reproduce_mod.ARTEFACTS)} or a spec file, got '{artefact}'")
         _check_backend(backend)
-        result, rendered = _guard(lambda: reproduce_mod.reproduce(
-            artefact, budget, jobs=jobs, sweep_dir=sweep_dir, results_dir=results_dir, backend=backend,
-            retry_failed=retry_failed, console=console))
+        spec = _guard(lambda: reproduce_mod.load_artefact(artefact))
+        plan = _guard(lambda: grid.expand(spec, spec.budget(budget)))
+        local = sweep_dir or Path("sweeps") / spec.artefact
+        sources = reproduce_mod.result_sources(results_dir, local)
+        cov = committed.coverage(plan, sources)
+        print_coverage(cov, jobs, cost.measured_speeds(results_dir / "benchmarks" / "throughput.md"))
+        trained_in = None
+        result = None
+        if cov.missing:
+            train = yes or backend == "slurm"
+            if not train and sys.stdin.isatty():
+                train = typer.confirm(f"train the {len(cov.missing)} missing runs here (-j {jobs})?", default=False)
+            if train:
+                result = _guard(lambda: reproduce_mod.train_missing(
+                    cov, local, jobs=jobs, backend=backend, retry_failed=retry_failed, console=console,
+                    slurm_parameters=_parse_params(slurm_param)))
+                trained_in = local
+            else:
+                console.print(f"not training the {len(cov.missing)} missing runs: pass --yes to train them here, "
+                              "or --backend slurm to submit them; rendering what exists")
+        rendered = _guard(lambda: reproduce_mod.render_artefact(plan, sources, results_dir, trained_in))
         for f in rendered.files:
             out_console.print(f"wrote {f}")
-        if not result.ok:
+        if result is not None and not result.ok:
             console.print(f"[yellow]{result.total_runs - result.done_runs} runs unfinished or failed; "
                           "the outputs show the cells with fewer seeds[/]")
             raise typer.Exit(1)
+
+    @app.command("report")
+    def report_cmd(
+        out: Path = typer.Option(Path("results") / "REPORT.md", "--out", "-o", help="The report file."),
+        results_dir: Path = typer.Option(Path("results"), "--results-dir", help="Committed results (results/<artefact>/<budget>/sweep)."),
+        claims_file: Optional[Path] = typer.Option(None, "--claims", help="Claims and criteria [default: paper/claims.yaml]."),
+    ) -> None:
+        """Write REPORT.md: each claim of the paper, ours beside it, and its verdict (no training)."""
+        from asrd.experiments import claims as claims_mod, report
+
+        path = claims_file or reproduce_mod.paper_dir() / "claims.yaml"
+        try:
+            text = report.build_report(path, reproduce_mod.paper_dir(), results_dir)
+        except claims_mod.ClaimsError as err:
+            fail(str(err))
+        out.write_text(text)
+        out_console.print(f"wrote {out}")
 
     plot_app = typer.Typer(help="Plots of run and sweep folders.", no_args_is_help=True)
     app.add_typer(plot_app, name="plot")
 
     @plot_app.command("curves")
     def plot_curves_cmd(
-        paths: list[Path] = typer.Argument(..., help="Run folders and/or sweep folders."),
-        out: Path = typer.Option(Path("curves.png"), "--out", "-o", help="Output file; a .pdf is written next to it."),
+        paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders [default: Figure 4 from the committed results]."),
+        out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf is written next to it [default: curves.png, or beside the committed runs]."),
         title: str = typer.Option("Success rate vs env steps", "--title"),
         budget_text: str = typer.Option("", "--budget-text", help="Budget line for the title [default: from the runs]."),
     ) -> None:
         """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant."""
+        if not paths:
+            _render_committed("figure4", out)
+            return
+        out = out or Path("curves.png")
         refs = _guard(lambda: aggregate.discover(paths))
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
@@ -181,14 +255,18 @@ def register(app: typer.Typer) -> None:
 
     @plot_app.command("histograms")
     def plot_histograms_cmd(
-        paths: list[Path] = typer.Argument(..., help="Run folders and/or sweep folders."),
-        out: Path = typer.Option(Path("histograms.png"), "--out", "-o", help="Output file; a .pdf is written next to it."),
+        paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders [default: Figure 5 from the committed results]."),
+        out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf is written next to it [default: histograms.png, or beside the committed runs]."),
         compare: str = typer.Option("quantile", "--compare", help="Member axis to overlay (baseline vs ASRD)."),
         phases: int = typer.Option(3, "--phases", min=1, help="Equal training phases (by env steps)."),
         title: str = typer.Option("Distance to the subgoal at the end of HL actions", "--title"),
         budget_text: str = typer.Option("", "--budget-text"),
     ) -> None:
         """Normalised histograms of subgoal distance per training phase, baseline vs ASRD."""
+        if not paths:
+            _render_committed("figure5", out)
+            return
+        out = out or Path("histograms.png")
         refs = _guard(lambda: aggregate.discover(paths))
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
@@ -198,11 +276,14 @@ def register(app: typer.Typer) -> None:
 
     @plot_app.command("table")
     def plot_table_cmd(
-        sweep_dir: Path = typer.Argument(..., help="A sweep folder (with spec.yaml)."),
+        sweep_dir: Optional[Path] = typer.Argument(None, help="A sweep folder (with spec.yaml) [default: Table 1 from the committed results]."),
         budget: Optional[str] = typer.Option(None, "--budget", "-b", help="[default: the last budget swept there]"),
         out: Optional[Path] = typer.Option(None, "--out", help="Output folder [default: SWEEP_DIR/results/<budget>]."),
     ) -> None:
         """Aggregate a sweep folder into the artefact's tables and figures (no training)."""
+        if sweep_dir is None:
+            _render_committed("table1", out, budget)
+            return
         spec_file = sweep_dir / "spec.yaml"
         if not spec_file.exists():
             fail(f"{sweep_dir}: spec.yaml: expected a sweep folder written by 'asrd sweep', got no spec.yaml")
@@ -213,6 +294,20 @@ def register(app: typer.Typer) -> None:
         rendered = reproduce_mod.render(plan, sweep_dir, out or sweep_dir / "results" / name)
         for f in rendered.files:
             out_console.print(f"wrote {f}")
+
+
+def _render_committed(artefact: str, out: Optional[Path], budget: Optional[str] = None,
+                      results_dir: Path = Path("results")) -> None:
+    """Render an artefact from the committed runs: the given budget, else the most complete one."""
+    spec = _guard(lambda: reproduce_mod.load_artefact(artefact))
+    sources = committed.committed_sweeps(results_dir)
+    name = budget or committed.most_complete_budget(spec, sources)
+    if name is None:
+        fail(f"{results_dir}: runs: expected committed {artefact} runs under {results_dir}/*/*/sweep, got none")
+    plan = _guard(lambda: grid.expand(spec, spec.budget(name)))
+    rendered = reproduce_mod.render(plan, sources, out or results_dir / artefact / name)
+    for f in rendered.files:
+        out_console.print(f"wrote {f}")
 
 
 def _budget_text_of(refs: list[aggregate.MemberRef]) -> str:

@@ -147,7 +147,7 @@ def test_submitit_local_backend(tmp_path: Path) -> None:
 
 def test_reproduce_table1_smoke_end_to_end(tmp_path: Path) -> None:
     t0 = time.time()
-    cmd = ASRD + ["reproduce", "table1", "--budget", "smoke", "-j", "2"]
+    cmd = ASRD + ["reproduce", "table1", "--budget", "smoke", "-j", "2", "--yes"]
     result = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert result.returncode == 0, result.stderr + result.stdout

@@ -19,7 +19,7 @@ import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 from scipy import stats
@@ -169,9 +169,12 @@ def discover(paths: list[Path]) -> list[MemberRef]:
     return out
 
 
-def plan_members(plan: grid.Plan, sweep_dir: Path) -> dict[str, MemberRef]:
-    """Run id -> member in a finished process, for the runs of a plan that are done."""
-    index = store.scan(sweep_dir)
+def plan_members(plan: grid.Plan, sweep_dirs: Path | Sequence[Path]) -> dict[str, MemberRef]:
+    """Run id -> member in a finished process, for the runs of a plan that are done.
+
+    ``sweep_dirs`` is one sweep folder or several (a run found in any of them counts).
+    """
+    index = store.scan_all(sweep_dirs)
     out: dict[str, MemberRef] = {}
     for run in plan.runs:
         loc = index.get(run.run_id)
@@ -198,9 +201,9 @@ class CellResult:
         return tuple(s for s in self.expected_seeds if s not in self.stats.seeds)
 
 
-def aggregate(plan: grid.Plan, sweep_dir: Path) -> list[CellResult]:
+def aggregate(plan: grid.Plan, sweep_dirs: Path | Sequence[Path]) -> list[CellResult]:
     """The paper's metric for every cell of the plan, in spec order (unfinished seeds left out)."""
-    found = plan_members(plan, sweep_dir)
+    found = plan_members(plan, sweep_dirs)
     by_cell: dict[tuple[Any, ...], list[grid.Run]] = {}
     cells: dict[tuple[Any, ...], dict[str, Any]] = {}
     for run in plan.runs:

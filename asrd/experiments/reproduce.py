@@ -11,11 +11,12 @@ from __future__ import annotations
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from rich.console import Console
 
-from asrd.experiments import aggregate, grid, plots, tables
+from asrd.experiments import aggregate, grid, plots, store, tables
+from asrd.experiments.committed import Coverage, committed_sweeps
 from asrd.experiments.spec import Spec, load_spec
 from asrd.experiments.sweep import SweepResult, run_sweep
 
@@ -38,10 +39,11 @@ class Rendered:
     results: list[aggregate.CellResult]
 
 
-def render(plan: grid.Plan, sweep_dir: Path, out_dir: Path) -> Rendered:
-    """Aggregate the finished runs of a plan and write its tables and figures."""
+def render(plan: grid.Plan, sweep_dirs: Path | Sequence[Path], out_dir: Path) -> Rendered:
+    """Aggregate the finished runs of a plan (found in one or several sweep folders) and write its tables and figures."""
     spec = plan.spec
-    results = aggregate.aggregate(plan, sweep_dir)
+    sources = [Path(sweep_dirs)] if isinstance(sweep_dirs, (str, Path)) else [Path(d) for d in sweep_dirs]
+    results = aggregate.aggregate(plan, sources)
     out_dir.mkdir(parents=True, exist_ok=True)
     files: list[Path] = []
     budget_text = plan.budget.describe()
@@ -64,38 +66,75 @@ def render(plan: grid.Plan, sweep_dir: Path, out_dir: Path) -> Rendered:
     n_done = sum(len(c.members) for c in results)
     (out_dir / "budget.txt").write_text(
         f"{budget_text}\nruns planned: {len(plan.runs)}; runs finished and aggregated: {n_done}\n"
-        f"seeds: {', '.join(map(str, plan.seeds()))}\nsweep folder: {sweep_dir}\n")
+        f"seeds: {', '.join(map(str, plan.seeds()))}\nsweep folders: {', '.join(map(str, sources))}\n")
     files.append(out_dir / "budget.txt")
     return Rendered(out_dir, files, results)
 
 
-def archive_sweep(sweep_dir: Path, archive_dir: Path) -> None:
-    """Copy a sweep folder without its checkpoints beside the rendered results.
+def archive_sweep(plan: grid.Plan, sweep_dir: Path, archive_dir: Path) -> list[Path]:
+    """Copy the processes of a sweep folder that hold runs of ``plan`` into an archive, without checkpoints.
 
-    The copy holds every finished run's config, metrics, subgoal records and summary, so the
-    results can be rebuilt from it alone: ``asrd reproduce ARTEFACT --budget B --sweep-dir ARCHIVE``
-    finds every run DONE, trains nothing, and renders again.
+    The archive holds every such run's config, metrics, subgoal records and summary, so the results
+    can be rebuilt from it alone. Processes of other artefacts or budgets that share the sweep
+    folder are left out; processes already in the archive and not in the sweep folder stay.
+    Returns the copied process folders.
     """
     if sweep_dir.resolve() == archive_dir.resolve():
-        return
-    if archive_dir.exists():
-        shutil.rmtree(archive_dir)
-    shutil.copytree(sweep_dir, archive_dir, ignore=shutil.ignore_patterns("checkpoints", "*.lock"))
+        return []
+    wanted = {r.run_id for r in plan.runs}
+    procs = sorted({loc.proc.path for rid, loc in store.scan(sweep_dir).items() if rid in wanted})
+    store.procs_dir(archive_dir).mkdir(parents=True, exist_ok=True)
+    for name in ("spec.yaml", "sweep.json"):
+        if (sweep_dir / name).exists():
+            shutil.copyfile(sweep_dir / name, archive_dir / name)
+    copied = []
+    for proc in procs:
+        target = store.procs_dir(archive_dir) / proc.name
+        if target.exists():
+            shutil.rmtree(target)
+        shutil.copytree(proc, target, ignore=shutil.ignore_patterns("checkpoints", "*.lock", "submitit"))
+        copied.append(target)
+    return copied
 
 
-def reproduce(artefact_or_spec: str | Path, budget: str, jobs: int = 1, sweep_dir: Path | None = None,
-              results_dir: Path = Path("results"), backend: str = "local", retry_failed: bool = False,
-              console: Console | None = None, **sweep_kwargs: Any) -> tuple[SweepResult, Rendered]:
+def load_artefact(artefact_or_spec: str | Path) -> Spec:
+    """The spec of an artefact name (``table1``, ...) or of a spec file."""
     path = Path(artefact_or_spec)
-    spec: Spec = load_spec(path if path.suffix in (".yaml", ".yml") else spec_path(str(artefact_or_spec)))
-    plan = grid.expand(spec, spec.budget(budget))
-    sweep_dir = sweep_dir or Path("sweeps") / spec.artefact
-    result = run_sweep(plan, sweep_dir, jobs=jobs, backend=backend, retry_failed=retry_failed,
-                       console=console, **sweep_kwargs)
-    out_dir = Path(results_dir) / spec.artefact / budget
-    archive_sweep(sweep_dir, out_dir / "sweep")
-    rendered = render(plan, out_dir / "sweep", out_dir)
+    return load_spec(path if path.suffix in (".yaml", ".yml") else spec_path(str(artefact_or_spec)))
+
+
+def result_sources(results_dir: Path, sweep_dir: Path | None) -> list[Path]:
+    """Where finished runs are looked for: every committed sweep folder, then the local sweep folder."""
+    sources = committed_sweeps(results_dir)
+    if sweep_dir is not None and store.procs_dir(sweep_dir).is_dir() and sweep_dir.resolve() not in {
+            s.resolve() for s in sources}:
+        sources.append(sweep_dir)
+    return sources
+
+
+def train_missing(cov: Coverage, sweep_dir: Path, **sweep_kwargs: Any) -> SweepResult:
+    """Train the runs of a plan that no source holds yet, into ``sweep_dir`` (resumable)."""
+    plan = cov.plan
+    missing = grid.Plan(spec=plan.spec, budget=plan.budget, runs=cov.missing,
+                        processes=tuple(cov.missing_processes))
+    return run_sweep(missing, sweep_dir, **sweep_kwargs)
+
+
+def render_artefact(plan: grid.Plan, sources: Sequence[Path], results_dir: Path,
+                    trained_in: Path | None = None) -> Rendered:
+    """Render ``results/<artefact>/<budget>/`` from the finished runs in ``sources``.
+
+    Runs trained in this call (``trained_in``) are archived into the output's ``sweep/`` first,
+    so that the committed results alone rebuild the outputs.
+    """
+    out_dir = Path(results_dir) / plan.spec.artefact / plan.budget.name
+    archive = out_dir / "sweep"
+    if trained_in is not None:
+        archive_sweep(plan, trained_in, archive)
+    dirs = [d for d in sources if trained_in is None or d.resolve() != trained_in.resolve()]
+    if store.procs_dir(archive).is_dir() and archive.resolve() not in {d.resolve() for d in dirs}:
+        dirs.append(archive)
+    rendered = render(plan, dirs, out_dir)
     with (out_dir / "budget.txt").open("a") as f:
-        f.write(f"rebuild from the files here: asrd reproduce {spec.artefact} --budget {budget} "
-                f"--sweep-dir {out_dir / 'sweep'}\n")
-    return result, rendered
+        f.write(f"rebuild from the committed results: asrd reproduce {plan.spec.artefact} --budget {plan.budget.name}\n")
+    return rendered

@@ -20,7 +20,7 @@ import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 from asrd import runs as asrd_runs
 from asrd.experiments.grid import Process
@@ -97,6 +97,18 @@ def scan(sweep_dir: Path) -> dict[str, RunLocation]:
             old = index.get(rid)
             if old is None or (rec.done and not old.proc.done):
                 index[rid] = RunLocation(rid, rec, i)
+    return index
+
+
+def scan_all(sweep_dirs: Path | Iterable[Path]) -> dict[str, RunLocation]:
+    """``scan`` over several sweep folders (e.g. every committed one): a done copy of a run wins."""
+    dirs = [Path(sweep_dirs)] if isinstance(sweep_dirs, (str, Path)) else [Path(d) for d in sweep_dirs]
+    index: dict[str, RunLocation] = {}
+    for d in dirs:
+        for rid, loc in scan(d).items():
+            old = index.get(rid)
+            if old is None or (loc.proc.done and not old.proc.done):
+                index[rid] = loc
     return index
 
 

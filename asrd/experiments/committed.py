@@ -1,0 +1,65 @@
+"""What the committed results hold: every sweep folder under ``results/<artefact>/<budget>/sweep``.
+
+Runs are identified by the hash of their configuration (``asrd.experiments.grid``), so a run that
+two artefacts share (Figure 4 at goal tolerance × 1 and Table 1's UR5Reacher cells, say) is found
+wherever it was committed. ``coverage`` tells, for a plan, which runs these folders already hold
+and how the missing ones would be grouped into trainer processes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+from asrd.experiments import grid, store
+from asrd.experiments.spec import Spec
+
+
+def committed_sweeps(results_dir: Path = Path("results")) -> list[Path]:
+    """Every archived sweep folder under ``results_dir`` (those with a ``procs/`` folder)."""
+    return sorted(p for p in Path(results_dir).glob("*/*/sweep") if store.procs_dir(p).is_dir())
+
+
+@dataclass(frozen=True)
+class Coverage:
+    """The runs of a plan that the given sweep folders hold finished, and the rest."""
+
+    plan: grid.Plan
+    done: tuple[grid.Run, ...]
+    missing: tuple[grid.Run, ...]
+
+    @property
+    def missing_processes(self) -> list[grid.Process]:
+        return grid.group(list(self.missing), self.plan.budget.members_per_process)
+
+    @property
+    def done_agent_env_steps(self) -> int:
+        return sum(r.steps for r in self.done)
+
+    @property
+    def missing_agent_env_steps(self) -> int:
+        return sum(r.steps for r in self.missing)
+
+
+def coverage(plan: grid.Plan, sweep_dirs: Sequence[Path]) -> Coverage:
+    index = store.scan_all(sweep_dirs)
+    done = tuple(r for r in plan.runs if r.run_id in index and index[r.run_id].proc.done)
+    ids = {r.run_id for r in done}
+    return Coverage(plan, done, tuple(r for r in plan.runs if r.run_id not in ids))
+
+
+def most_complete_budget(spec: Spec, sweep_dirs: Sequence[Path]) -> str | None:
+    """The budget of ``spec`` whose finished runs in ``sweep_dirs`` hold the most agent-env-steps.
+
+    Ties go to the budget with more runs finished, then to the spec's order. None if no budget
+    has a finished run.
+    """
+    best: tuple[int, int] = (0, 0)
+    name = None
+    for budget_name in spec.budget_names:
+        cov = coverage(grid.expand(spec, spec.budget(budget_name)), sweep_dirs)
+        score = (cov.done_agent_env_steps, len(cov.done))
+        if score > best:
+            best, name = score, budget_name
+    return name

@@ -1,0 +1,311 @@
+"""``results/REPORT.md``: each claim of the paper, our numbers beside it, and a verdict.
+
+Everything in the report is computed from the committed run folders (every
+``results/<artefact>/<budget>/sweep``), the paper specs (``paper/*.yaml``, which hold the paper's
+numbers) and the claims file (``paper/claims.yaml``, which holds the claims and the verdict
+criteria). ``asrd report`` rebuilds it; cells and claims without committed runs say "not run",
+never a number taken from the paper.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from asrd.experiments import aggregate, claims as claims_mod, committed, grid, store
+from asrd.experiments.aggregate import CellResult, MemberRef
+from asrd.experiments.spec import Spec
+from asrd.experiments.tables import show
+
+
+def _fmt(x: float, digits: int = 1) -> str:
+    return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
+
+
+def _mean_std(values: Sequence[float]) -> str:
+    arr = np.array([v for v in values if not math.isnan(v)], dtype=float)
+    return "—" if arr.size == 0 else f"{arr.mean():.1f} ± {arr.std():.1f}"
+
+
+def cell_label(spec: Spec, cell: dict[str, Any]) -> str:
+    """The cell's varying axes, as the paper prints them."""
+    axes = [a for a in ("env", "algo", "quantile", "srd_multiplier", "window", "goal_tolerance_scale")
+            if len(spec.axis_values(a)) > 1 or a in ("env", "algo")]
+    names = {"quantile": "q", "srd_multiplier": "m", "window": "N", "goal_tolerance_scale": "tol ×"}
+    parts = []
+    for a in axes:
+        v = cell[a]
+        if a == "quantile":
+            parts.append("fixed SRD" if v is None else f"q = {v:g}")
+        elif a in ("env", "algo"):
+            parts.append(show(a, v))
+        else:
+            parts.append(f"{names[a]} {show(a, v)}".replace("× ", "×"))
+    return " ".join(parts)
+
+
+# ----------------------------------------------------------------------------- cells
+
+def inside(res: CellResult, slack: float) -> str:
+    """Whether the paper's mean lies in our 95 % CI widened by ``slack`` points: yes / no / —."""
+    if res.reported is None or res.stats.n < 2 or math.isnan(res.stats.ci_low):
+        return "—"
+    ok = res.stats.ci_low - slack <= res.reported.mean <= res.stats.ci_high + slack
+    return "yes" if ok else "**no**"
+
+
+def train_values(res: CellResult) -> list[float]:
+    return [100.0 * claims_mod.final_train_success(m) for m in res.members]
+
+
+def window_counts(ref: MemberRef) -> tuple[int, int]:
+    """(evaluation episodes, training episodes) in a member's last 10 % of training steps."""
+    rows = ref.metrics()
+    lo = (1 - 0.1) * ref.steps
+    inside_rows = [r for r in rows if r["env_steps"] >= lo]
+    before = [r for r in rows if r["env_steps"] < lo]
+    cfg = _config_of(ref.run_dir)
+    n_test = int(cfg.get("n_test_episodes", 1))
+    last_train = inside_rows[-1]["train_episodes"] if inside_rows else 0
+    first_train = before[-1]["train_episodes"] if before else 0
+    return len(inside_rows) * n_test, int(last_train - first_train)
+
+
+_CONFIGS: dict[Path, dict[str, Any]] = {}
+
+
+def _config_of(run_dir: Path) -> dict[str, Any]:
+    if run_dir not in _CONFIGS:
+        from asrd import runs as asrd_runs
+
+        _CONFIGS[run_dir] = asrd_runs.read_config(run_dir)
+    return _CONFIGS[run_dir]
+
+
+def achievable(mean: float, std: float, counts: Sequence[int], tolerance: float = 0.05) -> bool | None:
+    """Can seeds with these numbers of episodes give the reported mean ± std (rounded to 0.1)?
+
+    Each seed's success rate is k/n for its n episodes. Decided by enumeration for reported stds
+    of at most 2 points (where the grid of k/n values decides anything); None otherwise.
+    """
+    if std > 2.0 or not counts:
+        return None
+    span = std * math.sqrt(len(counts)) + tolerance
+    choices = []
+    for n in counts:
+        if n <= 0:
+            return None
+        vals = [100.0 * k / n for k in range(n + 1) if abs(100.0 * k / n - mean) <= span + 1e-9]
+        if not vals:
+            return False
+        choices.append(vals)
+    grids = np.meshgrid(*choices, indexing="ij") if math.prod(len(c) for c in choices) <= 2_000_000 else None
+    if grids is None:
+        return None
+    stack = np.stack([g.ravel() for g in grids])
+    m, s = stack.mean(axis=0), stack.std(axis=0)
+    return bool(np.any((np.abs(m - mean) <= tolerance + 1e-9) & (np.abs(s - std) <= tolerance + 1e-9)))
+
+
+@dataclass
+class TableBlock:
+    artefact: str
+    budget: str
+    plan: grid.Plan
+    results: list[CellResult]
+
+
+def cell_table(block: TableBlock, slack: float) -> list[str]:
+    lines = ["| cell | paper | ours, eval success | 95 % CI (ours) | paper mean in CI | ours, training-episode success | seeds |",
+             "|---|---|---|---|---|---|---|"]
+    for res in block.results:
+        label = cell_label(block.plan.spec, res.cell)
+        paper = res.reported.text() if res.reported is not None else "—"
+        if res.stats.n == 0:
+            lines.append(f"| {label} | {paper} | not run | | | | 0/{len(res.expected_seeds)} |")
+            continue
+        ci = f"[{_fmt(res.stats.ci_low)}, {_fmt(res.stats.ci_high)}]"
+        lines.append(f"| {label} | {paper} | {res.stats.text()} | {ci} | {inside(res, slack)} | "
+                     f"{_mean_std(train_values(res))} | {res.stats.n}/{len(res.expected_seeds)} |")
+    return lines
+
+
+# ----------------------------------------------------------------------------- claims
+
+def claim_row(result: claims_mod.ClaimResult) -> str:
+    c = result.claim
+    if c.at_least is not None:
+        ours = ", ".join(_fmt(m) for m in result.at_least_means)
+        return f"| {c.id} | {c.text} | cell means {ours} (≥ {c.at_least:g}?) | — | **{result.verdict}** |"
+    parts, ps = [], []
+    for comp in result.comparisons:
+        tag = f"phase {comp.phase}: " if comp.phase is not None else ""
+        if comp.verdict == "not run":
+            parts.append(f"{tag}not run")
+            continue
+        digits = 3 if c.metric.startswith("subgoal") else 1
+        parts.append(f"{tag}{_fmt(float(np.mean(comp.larger)), digits)} vs {_fmt(float(np.mean(comp.smaller)), digits)} "
+                     f"(n = {len(comp.larger)}, {len(comp.smaller)})")
+        ps.append(f"{comp.p:.3f}")
+    metric = "" if c.metric == "final_success" else f" [{c.metric}]"
+    return f"| {c.id} | {c.text}{metric} | {'; '.join(parts)} | {', '.join(ps) or '—'} | **{result.verdict}** |"
+
+
+# ----------------------------------------------------------------------------- compute
+
+def compute_of(plan: grid.Plan, sources: Sequence[Path]) -> tuple[int, float, float, int]:
+    """(finished runs, CPU hours, peak RSS in GB, processes) of a plan's finished runs.
+
+    A process's CPU time (``cpu_time_s`` of its summary, else its wall time, which is CPU time for
+    a one-thread process on a core of its own) is shared equally among its members, and a plan
+    is charged for its own members only.
+    """
+    index = store.scan_all(sources)
+    wanted = {r.run_id for r in plan.runs}
+    per_proc: dict[Path, int] = {}
+    for rid in wanted:
+        loc = index.get(rid)
+        if loc is not None and loc.proc.done:
+            per_proc[loc.proc.path] = per_proc.get(loc.proc.path, 0) + 1
+    hours, rss = 0.0, 0.0
+    for path, n in per_proc.items():
+        try:
+            summary = json.loads((path / "summary.json").read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        seconds = summary.get("cpu_time_s") or summary.get("wall_time_s") or 0.0
+        hours += float(seconds) / 3600 * n / max(1, len(summary.get("members", [])) or n)
+        rss = max(rss, float(summary.get("peak_rss_mb") or 0.0) / 1024)
+    return sum(per_proc.values()), hours, rss, len(per_proc)
+
+
+# ----------------------------------------------------------------------------- the report
+
+def _relative(path: Path) -> str:
+    try:
+        return Path(path).resolve().relative_to(Path.cwd()).as_posix()
+    except ValueError:
+        return Path(path).as_posix()
+
+
+def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
+    from asrd.experiments.spec import load_spec
+
+    cl = claims_mod.load_claims(claims_path)
+    sources = committed.committed_sweeps(results_dir)
+    specs: dict[str, Spec] = {}
+
+    def plan_of(artefact: str, budget: str) -> grid.Plan:
+        if artefact not in specs:
+            specs[artefact] = load_spec(paper_dir / f"{artefact}.yaml")
+        return grid.expand(specs[artefact], specs[artefact].budget(budget))
+
+    results = claims_mod.evaluate_all(cl, plan_of, sources)
+    blocks = [TableBlock(t.artefact, t.budget, plan_of(t.artefact, t.budget),
+                         aggregate.aggregate(plan_of(t.artefact, t.budget), sources)) for t in cl.tables]
+    lines = ["# Reproduction report",
+             "",
+             "Each claim of the paper (§5), our numbers beside the paper's, and a verdict by criteria fixed before "
+             f"the results came in (`{_relative(claims_path)}`). Rebuilt by `asrd report` from the committed run "
+             "folders under `results/`; nothing here is copied from the paper except the numbers marked *paper*. "
+             "Cells and claims without committed runs say *not run*.",
+             "",
+             "## Verdicts",
+             "",
+             "| hypothesis | verdict | claims: reproduced / partly / not reproduced / not run |",
+             "|---|---|---|"]
+    by_h: dict[str, list[claims_mod.ClaimResult]] = {}
+    for r in results:
+        by_h.setdefault(r.claim.hypothesis, []).append(r)
+    for h, text in cl.hypotheses.items():
+        rs = by_h.get(h, [])
+        counts = " / ".join(str(sum(r.verdict == v for r in rs)) for v in claims_mod.VERDICTS)
+        lines.append(f"| {h}: {text} | **{claims_mod.combine([r.verdict for r in rs])}** | {counts} |")
+    lines += ["", "## Criteria", "", "```text", cl.criteria_text.strip(), "```", ""]
+    lines += metric_section(blocks)
+    for h, text in cl.hypotheses.items():
+        lines += [f"## {h}", "", f"*The paper:* {text}", ""]
+        for block in [b for b, t in zip(blocks, cl.tables) if t.hypothesis == h]:
+            n_done, hours, rss, n_procs = compute_of(block.plan, sources)
+            figure = Path(results_dir) / block.artefact / block.budget
+            lines += [f"### {block.artefact}, budget `{block.budget}`", "",
+                      f"{block.plan.budget.describe()}; {len(block.plan.runs)} runs planned, {n_done} finished; "
+                      f"seeds {', '.join(map(str, block.plan.seeds()))}; compute of the finished runs "
+                      f"{hours:.1f} CPU hours in {n_procs} processes (peak RSS {rss:.1f} GB). Tables and figures: "
+                      f"`{figure.as_posix()}/` (`asrd reproduce {block.artefact} --budget {block.budget}`).", ""]
+            lines += cell_table(block, cl.cell_slack) + [""]
+        rs = by_h.get(h, [])
+        lines += ["| claim | the paper says | ours: larger vs smaller side (mean over seeds) | one-sided p | verdict |",
+                  "|---|---|---|---|---|"]
+        lines += [claim_row(r) for r in rs]
+        verdict = claims_mod.combine([r.verdict for r in rs])
+        n_run = sum(r.verdict != "not run" for r in rs)
+        lines += ["", f"**{h}: {verdict}.** {sum(r.verdict == 'reproduced' for r in rs)} of the {n_run} claims "
+                  f"with results are reproduced ({len(rs) - n_run} not run yet).", ""]
+    lines += compute_section(cl, plan_of, sources)
+    return "\n".join(lines) + "\n"
+
+
+def metric_section(blocks: Sequence[TableBlock]) -> list[str]:
+    """Evaluation vs training-episode success, and which reading the paper's numbers allow."""
+    lines = ["## The metric: evaluation or training-episode success?", "",
+             "The paper reports \"the average success rate from the final training performance, i.e. last 10 % of "
+             "time steps\". That reads as the mean success of the evaluation episodes in the last 10 % of training "
+             "steps (what the verdicts use: the original logs a test success rate per evaluation phase, and the "
+             "paper's Figure 4 plots success against steps), or as the success of the training episodes in that "
+             "window. Every cell table gives both.", "",
+             "Which reading can the paper's numbers come from? Over 5 seeds, each seed's success is k/n for its n "
+             "episodes in the window; cells with a small reported std pin the possible k/n down. The table takes n "
+             "from our runs of the same cell (same schedule; the range over our seeds) and asks whether 5 seeds with "
+             "a common n in that range can give the paper's mean ± std after rounding to 0.1. It is a check of "
+             "granularity, not proof: the paper's runs may have had other episode counts.", "",
+             "| cell | paper | eval episodes per seed (ours) | possible? | training episodes per seed (ours) | possible? |",
+             "|---|---|---|---|---|---|"]
+    n_rows = 0
+    for block in blocks:
+        for res in block.results:
+            if res.reported is None or res.reported.std > 2.0 or not res.members:
+                continue
+            counts = [window_counts(m) for m in res.members]
+            evals = [c[0] for c in counts]
+            trains = [c[1] for c in counts]
+            mean, std = res.reported.mean, res.reported.std
+            lines.append(f"| {cell_label(block.plan.spec, res.cell)} | {res.reported.text()} | "
+                         f"{min(evals)}-{max(evals)} | {_word(possible_with(mean, std, evals))} | "
+                         f"{min(trains)}-{max(trains)} | {_word(possible_with(mean, std, trains))} |")
+            n_rows += 1
+    if n_rows == 0:
+        lines.append("| no cell with a reported std of at most 2 points has committed runs yet | | | | | |")
+    return lines + [""]
+
+
+def possible_with(mean: float, std: float, counts: Sequence[int], n_seeds: int = 5) -> bool | None:
+    """``achievable`` with every seed at one common n anywhere in the range of our per-seed counts."""
+    answers = [achievable(mean, std, [n] * n_seeds) for n in range(min(counts), max(counts) + 1)]
+    if any(a for a in answers):
+        return True
+    return None if any(a is None for a in answers) else False
+
+
+def _word(x: bool | None) -> str:
+    return "—" if x is None else "yes" if x else "**no**"
+
+
+def compute_section(cl: claims_mod.Claims, plan_of, sources: Sequence[Path]) -> list[str]:
+    lines = ["## Compute per campaign item", "",
+             "CPU hours of the finished runs (each process's CPU time shared among its members; one torch thread "
+             "per process), from the run folders' `summary.json`.", "",
+             "| item | runs finished / planned | agent-env-steps finished | CPU hours | peak RSS per process (GB) |",
+             "|---|---|---|---|---|"]
+    for item in cl.items:
+        plan = plan_of(item.artefact, item.budget)
+        n_done, hours, rss, _ = compute_of(plan, sources)
+        cov = committed.coverage(plan, sources)
+        lines.append(f"| {item.label} (`{item.artefact} --budget {item.budget}`) | {n_done}/{len(plan.runs)} | "
+                     f"{cov.done_agent_env_steps:,} | {hours:.1f} | {rss:.1f} |")
+    return lines + [""]

@@ -1,0 +1,106 @@
+"""Claims and verdicts (``paper/claims.yaml``, ``asrd report``) on hand-built data with known answers."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from asrd.experiments import aggregate, claims as claims_mod, grid, report
+from asrd.experiments.spec import load_spec
+from asrd_cli.main import app
+from test_experiments_aggregate import FINAL, synthetic  # noqa: F401  (the module fixture)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def brute_force_p(larger: list[float], smaller: list[float]) -> float:
+    """Share of all splits of the pooled values whose mean difference is at least the observed one."""
+    pooled = larger + smaller
+    observed = np.mean(larger) - np.mean(smaller)
+    hits = total = 0
+    for idx in itertools.combinations(range(len(pooled)), len(larger)):
+        a = [pooled[i] for i in idx]
+        b = [pooled[i] for i in range(len(pooled)) if i not in idx]
+        hits += np.mean(a) - np.mean(b) >= observed - 1e-12
+        total += 1
+    return hits / total
+
+
+def test_permutation_p_is_exact() -> None:
+    assert claims_mod.permutation_p(np.array([3.0, 4, 5]), np.array([0.0, 1, 2])) == pytest.approx(1 / 20)
+    x, y = [20.0, 50, 80], [0.0, 10, 20, 30, 100]
+    assert claims_mod.permutation_p(np.array(x), np.array(y)) == pytest.approx(brute_force_p(x, y))
+    assert claims_mod.permutation_p(np.array([5.0, 5]), np.array([5.0, 5])) == 1.0
+
+
+def test_verdict_rules() -> None:
+    assert claims_mod.compare(np.array([3.0, 4, 5]), np.array([0.0, 1, 2]), 0.05).verdict == "reproduced"
+    assert claims_mod.compare(np.array([3.0, 4, 5]), np.array([0.0, 1, 2]), 0.01).verdict == "partly"
+    assert claims_mod.compare(np.array([0.0, 1]), np.array([3.0, 4]), 0.05).verdict == "not reproduced"
+    assert claims_mod.compare(np.array([]), np.array([3.0]), 0.05).verdict == "not run"
+    assert claims_mod.combine(["reproduced", "not run"]) == "reproduced"
+    assert claims_mod.combine(["reproduced", "not reproduced"]) == "partly"
+    assert claims_mod.combine(["not reproduced", "not reproduced"]) == "not reproduced"
+    assert claims_mod.combine(["not run"]) == "not run"
+
+
+def _claim(**kw) -> claims_mod.Claim:
+    return claims_mod.Claim(id="X", hypothesis="H1", text="t", artefact="synthetic", budget="tiny", **kw)
+
+
+def test_claims_on_synthetic_runs(synthetic) -> None:  # noqa: F811
+    plan, sweep = synthetic
+    found = aggregate.plan_members(plan, sweep)
+    asrd_cell, fixed_cell = {"quantile": 0.1}, {"quantile": None}
+    res = claims_mod.evaluate(_claim(larger=claims_mod.Side((asrd_cell,)), smaller=claims_mod.Side((fixed_cell,))),
+                              plan, found, 0.05)
+    (comp,) = res.comparisons
+    assert sorted(comp.larger) == pytest.approx([20, 50, 80]) and sorted(comp.smaller) == pytest.approx(FINAL[None])
+    assert comp.p == pytest.approx(brute_force_p([20.0, 50, 80], [0.0, 10, 20, 30, 100]))
+    assert res.verdict == ("reproduced" if comp.p <= 0.05 else "partly")
+    # seed-matched difference (q = 0.1 minus fixed): seeds 0, 1, 2 only
+    diff = claims_mod.side_values(plan, found, claims_mod.Side((asrd_cell, fixed_cell)), "final_success", None)
+    assert sorted(diff) == pytest.approx([20.0, 40.0, 60.0])
+    at_least = claims_mod.evaluate(_claim(at_least=30.0, at_least_cells=(fixed_cell, asrd_cell)), plan, found, 0.05)
+    assert at_least.at_least_means == pytest.approx((32.0, 50.0)) and at_least.verdict == "reproduced"
+    missing = claims_mod.evaluate(_claim(larger=claims_mod.Side(({"quantile": 0.5},)),
+                                         smaller=claims_mod.Side((fixed_cell,))), plan, found, 0.05)
+    assert missing.verdict == "not run"
+
+
+def test_every_claim_of_the_paper_names_exactly_one_cell_of_its_plan() -> None:
+    cl = claims_mod.load_claims(ROOT / "paper" / "claims.yaml")
+    assert {c.hypothesis for c in cl.claims} == {"H0", "H1", "H2"}
+    for claim in cl.claims:
+        spec = load_spec(ROOT / "paper" / f"{claim.artefact}.yaml")
+        plan = grid.expand(spec, spec.budget(claim.budget))
+        wanted = list(claim.at_least_cells)
+        for side in (claim.larger, claim.smaller):
+            wanted += list(side.cells) if side else []
+        for cell in wanted:
+            keys = {grid.cell_of(spec, r) for r in plan.runs if claims_mod._matches(r.cell, cell)}
+            assert len(keys) == 1, f"{claim.id}: {cell} matches {len(keys)} cells of {claim.artefact}/{claim.budget}"
+    for t in cl.tables + tuple(cl.items):
+        load_spec(ROOT / "paper" / f"{t.artefact}.yaml").budget(t.budget)
+
+
+def test_bad_claims_file_is_one_line(tmp_path: Path) -> None:
+    bad = tmp_path / "claims.yaml"
+    bad.write_text("hypotheses: {H1: x}\nclaims:\n  - {id: a, hypothesis: H1, text: t, artefact: table1, budget: paper,"
+                   " metric: accuracy, larger: {quantile: 0.1}, smaller: {quantile: null}}\n")
+    result = CliRunner().invoke(app, ["report", "--claims", str(bad), "--out", str(tmp_path / "R.md")])
+    assert result.exit_code == 2
+    line = result.output.strip()
+    assert "\n" not in line and "claims[0].metric" in line and "accuracy" in line
+    assert not (tmp_path / "R.md").exists()
+
+
+def test_granularity_check() -> None:
+    assert report.achievable(0.1, 0.0, [50] * 5) is False  # 1/50 = 2 % is the smallest non-zero rate
+    assert report.achievable(2.0, 0.0, [50] * 5) is True
+    assert report.achievable(0.4, 0.8, [50] * 5) is True  # one seed at 2 %, four at 0
+    assert report.achievable(50.0, 30.0, [50] * 5) is None  # a wide std decides nothing

@@ -1,0 +1,102 @@
+"""Committed results: finding runs across archived sweep folders, cost estimates, and the
+``asrd reproduce`` plan that trains nothing without consent."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from asrd.experiments import committed, cost, grid, reproduce, store
+from asrd.experiments.spec import load_spec
+from asrd_cli.main import app
+
+ROOT = Path(__file__).resolve().parents[1]
+SMOKE = ROOT / "results" / "table1" / "smoke"
+THROUGHPUT = ROOT / "results" / "benchmarks" / "throughput.md"
+
+
+def smoke_plan() -> grid.Plan:
+    spec = load_spec(ROOT / "paper" / "table1.yaml")
+    return grid.expand(spec, spec.budget("smoke"))
+
+
+@pytest.fixture()
+def results_dir(tmp_path: Path) -> Path:
+    """A results folder holding a copy of the committed smoke sweep of Table 1."""
+    out = tmp_path / "results"
+    shutil.copytree(SMOKE / "sweep", out / "table1" / "smoke" / "sweep")
+    return out
+
+
+def test_coverage_finds_every_committed_run_and_names_the_missing(results_dir: Path) -> None:
+    plan = smoke_plan()
+    sources = committed.committed_sweeps(results_dir)
+    assert sources == [results_dir / "table1" / "smoke" / "sweep"]
+    full = committed.coverage(plan, sources)
+    assert len(full.done) == len(plan.runs) == 64 and not full.missing
+    victim = store.scan(sources[0])[plan.runs[0].run_id].proc.path
+    shutil.rmtree(victim)
+    part = committed.coverage(plan, sources)
+    lost = {r.run_id for r in part.missing}
+    assert plan.runs[0].run_id in lost and len(part.done) + len(part.missing) == 64
+    assert sum(len(p.runs) for p in part.missing_processes) == len(lost)
+    assert part.missing_agent_env_steps == 500 * len(lost)
+
+
+def test_archive_copies_only_the_processes_of_the_plan(tmp_path: Path) -> None:
+    plan = smoke_plan()
+    drawbridge_hac = grid.Plan(plan.spec, plan.budget, tuple(r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"), ())
+    copied = reproduce.archive_sweep(drawbridge_hac, SMOKE / "sweep", tmp_path / "archive")
+    index = store.scan(tmp_path / "archive")
+    assert copied and {r.run_id for r in drawbridge_hac.runs} <= set(index)
+    assert all(loc.proc.manifest["env"] == "drawbridge" and loc.proc.manifest["algo"] == "hac" for loc in index.values())
+    assert not list((tmp_path / "archive").rglob("checkpoints"))
+
+
+def test_measured_speeds_and_estimates() -> None:
+    speeds = cost.measured_speeds(THROUGHPUT)
+    assert speeds[("drawbridge", "hac")][25] > speeds[("drawbridge", "hac")][1] > 0
+    assert cost.measured_speeds(THROUGHPUT.with_name("missing.md")) == {}
+    plan = smoke_plan()
+    proc = grid.group([r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"], 8)[0]
+    k = len(proc.runs)
+    nearest = min(speeds[("drawbridge", "hac")], key=lambda m: abs(m - k))
+    assert cost.process_seconds(proc, speeds) == pytest.approx(k * 500 / speeds[("drawbridge", "hac")][nearest])
+    assert cost.process_seconds(proc, {}) is None
+    assert cost.schedule_seconds([5, 4, 3, 3, 3], 2) == 10  # longest first: {5, 3}, {4, 3, 3}
+    assert cost.schedule_seconds([5, 4, 3, 3, 3], 1) == 18
+
+
+def test_reproduce_shows_the_plan_trains_nothing_without_consent_and_renders(results_dir: Path, tmp_path: Path) -> None:
+    plan = smoke_plan()
+    sweep = results_dir / "table1" / "smoke" / "sweep"
+    shutil.rmtree(store.scan(sweep)[plan.runs[0].run_id].proc.path)
+    result = CliRunner().invoke(app, ["reproduce", "table1", "--budget", "smoke", "--results-dir", str(results_dir),
+                                      "--sweep-dir", str(tmp_path / "local")])
+    assert result.exit_code == 0, result.output
+    assert "missing" in result.output and "not training" in result.output and "--yes" in result.output
+    assert not (tmp_path / "local").exists()  # nothing trained
+    table = (results_dir / "table1" / "smoke" / "table.md").read_text()
+    assert "[n=0/2]" in table  # the cells whose process was removed say so
+    assert "asrd reproduce table1 --budget smoke" in (results_dir / "table1" / "smoke" / "budget.txt").read_text()
+
+
+def test_plot_histograms_without_paths_renders_the_most_complete_committed_budget(tmp_path: Path) -> None:
+    results_dir = tmp_path / "results"
+    shutil.copytree(ROOT / "results" / "figure5" / "smoke" / "sweep", results_dir / "figure5" / "smoke" / "sweep")
+    spec = load_spec(ROOT / "paper" / "figure5.yaml")
+    assert committed.most_complete_budget(spec, committed.committed_sweeps(results_dir)) == "smoke"
+    import os
+
+    cwd = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        result = CliRunner().invoke(app, ["plot", "histograms"])
+    finally:
+        os.chdir(cwd)
+    assert result.exit_code == 0, result.output
+    assert (results_dir / "figure5" / "smoke" / "histograms.png").stat().st_size > 0
+    assert "histograms.png" in result.output
