@@ -209,6 +209,7 @@ def validate_quantile(q: Any, fieldname: str = "quantile") -> float | tuple[floa
 
 def member(data: dict[str, Any], index: int = 0) -> MemberConfig:
     prefix = f"members[{index}]"
+    _check(isinstance(data, dict), prefix, "a mapping of member fields", data)
     names = {f.name for f in dataclasses.fields(MemberConfig)}
     for key in data:
         _check(key in names, f"{prefix}.{key}", f"one of {sorted(names)}", key)

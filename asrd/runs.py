@@ -12,6 +12,13 @@ Layout of ``RUN/``:
 
 Every file is written atomically (write to a temporary file, then rename), so a killed run
 never leaves a half-written file behind.
+
+The readers check what they read and raise ``RunFolderError`` naming the file for one that is
+missing, truncated, garbled or of an unknown format. The format of the files is versioned as a
+whole: ``config.yaml`` records ``versions.run_folder_format`` (``RUN_FOLDER_FORMAT``); a folder
+without the field was written before it existed and is format 1. A folder of any other format is
+refused, whatever the other entries of ``versions`` (asrd, torch, ...) say; those record what
+trained the run and are not checked.
 """
 
 from __future__ import annotations
@@ -21,6 +28,8 @@ import io
 import json
 import os
 import tempfile
+import zipfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
@@ -28,12 +37,33 @@ from typing import Any, Iterable
 import numpy as np
 import yaml
 
+from asrd.config import ConfigError, from_dict
+from envs import UnknownEnvError
+
 METRIC_COLUMNS = (
     "member", "round", "env_steps", "train_episodes", "eval_success", "train_success",
     "eval_return", "n_subgoals", "mean_subgoal_distance", "steps_per_s", "wall_time_s",
 )
 SUBGOAL_FIELDS = ("member", "env_step", "delta", "achieved", "epsilon")
 FINAL_FRACTION = 0.1
+RUN_FOLDER_FORMAT = 1
+
+
+class RunFolderError(Exception):
+    """A file of a run or sweep folder is missing, unreadable, truncated, garbled or of an unknown format.
+
+    ``path`` names the file (or folder), ``what`` says in one line what is wrong with it.
+    """
+
+    def __init__(self, path: Path, what: str) -> None:
+        self.path, self.what = Path(path), what
+        super().__init__(f"{path}: {what}")
+
+
+def shown(value: Any, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters, for error messages about garbled content."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
@@ -55,12 +85,70 @@ def atomic_write_text(path: Path, text: str) -> None:
     atomic_write_bytes(path, text.encode())
 
 
+def read_text(path: Path) -> str:
+    """The text of a record file; ``RunFolderError`` if it is missing, unreadable or not UTF-8."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise RunFolderError(path, "missing") from None
+    except UnicodeDecodeError:
+        raise RunFolderError(path, "garbled: not UTF-8 text") from None
+    except OSError as err:
+        raise RunFolderError(path, f"unreadable ({err.strerror or type(err).__name__})") from None
+
+
+def read_json(path: Path) -> Any:
+    """A JSON record file; ``RunFolderError`` if it is missing, unreadable or not valid JSON."""
+    try:
+        return json.loads(read_text(path))
+    except json.JSONDecodeError as err:
+        raise RunFolderError(path, f"truncated or garbled: not valid JSON ({err.msg} at line {err.lineno} "
+                                   f"column {err.colno})") from None
+
+
+def _ended_text(path: Path) -> str:
+    """The text of a file whose writer ends it with a newline: one that does not end so was cut short."""
+    text = read_text(path)
+    if not text.endswith("\n"):
+        raise RunFolderError(path, "truncated: " + ("empty" if not text else "its last line is incomplete"))
+    return text
+
+
+def is_run_folder(path: Path) -> bool:
+    return (Path(path) / "config.yaml").exists()
+
+
 def write_config(run_dir: Path, config: dict[str, Any]) -> None:
-    atomic_write_text(run_dir / "config.yaml", yaml.safe_dump(config, sort_keys=False))
+    """``config.yaml``, with ``versions.run_folder_format`` set to the format written here."""
+    stamped = {**config, "versions": {**config.get("versions", {}), "run_folder_format": RUN_FOLDER_FORMAT}}
+    atomic_write_text(run_dir / "config.yaml", yaml.safe_dump(stamped, sort_keys=False))
 
 
 def read_config(run_dir: Path) -> dict[str, Any]:
-    return yaml.safe_load((Path(run_dir) / "config.yaml").read_text())
+    """``config.yaml`` as a plain dict, checked: valid YAML, a known run-folder format, a valid run config."""
+    path = Path(run_dir) / "config.yaml"
+    try:
+        data = yaml.safe_load(_ended_text(path))
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        raise RunFolderError(path, f"truncated or garbled: not valid YAML{where} "
+                                   f"({getattr(err, 'problem', None) or 'unreadable'})") from None
+    if not isinstance(data, dict):
+        raise RunFolderError(path, f"garbled: expected a mapping of configuration keys, got {shown(data)}")
+    versions = data.get("versions")
+    if not isinstance(versions, dict):
+        raise RunFolderError(path, f"versions: expected the mapping of versions asrd writes last, got "
+                                   f"{shown(versions)} (the file is truncated or was not written by asrd)")
+    fmt = versions.get("run_folder_format", 1)
+    if isinstance(fmt, bool) or fmt != RUN_FOLDER_FORMAT:
+        raise RunFolderError(path, f"versions.run_folder_format: expected {RUN_FOLDER_FORMAT}, the format this "
+                                   f"asrd reads, got {shown(fmt)} (written by asrd {versions.get('asrd', 'unknown')})")
+    try:
+        from_dict(data)
+    except (ConfigError, UnknownEnvError) as err:
+        raise RunFolderError(path, str(err)) from None
+    return data
 
 
 def metrics_csv_text(rows: Iterable[dict[str, Any]], n_groups: int) -> str:
@@ -78,17 +166,36 @@ def write_metrics(run_dir: Path, rows: list[dict[str, Any]], n_groups: int) -> N
 
 
 def read_metrics(run_dir: Path) -> list[dict[str, float]]:
-    """All metric rows as dicts of floats (``member`` and ``round`` as ints)."""
+    """All metric rows as dicts of floats (``member`` and ``round`` as ints); none before the first checkpoint."""
     path = Path(run_dir) / "metrics.csv"
     if not path.exists():
         return []
+    text = _ended_text(path)
+    try:
+        lines = list(csv.reader(io.StringIO(text)))
+    except csv.Error as err:
+        raise RunFolderError(path, f"garbled: {err}") from None
+    header = lines[0]
+    n_eps = len(header) - len(METRIC_COLUMNS)
+    if tuple(header[:len(METRIC_COLUMNS)]) != METRIC_COLUMNS or header[len(METRIC_COLUMNS):] != [
+            f"eps_{j}" for j in range(max(n_eps, 0))]:
+        raise RunFolderError(path, f"line 1: expected the header {','.join(METRIC_COLUMNS)},eps_0,..., "
+                                   f"got {shown(','.join(header))}")
     rows = []
-    with path.open() as f:
-        for raw in csv.DictReader(f):
-            row: dict[str, float] = {k: float(v) for k, v in raw.items()}
-            row["member"] = int(row["member"])
-            row["round"] = int(row["round"])
-            rows.append(row)
+    for number, fields in enumerate(lines[1:], start=2):
+        if len(fields) != len(header):
+            raise RunFolderError(path, f"line {number}: expected {len(header)} fields, got {len(fields)}")
+        row: dict[str, float] = {}
+        for key, value in zip(header, fields):
+            try:
+                row[key] = float(value)
+            except ValueError:
+                raise RunFolderError(path, f"line {number}: {key}: expected a number, got {shown(value)}") from None
+        for key in ("member", "round"):
+            if not (row[key] >= 0 and float(row[key]).is_integer()):
+                raise RunFolderError(path, f"line {number}: {key}: expected a non-negative integer, got {row[key]:g}")
+            row[key] = int(row[key])
+        rows.append(row)
     return rows
 
 
@@ -101,11 +208,47 @@ def write_subgoal_part(run_dir: Path, round_index: int, records: dict[str, np.nd
     atomic_write_bytes(run_dir / "subgoals" / f"part_{round_index:07d}.npz", buf.getvalue())
 
 
+def subgoal_parts(run_dir: Path) -> list[tuple[int, Path]]:
+    """(round, path) of every subgoal part, in training order."""
+    found = []
+    for part in (Path(run_dir) / "subgoals").glob("part_*.npz"):
+        digits = part.stem[len("part_"):]
+        if not digits.isdigit():
+            raise RunFolderError(part, "expected a subgoal part named part_<round>.npz")
+        found.append((int(digits), part))
+    return sorted(found)
+
+
 def drop_subgoal_parts_after(run_dir: Path, round_index: int) -> None:
     """On resume: parts written after the checkpoint's round will be written again."""
-    for part in sorted((run_dir / "subgoals").glob("part_*.npz")):
-        if int(part.stem.split("_")[1]) > round_index:
+    for part_round, part in subgoal_parts(run_dir):
+        if part_round > round_index:
             part.unlink()
+
+
+_PART_ERRORS = (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error)
+
+
+def _read_part(path: Path) -> dict[str, np.ndarray]:
+    """One subgoal part, checked: the five arrays, one length, ``delta`` and ``epsilon`` two-dimensional."""
+    try:
+        data = np.load(path, allow_pickle=False)
+        if not isinstance(data, np.lib.npyio.NpzFile):
+            raise RunFolderError(path, "garbled: not an npz archive")
+        with data:
+            missing = [k for k in SUBGOAL_FIELDS if k not in data.files]
+            if missing:
+                raise RunFolderError(path, f"garbled: no {', '.join(missing)} array")
+            arrays = {k: data[k] for k in SUBGOAL_FIELDS}
+    except _PART_ERRORS as err:
+        raise RunFolderError(path, f"truncated or garbled ({type(err).__name__}: "
+                                   f"{str(err).splitlines()[0] if str(err) else 'unreadable'})") from None
+    n = len(arrays["member"])
+    dims = {"member": 1, "env_step": 1, "delta": 2, "achieved": 1, "epsilon": 2}
+    if any(arrays[k].ndim != d or len(arrays[k]) != n for k, d in dims.items()):
+        shapes = ", ".join(f"{k} {arrays[k].shape}" for k in SUBGOAL_FIELDS)
+        raise RunFolderError(path, f"garbled: expected arrays of one length (delta and epsilon 2-d), got {shapes}")
+    return arrays
 
 
 def read_subgoals(run_dir: Path) -> dict[str, np.ndarray]:
@@ -116,11 +259,16 @@ def read_subgoals(run_dir: Path) -> dict[str, np.ndarray]:
     (the SRD in force when the subgoal ended: one value per norm group, or per dimension with
     ``srd_criterion: box``).
     """
-    parts = sorted((Path(run_dir) / "subgoals").glob("part_*.npz"))
+    parts = subgoal_parts(run_dir)
     if not parts:
         return {"member": np.zeros(0, np.int64), "env_step": np.zeros(0, np.int64),
                 "delta": np.zeros((0, 0)), "achieved": np.zeros(0, bool), "epsilon": np.zeros((0, 0))}
-    loaded = [np.load(p) for p in parts]
+    loaded = [_read_part(path) for _, path in parts]
+    for (_, path), data in zip(parts, loaded):
+        for key in ("delta", "epsilon"):
+            if data[key].shape[1] != loaded[0][key].shape[1]:
+                raise RunFolderError(path, f"garbled: {key} has {data[key].shape[1]} columns, "
+                                           f"{parts[0][1].name} has {loaded[0][key].shape[1]}")
     return {k: np.concatenate([d[k] for d in loaded]) for k in SUBGOAL_FIELDS}
 
 
@@ -135,7 +283,15 @@ def write_summary(run_dir: Path, summary: dict[str, Any]) -> None:
 
 
 def read_summary(run_dir: Path) -> dict[str, Any]:
-    return json.loads((Path(run_dir) / "summary.json").read_text())
+    """``summary.json``, checked: a JSON object whose ``final_success`` holds a number (or null) per member."""
+    path = Path(run_dir) / "summary.json"
+    data = read_json(path)
+    values = data.get("final_success") if isinstance(data, dict) else None
+    if not isinstance(values, list) or not all(
+            v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in values):
+        raise RunFolderError(path, f"final_success: expected a list with a number (or null) per member, "
+                                   f"got {shown(values if isinstance(data, dict) else data)}")
+    return data
 
 
 def mark_done(run_dir: Path) -> None:
@@ -144,6 +300,42 @@ def mark_done(run_dir: Path) -> None:
 
 def is_done(run_dir: Path) -> bool:
     return (Path(run_dir) / "DONE").exists()
+
+
+def check_run_folder(run_dir: Path) -> None:
+    """Read every record of a run folder; ``RunFolderError`` names the first bad file.
+
+    Beyond each file's own checks: the members named in ``metrics.csv`` and in the subgoal parts
+    exist in ``config.yaml``, and a finished run (``DONE``) has ``summary.json`` with one value per
+    member and, for every member, the evaluation the trainer makes when its budget runs out (so
+    a ``metrics.csv`` cut at a line end is found too). ``DONE`` is looked at first: it is written
+    last, so a run that is finished then has every file in its final state.
+    """
+    run_dir = Path(run_dir)
+    done = is_done(run_dir)
+    config = from_dict(read_config(run_dir))
+    n_members = config.n_members
+    rows = read_metrics(run_dir)
+    for row in rows:
+        if row["member"] >= n_members:
+            raise RunFolderError(run_dir / "metrics.csv", f"member: expected an index below {n_members} "
+                                                          f"(the members of config.yaml), got {row['member']}")
+    subgoal_members = read_subgoals(run_dir)["member"]
+    outside = subgoal_members[(subgoal_members < 0) | (subgoal_members >= n_members)]
+    if len(outside):
+        raise RunFolderError(run_dir / "subgoals", f"member: expected an index below {n_members} "
+                                                   f"(the members of config.yaml), got {outside[0]}")
+    if done or (run_dir / "summary.json").exists():
+        values = read_summary(run_dir)["final_success"]
+        if len(values) != n_members:
+            raise RunFolderError(run_dir / "summary.json", f"final_success: expected {n_members} values "
+                                                           f"(one per member), got {len(values)}")
+    if done:
+        for member in range(n_members):
+            if not any(r["member"] == member and r["env_steps"] >= config.steps for r in rows):
+                raise RunFolderError(run_dir / "metrics.csv", f"truncated: the run is finished (DONE) but "
+                                                              f"member {member} has no evaluation at env step "
+                                                              f"{config.steps:,}")
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from asrd.config import ConfigError
+
 CHART_TAGS = {"eval_success": "charts/eval_success_rate", "train_success": "charts/train_success_rate",
               "eval_return": "charts/eval_episodic_return", "n_subgoals": "charts/eval_subgoals_per_episode",
               "mean_subgoal_distance": "charts/mean_subgoal_distance", "steps_per_s": "charts/SPS"}
@@ -21,8 +23,8 @@ class TensorBoardLogger:
         try:
             from torch.utils.tensorboard import SummaryWriter
         except ImportError as exc:  # tensorboard is an optional extra
-            raise RuntimeError("--tensorboard: the tensorboard package is not installed "
-                               "(pip install 'asrd[tensorboard]')") from exc
+            raise ConfigError("--tensorboard: the tensorboard package is not installed "
+                              "(pip install 'asrd[tensorboard]')") from exc
         self.writers = [SummaryWriter(str(Path(log_dir) / f"member_{i}")) for i in range(n_members)]
 
     def __call__(self, info: dict[str, Any]) -> None:

@@ -10,6 +10,7 @@ from rich.console import Console
 from rich.table import Table
 
 import envs
+from asrd_cli.errors import check_output_file, check_output_folder, one_line_errors
 from envs import fidelity
 
 console = Console()
@@ -39,8 +40,10 @@ def list_envs(ctx: typer.Context) -> None:
 
 
 @envs_app.command("check")
+@one_line_errors
 def check(out: Path = typer.Option(Path("results/envs/fidelity.md"), help="Where to write the Markdown table.")) -> None:
     """Run every reference scenario on our envs and write the fidelity table."""
+    check_output_file(out, "--out")
     rows = fidelity.all_rows()
     header = ("# Fidelity of the envs against values measured on the original implementations\n\n"
               "Rebuilt by `asrd envs check`. Tolerances are absolute; 0 means exact.\n\n")
@@ -55,8 +58,10 @@ def check(out: Path = typer.Option(Path("results/envs/fidelity.md"), help="Where
 
 
 @envs_app.command("render")
+@one_line_errors
 def render(out_dir: Path = typer.Option(Path("results/envs"), help="Folder for one PNG per env.")) -> None:
     """Write one representative rendered frame per env (with a subgoal drawn)."""
+    check_output_folder(out_dir, "--out-dir")
     for name, module in fidelity.CHECK_MODULES.items():
         path = importlib.import_module(module).render_frame(out_dir / f"{name}.png")
         console.print(f"{name}: {path}")

@@ -1,42 +1,28 @@
 """``asrd sweep``, ``asrd reproduce`` and ``asrd plot curves|histograms|table``.
 
-Thin: parse, validate, call ``asrd.experiments``. A bad spec, budget or path prints one line
-``error: <file>: <field>: expected ..., got ...`` and exits with code 2.
+Thin: parse, validate, call ``asrd.experiments``. A bad spec, budget, path or sweep folder prints
+one line ``error: <file>: <field>: expected ..., got ...`` and exits with code 2
+(``asrd_cli.errors``).
 """
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
-from typing import Any, Callable, Optional, TypeVar
+from typing import Any, Optional
 
 import typer
 import yaml
 from rich.console import Console
 from rich.table import Table
 
-from asrd import config as asrd_config
-from asrd.experiments import aggregate, grid, plots, reproduce as reproduce_mod, sweep as sweep_mod
-from asrd.experiments.spec import SpecError, load_spec
-from asrd_cli.errors import fail
+from asrd.experiments import aggregate, grid, plots, reproduce as reproduce_mod, store, sweep as sweep_mod
+from asrd.experiments.budgets import MEMBER_AXES
+from asrd.experiments.spec import load_spec
+from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
 
-T = TypeVar("T")
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
 out_console = Console(width=None if sys.stdout.isatty() else 160)
-
-
-def _guard(fn: Callable[[], T]) -> T:
-    """Run ``fn``; user errors become one-line messages and exit code 2."""
-    try:
-        return fn()
-    except SpecError as err:
-        fail(str(err))
-    except asrd_config.ConfigError as err:
-        fail(str(err))
-    except FileNotFoundError as err:
-        fail(str(err))
-    raise AssertionError("unreachable")
 
 
 def _parse_params(items: list[str]) -> dict[str, Any]:
@@ -100,10 +86,19 @@ def _check_backend(backend: str) -> None:
         fail(f"--backend: expected local or slurm, got '{backend}'")
 
 
+def _check_sweep_folder(path: Path, option: str) -> None:
+    check_output_folder(path, option, store.is_sweep_folder, "sweep folder")
+
+
+def _check_results_folder(path: Path, option: str) -> None:
+    check_output_folder(path, option, reproduce_mod.is_results_folder, "results folder")
+
+
 def register(app: typer.Typer) -> None:
     """Add ``sweep``, ``reproduce`` and the ``plot`` sub-app to the ``asrd`` app."""
 
     @app.command("sweep")
+    @one_line_errors
     def sweep_cmd(
         spec_path: Path = typer.Argument(..., help="A spec YAML, e.g. paper/table1.yaml."),
         budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke (or the spec's own)."),
@@ -120,14 +115,15 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Expand a spec into runs and train what is not finished yet (resume is the default)."""
         _check_backend(backend)
-        spec = _guard(lambda: load_spec(spec_path))
-        b = _guard(lambda: spec.budget(budget))
+        spec = load_spec(spec_path)
+        b = spec.budget(budget)
         if members_per_process is not None:
             from asrd.experiments.budgets import replace
 
             b = replace(b, members_per_process=members_per_process)
-        plan = _guard(lambda: grid.expand(spec, b))
+        plan = grid.expand(spec, b)
         sweep_dir = out or Path("sweeps") / spec.artefact
+        _check_sweep_folder(sweep_dir, "--out")
         if dry_run:
             print_dry_run(plan, sweep_dir, list_runs)
             return
@@ -138,6 +134,7 @@ def register(app: typer.Typer) -> None:
             raise typer.Exit(1)
 
     @app.command("reproduce")
+    @one_line_errors
     def reproduce_cmd(
         artefact: str = typer.Argument(..., help="table1, table2, figure4 or figure5 (or a spec YAML)."),
         budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke."),
@@ -151,9 +148,12 @@ def register(app: typer.Typer) -> None:
         if artefact not in reproduce_mod.ARTEFACTS and not artefact.endswith((".yaml", ".yml")):
             fail(f"artefact: expected one of {', '.join(reproduce_mod.ARTEFACTS)} or a spec file, got '{artefact}'")
         _check_backend(backend)
-        result, rendered = _guard(lambda: reproduce_mod.reproduce(
-            artefact, budget, jobs=jobs, sweep_dir=sweep_dir, results_dir=results_dir, backend=backend,
-            retry_failed=retry_failed, console=console))
+        spec = reproduce_mod.load_artefact(artefact)
+        sweep_dir = sweep_dir or Path("sweeps") / spec.artefact
+        _check_sweep_folder(sweep_dir, "--sweep-dir")
+        _check_results_folder(reproduce_mod.results_folder(results_dir, spec, budget), "--results-dir")
+        result, rendered = reproduce_mod.reproduce(spec, budget, sweep_dir, results_dir, jobs=jobs, backend=backend,
+                                                   retry_failed=retry_failed, console=console)
         for f in rendered.files:
             out_console.print(f"wrote {f}")
         if not result.ok:
@@ -165,6 +165,7 @@ def register(app: typer.Typer) -> None:
     app.add_typer(plot_app, name="plot")
 
     @plot_app.command("curves")
+    @one_line_errors
     def plot_curves_cmd(
         paths: list[Path] = typer.Argument(..., help="Run folders and/or sweep folders."),
         out: Path = typer.Option(Path("curves.png"), "--out", "-o", help="Output file; a .pdf is written next to it."),
@@ -172,7 +173,8 @@ def register(app: typer.Typer) -> None:
         budget_text: str = typer.Option("", "--budget-text", help="Budget line for the title [default: from the runs]."),
     ) -> None:
         """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant."""
-        refs = _guard(lambda: aggregate.discover(paths))
+        check_output_file(out, "--out")
+        refs = aggregate.discover(paths)
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
         text = budget_text or _budget_text_of(refs)
@@ -180,6 +182,7 @@ def register(app: typer.Typer) -> None:
             out_console.print(f"wrote {f}")
 
     @plot_app.command("histograms")
+    @one_line_errors
     def plot_histograms_cmd(
         paths: list[Path] = typer.Argument(..., help="Run folders and/or sweep folders."),
         out: Path = typer.Option(Path("histograms.png"), "--out", "-o", help="Output file; a .pdf is written next to it."),
@@ -189,7 +192,10 @@ def register(app: typer.Typer) -> None:
         budget_text: str = typer.Option("", "--budget-text"),
     ) -> None:
         """Normalised histograms of subgoal distance per training phase, baseline vs ASRD."""
-        refs = _guard(lambda: aggregate.discover(paths))
+        if compare not in MEMBER_AXES:
+            fail(f"--compare: expected one of {', '.join(MEMBER_AXES)}, got '{compare}'")
+        check_output_file(out, "--out")
+        refs = aggregate.discover(paths)
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
         text = budget_text or _budget_text_of(refs)
@@ -197,6 +203,7 @@ def register(app: typer.Typer) -> None:
             out_console.print(f"wrote {f}")
 
     @plot_app.command("table")
+    @one_line_errors
     def plot_table_cmd(
         sweep_dir: Path = typer.Argument(..., help="A sweep folder (with spec.yaml)."),
         budget: Optional[str] = typer.Option(None, "--budget", "-b", help="[default: the last budget swept there]"),
@@ -206,11 +213,12 @@ def register(app: typer.Typer) -> None:
         spec_file = sweep_dir / "spec.yaml"
         if not spec_file.exists():
             fail(f"{sweep_dir}: spec.yaml: expected a sweep folder written by 'asrd sweep', got no spec.yaml")
-        spec = _guard(lambda: load_spec(spec_file))
+        spec = load_spec(spec_file)
         name = budget or sweep_mod.last_budget(sweep_dir) or "paper"
-        b = _guard(lambda: spec.budget(name))
-        plan = grid.expand(spec, b)
-        rendered = reproduce_mod.render(plan, sweep_dir, out or sweep_dir / "results" / name)
+        plan = grid.expand(spec, spec.budget(name))
+        out_dir = out or sweep_dir / "results" / name
+        _check_results_folder(out_dir, "--out")
+        rendered = reproduce_mod.render(plan, sweep_dir, out_dir)
         for f in rendered.files:
             out_console.print(f"wrote {f}")
 
@@ -219,10 +227,8 @@ def _budget_text_of(refs: list[aggregate.MemberRef]) -> str:
     """Budget names from the sweep manifests of the runs, else their step counts."""
     names = set()
     for r in refs:
-        try:
-            names.add(json.loads((r.run_dir / "process.json").read_text()).get("budget"))
-        except (OSError, json.JSONDecodeError):
-            names.add(None)
+        if (r.run_dir / store.MANIFEST).exists():
+            names.add(store.read_manifest(r.run_dir).get("budget"))
     steps = sorted({r.steps for r in refs})
     step_text = f"{_fmt_steps(steps[0])}" if len(steps) == 1 else f"{_fmt_steps(steps[0])}-{_fmt_steps(steps[-1])}"
     known = sorted(n for n in names if n)

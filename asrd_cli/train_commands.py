@@ -11,12 +11,11 @@ from rich.console import Console
 from rich.live import Live
 from rich.table import Table
 
-import envs
 from asrd import runs
-from asrd.config import ConfigError, parse_override, resolve, validate_quantile
-from asrd.trainer import CheckpointError, load_trainer, read_run_config
+from asrd.config import parse_override, resolve, validate_quantile
+from asrd.trainer import load_trainer, read_run_config
 from asrd.trainer import train as run_training
-from asrd_cli.errors import fail
+from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
 
 console = Console()
 
@@ -87,6 +86,7 @@ def _fmt(x: float) -> str:
 
 def register(app: typer.Typer) -> None:
     @app.command()
+    @one_line_errors
     def train(
         env: str = typer.Option("drawbridge", help="drawbridge | platforms | pendulum | ur5reacher"),
         algo: str = typer.Option("hits", help="hac | hits"),
@@ -105,56 +105,57 @@ def register(app: typer.Typer) -> None:
         tensorboard: bool = typer.Option(False, help="Also log metrics to RUN_DIR/tensorboard (needs tensorboard)."),
     ) -> None:
         """Train HAC or HiTS (optionally with ASRD) with the original hyperparameters."""
-        try:
-            if resume is not None:
-                if not (resume / "config.yaml").exists():
-                    fail(f"--resume: {resume} is not a run folder (no config.yaml)")
-                cfg = read_run_config(resume)
-                run_dir = resume
-            else:
-                overrides = dict(parse_override(s) for s in set_)
-                if steps is not None:
-                    overrides["steps"] = steps
-                q = parse_quantile(quantile)
-                members = [{"seed": s, "quantile": list(q) if isinstance(q, tuple) else q, "window": window,
-                            "srd_multiplier": srd_multiplier, "goal_tolerance_scale": goal_tolerance_scale}
-                           for s in parse_seeds(seed, seeds)]
-                cfg = resolve(env, algo, overrides, members)
-                srd = "fixed" if q is None else f"q{quantile}-w{window}"
-                seed_tag = seeds or str(seed)
-                run_dir = out or Path("runs") / f"{cfg.env}-{algo}-{srd}-m{srd_multiplier:g}-s{seed_tag}"
-            if runs.is_done(run_dir):
-                console.print(f"{run_dir} is already finished (DONE); nothing to do.")
-                return
-            console.print(f"run folder: {run_dir}  ({cfg.n_members} member(s), {cfg.steps:,} steps each)")
-            hooks: list[Callable[[dict[str, Any]], None]] = []
-            if tensorboard:
-                from asrd.tensorboard import TensorBoardLogger
+        if resume is not None:
+            if not runs.is_run_folder(resume):
+                fail(f"--resume: {resume} is not a run folder (no config.yaml)")
+            runs.check_run_folder(resume)
+            cfg = read_run_config(resume)
+            run_dir = resume
+        else:
+            overrides = dict(parse_override(s) for s in set_)
+            if steps is not None:
+                overrides["steps"] = steps
+            q = parse_quantile(quantile)
+            members = [{"seed": s, "quantile": list(q) if isinstance(q, tuple) else q, "window": window,
+                        "srd_multiplier": srd_multiplier, "goal_tolerance_scale": goal_tolerance_scale}
+                       for s in parse_seeds(seed, seeds)]
+            cfg = resolve(env, algo, overrides, members)
+            srd = "fixed" if q is None else f"q{quantile}-w{window}"
+            seed_tag = seeds or str(seed)
+            run_dir = out or Path("runs") / f"{cfg.env}-{algo}-{srd}-m{srd_multiplier:g}-s{seed_tag}"
+            check_output_folder(run_dir, "--out", runs.is_run_folder, "run folder")
+            if runs.is_run_folder(run_dir):
+                runs.check_run_folder(run_dir)
+                if read_run_config(run_dir) != cfg:
+                    fail(f"--out: {run_dir} holds a run with another configuration; use a new --out "
+                         f"(or --resume {run_dir} to continue that run)")
+        if runs.is_done(run_dir):
+            console.print(f"{run_dir} is already finished (DONE); nothing to do.")
+            return
+        console.print(f"run folder: {run_dir}  ({cfg.n_members} member(s), {cfg.steps:,} steps each)")
+        hooks: list[Callable[[dict[str, Any]], None]] = []
+        if tensorboard:
+            from asrd.tensorboard import TensorBoardLogger
 
-                hooks.append(TensorBoardLogger(run_dir / "tensorboard", cfg.n_members))
-            view = None if quiet else ProgressView(cfg.env, cfg.algo)
-            if view is not None:
-                hooks.append(view)
+            hooks.append(TensorBoardLogger(run_dir / "tensorboard", cfg.n_members))
+        view = None if quiet else ProgressView(cfg.env, cfg.algo)
+        if view is not None:
+            hooks.append(view)
 
-            def progress(info: dict[str, Any]) -> None:
-                for hook in hooks:
-                    hook(info)
+        def progress(info: dict[str, Any]) -> None:
+            for hook in hooks:
+                hook(info)
 
-            if view is None:
+        if view is None:
+            run_training(cfg, run_dir, progress, warn=console.print)
+        else:
+            with view.live:
                 run_training(cfg, run_dir, progress, warn=console.print)
-            else:
-                with view.live:
-                    run_training(cfg, run_dir, progress, warn=console.print)
-        except typer.Exit:
-            raise
-        except (ConfigError, envs.UnknownEnvError, CheckpointError) as exc:
-            fail(str(exc))
-        except (ValueError, RuntimeError) as exc:  # e.g. a run folder of another config, no tensorboard
-            fail(str(exc).splitlines()[0])
         summary = runs.read_summary(run_dir)
         console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
 
     @app.command()
+    @one_line_errors
     def evaluate(
         run_dir: Path = typer.Argument(..., help="A run folder written by asrd train."),
         episodes: int = typer.Option(20, help="Deterministic episodes per member."),
@@ -163,12 +164,12 @@ def register(app: typer.Typer) -> None:
         """Report success with deterministic policies at every level, from the latest checkpoint."""
         from asrd.evaluation import evaluate_run, record_gif
 
-        if not (run_dir / "config.yaml").exists():
+        if not runs.is_run_folder(run_dir):
             fail(f"run_dir: {run_dir} is not a run folder (no config.yaml)")
-        try:
-            trainer = load_trainer(run_dir)
-        except (CheckpointError, ConfigError) as exc:
-            fail(str(exc))
+        if gif is not None:
+            check_output_file(gif, "--gif")
+        runs.check_run_folder(run_dir)
+        trainer = load_trainer(run_dir)
         table = Table(title=f"{trainer.cfg.algo.upper()} on {trainer.cfg.env}: {episodes} deterministic episodes")
         for col in ("member", "seed", "env steps trained", "success", "return", "length", "subgoals"):
             table.add_column(col)
@@ -182,6 +183,7 @@ def register(app: typer.Typer) -> None:
             console.print(f"wrote {gif} ({n} frames)")
 
     @app.command()
+    @one_line_errors
     def summarize(
         run_dirs: list[Path] = typer.Argument(..., help="Run folders written by asrd train."),
         from_step: Optional[int] = typer.Option(None, help="Window start (env steps); default: the last 10%."),
@@ -189,11 +191,14 @@ def register(app: typer.Typer) -> None:
         out: Optional[Path] = typer.Option(None, help="Also write the table as Markdown here."),
     ) -> None:
         """Per member: mean eval and train success over a window of env steps (default: the paper's last 10%)."""
+        if out is not None:
+            check_output_file(out, "--out")
         lines = ["| run | member | seed | quantile | window (env steps) | evaluations | mean eval success | mean train success |",
                  "|---|---|---|---|---|---|---|---|"]
         for run_dir in run_dirs:
-            if not (run_dir / "config.yaml").exists():
+            if not runs.is_run_folder(run_dir):
                 fail(f"run_dirs: {run_dir} is not a run folder (no config.yaml)")
+            runs.check_run_folder(run_dir)
             config = runs.read_config(run_dir)
             rows = runs.read_metrics(run_dir)
             hi = to_step if to_step is not None else config["steps"]

@@ -102,14 +102,8 @@ class MemberRef:
         return [r for r in _metrics(self.run_dir) if r["member"] == self.index]
 
     def final_success(self) -> float:
-        """The paper's metric for this member, as a fraction in [0, 1] (NaN if unknown)."""
-        rows = _metrics(self.run_dir)
-        if any(r["member"] == self.index for r in rows):
-            return asrd_runs.final_success(rows, self.index, self.steps)
-        try:
-            return float(asrd_runs.read_summary(self.run_dir)["final_success"][self.index])
-        except (OSError, KeyError, IndexError, ValueError):
-            return math.nan
+        """The paper's metric for this member, as a fraction in [0, 1] (NaN before its first evaluation)."""
+        return asrd_runs.final_success(_metrics(self.run_dir), self.index, self.steps)
 
     def subgoals(self) -> dict[str, np.ndarray]:
         data = _subgoals(self.run_dir)
@@ -139,14 +133,13 @@ def _subgoals(run_dir: Path) -> dict[str, np.ndarray]:
 
 
 def members_of_run_dir(run_dir: Path) -> list[MemberRef]:
-    """Members of one trainer run folder, from its config.yaml (or its sweep manifest)."""
+    """Members of one trainer run folder, from its sweep manifest (or its config.yaml); its files are checked."""
     run_dir = Path(run_dir)
-    manifest_path = run_dir / store.MANIFEST
-    if manifest_path.exists():
-        import json
-
-        m = json.loads(manifest_path.read_text())
-        return [MemberRef(run_dir, i, m["env"], m["algo"], int(m["steps"]), r["member"], r["run_id"])
+    if asrd_runs.is_run_folder(run_dir):
+        asrd_runs.check_run_folder(run_dir)
+    if (run_dir / store.MANIFEST).exists():
+        m = store.read_manifest(run_dir)
+        return [MemberRef(run_dir, i, m["env"], m["algo"], m["steps"], r["member"], r["run_id"])
                 for i, r in enumerate(m["runs"])]
     cfg = asrd_runs.read_config(run_dir)
     members = cfg.get("members") or [{"seed": cfg["seed"]}]
@@ -158,24 +151,24 @@ def discover(paths: list[Path]) -> list[MemberRef]:
     out: list[MemberRef] = []
     for p in paths:
         p = Path(p)
-        if (p / "config.yaml").exists() or (p / store.MANIFEST).exists():
+        if asrd_runs.is_run_folder(p) or (p / store.MANIFEST).exists():
             out.extend(members_of_run_dir(p))
         elif store.procs_dir(p).exists():
-            for d in sorted(store.procs_dir(p).iterdir()):
-                if (d / store.MANIFEST).exists():
-                    out.extend(members_of_run_dir(d))
+            for rec in store.processes(p):
+                out.extend(members_of_run_dir(rec.path))
         else:
-            raise FileNotFoundError(f"{p}: expected a run folder (config.yaml) or a sweep folder (procs/)")
+            raise asrd_runs.RunFolderError(p, "missing" if not p.exists() else
+                                           "expected a run folder (config.yaml) or a sweep folder (procs/)")
     return out
 
 
 def plan_members(plan: grid.Plan, sweep_dir: Path) -> dict[str, MemberRef]:
-    """Run id -> member in a finished process, for the runs of a plan that are done."""
+    """Run id -> member in a finished process, for the runs of a plan that are done (their files checked)."""
     index = store.scan(sweep_dir)
     out: dict[str, MemberRef] = {}
     for run in plan.runs:
         loc = index.get(run.run_id)
-        if loc is not None and loc.proc.done:
+        if loc is not None and loc.proc.finished:
             out[run.run_id] = MemberRef(loc.proc.path, loc.index, run.env, run.algo, run.steps, run.member, run.run_id)
     return out
 

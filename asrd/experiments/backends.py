@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
-import fcntl
 import json
 import multiprocessing
 import os
@@ -27,17 +26,6 @@ from asrd.experiments import store
 
 Outcome = dict[str, Any]
 OnDone = Callable[[str, Outcome], None]
-
-
-@contextlib.contextmanager
-def _locked(path: Path) -> Iterator[None]:
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
-        yield
-    finally:
-        fcntl.flock(fd, fcntl.LOCK_UN)
-        os.close(fd)
 
 
 @contextlib.contextmanager
@@ -68,7 +56,7 @@ def run_process(proc_dir: str) -> Outcome:
         import torch
 
         torch.set_num_threads(1)
-        with _locked(path / ".lock"):
+        with store.locked(path / store.LOCK):
             from asrd import runs as asrd_runs
 
             if asrd_runs.is_done(path):

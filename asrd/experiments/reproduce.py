@@ -31,6 +31,21 @@ def spec_path(artefact: str) -> Path:
     return paper_dir() / f"{artefact}.yaml"
 
 
+def load_artefact(artefact_or_spec: str | Path) -> Spec:
+    """The spec of a paper artefact (``table1``, ...) or of a spec file."""
+    path = Path(artefact_or_spec)
+    return load_spec(path if path.suffix in (".yaml", ".yml") else spec_path(str(artefact_or_spec)))
+
+
+def results_folder(results_dir: Path, spec: Spec, budget: str) -> Path:
+    return Path(results_dir) / spec.artefact / budget
+
+
+def is_results_folder(path: Path) -> bool:
+    """A folder ``render`` or ``reproduce`` wrote into (it holds ``budget.txt`` or an archived ``sweep/``)."""
+    return (Path(path) / "budget.txt").exists() or (Path(path) / "sweep").is_dir()
+
+
 @dataclass
 class Rendered:
     out_dir: Path
@@ -83,16 +98,14 @@ def archive_sweep(sweep_dir: Path, archive_dir: Path) -> None:
     shutil.copytree(sweep_dir, archive_dir, ignore=shutil.ignore_patterns("checkpoints", "*.lock"))
 
 
-def reproduce(artefact_or_spec: str | Path, budget: str, jobs: int = 1, sweep_dir: Path | None = None,
-              results_dir: Path = Path("results"), backend: str = "local", retry_failed: bool = False,
-              console: Console | None = None, **sweep_kwargs: Any) -> tuple[SweepResult, Rendered]:
-    path = Path(artefact_or_spec)
-    spec: Spec = load_spec(path if path.suffix in (".yaml", ".yml") else spec_path(str(artefact_or_spec)))
+def reproduce(spec: Spec, budget: str, sweep_dir: Path, results_dir: Path, jobs: int = 1, backend: str = "local",
+              retry_failed: bool = False, console: Console | None = None,
+              **sweep_kwargs: Any) -> tuple[SweepResult, Rendered]:
+    """Train what is missing of ``spec`` under ``budget`` in ``sweep_dir``, then archive and render it."""
     plan = grid.expand(spec, spec.budget(budget))
-    sweep_dir = sweep_dir or Path("sweeps") / spec.artefact
     result = run_sweep(plan, sweep_dir, jobs=jobs, backend=backend, retry_failed=retry_failed,
                        console=console, **sweep_kwargs)
-    out_dir = Path(results_dir) / spec.artefact / budget
+    out_dir = results_folder(results_dir, spec, budget)
     archive_sweep(sweep_dir, out_dir / "sweep")
     rendered = render(plan, out_dir / "sweep", out_dir)
     with (out_dir / "budget.txt").open("a") as f:

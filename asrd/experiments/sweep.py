@@ -6,6 +6,13 @@ Resume is the default. For every run of the plan the sweep folder is scanned (``
   continues from its latest checkpoint), whatever grouping the current invocation would choose;
 - a run in a failed process is reported and left alone unless ``retry_failed``;
 - every other run is packed into new processes, whose manifests are written before any training.
+
+A finished run whose files do not read back (``asrd.runs.check_run_folder``) stops the sweep
+with ``RunFolderError`` before anything is written. A sweep holds the lock of the sweep folder
+while it reads the folder and writes manifests, so two sweeps started on one folder at once (a
+second terminal, a requeued job) never both create a process for the same run; the second then
+finds the first one's processes and waits on their locks (``store.locked``), and a process
+that is done by then is not trained again.
 """
 
 from __future__ import annotations
@@ -22,6 +29,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from asrd import runs as asrd_runs
 from asrd.experiments import grid, store
+from asrd.runs import RunFolderError, shown
 from asrd.experiments.backends import LocalBackend, Outcome, SubmititBackend
 
 
@@ -39,7 +47,7 @@ class SweepState:
 
 
 def assess(plan: grid.Plan, sweep_dir: Path, retry_failed: bool = False) -> SweepState:
-    """Classify every run of the plan against the sweep folder (reads only)."""
+    """Classify every run of the plan against the sweep folder (reads only; finished runs are checked)."""
     index = store.scan(sweep_dir)
     state = SweepState()
     to_run: dict[str, store.ProcRecord] = {}
@@ -48,7 +56,7 @@ def assess(plan: grid.Plan, sweep_dir: Path, retry_failed: bool = False) -> Swee
         loc = index.get(run.run_id)
         if loc is None:
             fresh.append(run)
-        elif loc.proc.done:
+        elif loc.proc.finished:
             state.done.append(run.run_id)
         elif loc.proc.failed and not retry_failed:
             state.failed[run.run_id] = loc.proc
@@ -71,28 +79,35 @@ class SweepResult:
         return not self.failed and self.done_runs == self.total_runs
 
 
-def save_spec_copy(plan: grid.Plan, sweep_dir: Path) -> None:
-    """Keep the spec and the budgets swept into ``sweep_dir`` (``spec.yaml``, ``sweep.json``)."""
-    sweep_dir.mkdir(parents=True, exist_ok=True)
+def read_sweep_info(sweep_dir: Path) -> dict[str, Any]:
+    """``sweep.json`` (empty before the first sweep), checked; ``RunFolderError`` names it if it is bad."""
+    path = Path(sweep_dir) / "sweep.json"
+    if not path.exists():
+        return {}
+    info = asrd_runs.read_json(path)
+    if not isinstance(info, dict):
+        raise RunFolderError(path, f"garbled: expected a JSON object, got {shown(info)}")
+    budgets = info.get("budgets", [])
+    if not (isinstance(budgets, list) and all(isinstance(b, str) for b in budgets)):
+        raise RunFolderError(path, f"budgets: expected a list of budget names, got {shown(budgets)}")
+    if not isinstance(info.get("last_budget", ""), str):
+        raise RunFolderError(path, f"last_budget: expected a budget name, got {shown(info['last_budget'])}")
+    return info
+
+
+def save_spec_copy(plan: grid.Plan, sweep_dir: Path, info: dict[str, Any]) -> None:
+    """Keep the spec and the budgets swept into ``sweep_dir`` (``spec.yaml``; ``sweep.json``, from ``info``)."""
     target = sweep_dir / "spec.yaml"
     if plan.spec.path.resolve() != target.resolve():
         shutil.copyfile(plan.spec.path, target)
-    info_path = sweep_dir / "sweep.json"
-    try:
-        info = json.loads(info_path.read_text())
-    except (OSError, json.JSONDecodeError):
-        info = {}
     budgets = [b for b in info.get("budgets", []) if b != plan.budget.name] + [plan.budget.name]
-    info.update({"artefact": plan.spec.artefact, "spec": str(plan.spec.path), "budgets": budgets,
-                 "last_budget": plan.budget.name})
-    asrd_runs.atomic_write_text(info_path, json.dumps(info, indent=2))
+    info = {**info, "artefact": plan.spec.artefact, "spec": str(plan.spec.path), "budgets": budgets,
+            "last_budget": plan.budget.name}
+    asrd_runs.atomic_write_text(sweep_dir / "sweep.json", json.dumps(info, indent=2))
 
 
 def last_budget(sweep_dir: Path) -> str | None:
-    try:
-        return json.loads((Path(sweep_dir) / "sweep.json").read_text()).get("last_budget")
-    except (OSError, json.JSONDecodeError):
-        return None
+    return read_sweep_info(sweep_dir).get("last_budget")
 
 
 def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "local",
@@ -102,13 +117,16 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
     console = console or Console(stderr=True)
     t0 = time.time()
     sweep_dir = Path(sweep_dir)
-    save_spec_copy(plan, sweep_dir)
-    state = assess(plan, sweep_dir, retry_failed)
-    records = list(state.to_run)
-    for proc in state.new:
-        records.append(store.write_manifest(sweep_dir, proc, plan.budget.name))
-    for rec in records:
-        store.clear_failure(rec.path)
+    sweep_dir.mkdir(parents=True, exist_ok=True)
+    with store.locked(sweep_dir / store.LOCK):
+        info = read_sweep_info(sweep_dir)
+        state = assess(plan, sweep_dir, retry_failed)
+        save_spec_copy(plan, sweep_dir, info)
+        records = list(state.to_run)
+        for proc in state.new:
+            records.append(store.write_manifest(sweep_dir, proc, plan.budget.name))
+        for rec in records:
+            store.clear_failure(rec.path)
     wanted = {r.run_id for r in plan.runs}
     members_of = {str(rec.path): sum(1 for rid in rec.run_ids if rid in wanted) for rec in records}
     total = len(plan.runs)
