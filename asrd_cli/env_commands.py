@@ -18,6 +18,7 @@ envs_app = typer.Typer(help="The four benchmark envs: list, check fidelity, rend
 
 
 @envs_app.callback()
+@one_line_errors
 def list_envs(ctx: typer.Context) -> None:
     """List the envs with their observation, goal and action dimensions and episode length."""
     if ctx.invoked_subcommand is not None:

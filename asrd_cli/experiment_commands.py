@@ -94,6 +94,12 @@ def _check_results_folder(path: Path, option: str) -> None:
     check_output_folder(path, option, reproduce_mod.is_results_folder, "results folder")
 
 
+def _check_figure_file(out: Path) -> None:
+    """``--out`` of a figure: it and the PNG and PDF written in its place can be written as files."""
+    for path in (out, out.with_suffix(".png"), out.with_suffix(".pdf")):
+        check_output_file(path, "--out")
+
+
 def register(app: typer.Typer) -> None:
     """Add ``sweep``, ``reproduce`` and the ``plot`` sub-app to the ``asrd`` app."""
 
@@ -173,7 +179,7 @@ def register(app: typer.Typer) -> None:
         budget_text: str = typer.Option("", "--budget-text", help="Budget line for the title [default: from the runs]."),
     ) -> None:
         """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant."""
-        check_output_file(out, "--out")
+        _check_figure_file(out)
         refs = aggregate.discover(paths)
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
@@ -194,7 +200,7 @@ def register(app: typer.Typer) -> None:
         """Normalised histograms of subgoal distance per training phase, baseline vs ASRD."""
         if compare not in MEMBER_AXES:
             fail(f"--compare: expected one of {', '.join(MEMBER_AXES)}, got '{compare}'")
-        check_output_file(out, "--out")
+        _check_figure_file(out)
         refs = aggregate.discover(paths)
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
