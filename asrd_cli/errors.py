@@ -55,9 +55,9 @@ def check_output_file(path: Path, option: str) -> None:
 
 
 def check_output_folder(path: Path, option: str, is_ours: Callable[[Path], bool] | None = None,
-                        kind: str = "") -> None:
-    """``path`` can be written into: it is new, empty, or already a ``kind`` folder (``is_ours``; None: any folder)."""
-    expected = "a folder or a new path" if is_ours is None else f"a {kind}, an empty folder or a new path"
+                        kind: str = "folder") -> None:
+    """``path`` can be written into: it is new, empty, or already a ``kind`` (``is_ours``; None: any folder)."""
+    expected = f"a {kind} or a new path" if is_ours is None else f"a {kind}, an empty folder or a new path"
     if path.exists() and not path.is_dir():
         fail(f"{option}: {path} is a file; expected {expected}")
     if is_ours is not None and path.is_dir() and any(path.iterdir()) and not is_ours(path):

@@ -113,7 +113,10 @@ def last_budget(sweep_dir: Path) -> str | None:
 def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "local",
               retry_failed: bool = False, console: Console | None = None,
               slurm_cluster: str = "slurm", slurm_parameters: dict[str, Any] | None = None) -> SweepResult:
-    """Bring every run of ``plan`` to DONE in ``sweep_dir``; failures are recorded, not raised."""
+    """Bring every run of ``plan`` to DONE in ``sweep_dir``; failed trainings are recorded, not raised.
+
+    A sweep folder that does not read back raises ``RunFolderError`` before anything is written.
+    """
     console = console or Console(stderr=True)
     t0 = time.time()
     sweep_dir = Path(sweep_dir)
