@@ -1,42 +1,28 @@
 """``asrd sweep``, ``asrd reproduce`` and ``asrd plot curves|histograms|table``.
 
-Thin: parse, validate, call ``asrd.experiments``. A bad spec, budget or path prints one line
-``error: <file>: <field>: expected ..., got ...`` and exits with code 2.
+Thin: parse, validate, call ``asrd.experiments``. A bad spec, budget, path or sweep folder prints
+one line ``error: <file>: <field>: expected ..., got ...`` and exits with code 2
+(``asrd_cli.errors``).
 """
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
-from typing import Any, Callable, Optional, TypeVar
+from typing import Any, Optional
 
 import typer
 import yaml
 from rich.console import Console
 from rich.table import Table
 
-from asrd import config as asrd_config
-from asrd.experiments import aggregate, committed, cost, grid, plots, reproduce as reproduce_mod, sweep as sweep_mod
-from asrd.experiments.spec import SpecError, load_spec
-from asrd_cli.errors import fail
+from asrd.experiments import aggregate, committed, cost, grid, plots, reproduce as reproduce_mod, store, sweep as sweep_mod
+from asrd.experiments.budgets import MEMBER_AXES
+from asrd.experiments.spec import load_spec
+from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
 
-T = TypeVar("T")
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
 out_console = Console(width=None if sys.stdout.isatty() else 160)
-
-
-def _guard(fn: Callable[[], T]) -> T:
-    """Run ``fn``; user errors become one-line messages and exit code 2."""
-    try:
-        return fn()
-    except SpecError as err:
-        fail(str(err))
-    except asrd_config.ConfigError as err:
-        fail(str(err))
-    except FileNotFoundError as err:
-        fail(str(err))
-    raise AssertionError("unreachable")
 
 
 def _parse_params(items: list[str]) -> dict[str, Any]:
@@ -133,10 +119,25 @@ def _check_backend(backend: str) -> None:
         fail(f"--backend: expected local or slurm, got '{backend}'")
 
 
+def _check_sweep_folder(path: Path, option: str) -> None:
+    check_output_folder(path, option, store.is_sweep_folder, "sweep folder")
+
+
+def _check_results_folder(path: Path, option: str) -> None:
+    check_output_folder(path, option, reproduce_mod.is_results_folder, "results folder")
+
+
+def _check_figure_file(out: Path) -> None:
+    """``--out`` of a figure: it and the PNG and PDF written in its place can be written as files."""
+    for path in (out, out.with_suffix(".png"), out.with_suffix(".pdf")):
+        check_output_file(path, "--out")
+
+
 def register(app: typer.Typer) -> None:
     """Add ``sweep``, ``reproduce`` and the ``plot`` sub-app to the ``asrd`` app."""
 
     @app.command("sweep")
+    @one_line_errors
     def sweep_cmd(
         spec_path: Path = typer.Argument(..., help="A spec YAML, e.g. paper/table1.yaml."),
         budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke (or the spec's own)."),
@@ -153,14 +154,15 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Expand a spec into runs and train what is not finished yet (resume is the default)."""
         _check_backend(backend)
-        spec = _guard(lambda: load_spec(spec_path))
-        b = _guard(lambda: spec.budget(budget))
+        spec = load_spec(spec_path)
+        b = spec.budget(budget)
         if members_per_process is not None:
             from asrd.experiments.budgets import replace
 
             b = replace(b, members_per_process=members_per_process)
-        plan = _guard(lambda: grid.expand(spec, b))
+        plan = grid.expand(spec, b)
         sweep_dir = out or Path("sweeps") / spec.artefact
+        _check_sweep_folder(sweep_dir, "--out")
         if dry_run:
             print_dry_run(plan, sweep_dir, list_runs)
             return
@@ -171,6 +173,7 @@ def register(app: typer.Typer) -> None:
             raise typer.Exit(1)
 
     @app.command("reproduce")
+    @one_line_errors
     def reproduce_cmd(
         artefact: str = typer.Argument(..., help="table1, table2, figure4 or figure5 (or a spec YAML)."),
         budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke or the spec's own."),
@@ -186,9 +189,11 @@ def register(app: typer.Typer) -> None:
         if artefact not in reproduce_mod.ARTEFACTS and not artefact.endswith((".yaml", ".yml")):
             fail(f"artefact: expected one of {', '.join(reproduce_mod.ARTEFACTS)} or a spec file, got '{artefact}'")
         _check_backend(backend)
-        spec = _guard(lambda: reproduce_mod.load_artefact(artefact))
-        plan = _guard(lambda: grid.expand(spec, spec.budget(budget)))
+        spec = reproduce_mod.load_artefact(artefact)
+        plan = grid.expand(spec, spec.budget(budget))
         local = sweep_dir or Path("sweeps") / spec.artefact
+        _check_sweep_folder(local, "--sweep-dir")
+        _check_results_folder(reproduce_mod.results_folder(results_dir, spec, budget), "--results-dir")
         sources = reproduce_mod.result_sources(results_dir, local)
         cov = committed.coverage(plan, sources)
         print_coverage(cov, jobs, cost.measured_speeds(results_dir / "benchmarks" / "throughput.md"))
@@ -199,14 +204,13 @@ def register(app: typer.Typer) -> None:
             if not train and sys.stdin.isatty():
                 train = typer.confirm(f"train the {len(cov.missing)} missing runs here (-j {jobs})?", default=False)
             if train:
-                result = _guard(lambda: reproduce_mod.train_missing(
-                    cov, local, jobs=jobs, backend=backend, retry_failed=retry_failed, console=console,
-                    slurm_parameters=_parse_params(slurm_param)))
+                result = reproduce_mod.train_missing(cov, local, jobs=jobs, backend=backend, retry_failed=retry_failed,
+                                                     console=console, slurm_parameters=_parse_params(slurm_param))
                 trained_in = local
             else:
                 console.print(f"not training the {len(cov.missing)} missing runs: pass --yes to train them here, "
                               "or --backend slurm to submit them; rendering what exists")
-        rendered = _guard(lambda: reproduce_mod.render_artefact(plan, sources, results_dir, trained_in))
+        rendered = reproduce_mod.render_artefact(plan, sources, results_dir, trained_in)
         for f in rendered.files:
             out_console.print(f"wrote {f}")
         if result is not None and not result.ok:
@@ -215,19 +219,18 @@ def register(app: typer.Typer) -> None:
             raise typer.Exit(1)
 
     @app.command("report")
+    @one_line_errors
     def report_cmd(
         out: Path = typer.Option(Path("results") / "REPORT.md", "--out", "-o", help="The report file."),
         results_dir: Path = typer.Option(Path("results"), "--results-dir", help="Committed results (results/<artefact>/<budget>/sweep)."),
         claims_file: Optional[Path] = typer.Option(None, "--claims", help="Claims and criteria [default: paper/claims.yaml]."),
     ) -> None:
         """Write REPORT.md: each claim of the paper, ours beside it, and its verdict (no training)."""
-        from asrd.experiments import claims as claims_mod, report
+        from asrd.experiments import report
 
+        check_output_file(out, "--out")
         path = claims_file or reproduce_mod.paper_dir() / "claims.yaml"
-        try:
-            text = report.build_report(path, reproduce_mod.paper_dir(), results_dir)
-        except claims_mod.ClaimsError as err:
-            fail(str(err))
+        text = report.build_report(path, reproduce_mod.paper_dir(), results_dir)
         out.write_text(text)
         out_console.print(f"wrote {out}")
 
@@ -235,6 +238,7 @@ def register(app: typer.Typer) -> None:
     app.add_typer(plot_app, name="plot")
 
     @plot_app.command("curves")
+    @one_line_errors
     def plot_curves_cmd(
         paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders [default: Figure 4 from the committed results]."),
         out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf is written next to it [default: curves.png, or beside the committed runs]."),
@@ -246,7 +250,8 @@ def register(app: typer.Typer) -> None:
             _render_committed("figure4", out)
             return
         out = out or Path("curves.png")
-        refs = _guard(lambda: aggregate.discover(paths))
+        _check_figure_file(out)
+        refs = aggregate.discover(paths)
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
         text = budget_text or _budget_text_of(refs)
@@ -254,6 +259,7 @@ def register(app: typer.Typer) -> None:
             out_console.print(f"wrote {f}")
 
     @plot_app.command("histograms")
+    @one_line_errors
     def plot_histograms_cmd(
         paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders [default: Figure 5 from the committed results]."),
         out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf is written next to it [default: histograms.png, or beside the committed runs]."),
@@ -263,11 +269,14 @@ def register(app: typer.Typer) -> None:
         budget_text: str = typer.Option("", "--budget-text"),
     ) -> None:
         """Normalised histograms of subgoal distance per training phase, baseline vs ASRD."""
+        if compare not in MEMBER_AXES:
+            fail(f"--compare: expected one of {', '.join(MEMBER_AXES)}, got '{compare}'")
         if not paths:
             _render_committed("figure5", out)
             return
         out = out or Path("histograms.png")
-        refs = _guard(lambda: aggregate.discover(paths))
+        _check_figure_file(out)
+        refs = aggregate.discover(paths)
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
         text = budget_text or _budget_text_of(refs)
@@ -275,6 +284,7 @@ def register(app: typer.Typer) -> None:
             out_console.print(f"wrote {f}")
 
     @plot_app.command("table")
+    @one_line_errors
     def plot_table_cmd(
         sweep_dir: Optional[Path] = typer.Argument(None, help="A sweep folder (with spec.yaml) [default: Table 1 from the committed results]."),
         budget: Optional[str] = typer.Option(None, "--budget", "-b", help="[default: the last budget swept there]"),
@@ -287,11 +297,12 @@ def register(app: typer.Typer) -> None:
         spec_file = sweep_dir / "spec.yaml"
         if not spec_file.exists():
             fail(f"{sweep_dir}: spec.yaml: expected a sweep folder written by 'asrd sweep', got no spec.yaml")
-        spec = _guard(lambda: load_spec(spec_file))
+        spec = load_spec(spec_file)
         name = budget or sweep_mod.last_budget(sweep_dir) or "paper"
-        b = _guard(lambda: spec.budget(name))
-        plan = grid.expand(spec, b)
-        rendered = reproduce_mod.render(plan, sweep_dir, out or sweep_dir / "results" / name)
+        plan = grid.expand(spec, spec.budget(name))
+        out_dir = out or sweep_dir / "results" / name
+        _check_results_folder(out_dir, "--out")
+        rendered = reproduce_mod.render(plan, sweep_dir, out_dir)
         for f in rendered.files:
             out_console.print(f"wrote {f}")
 
@@ -299,12 +310,12 @@ def register(app: typer.Typer) -> None:
 def _render_committed(artefact: str, out: Optional[Path], budget: Optional[str] = None,
                       results_dir: Path = Path("results")) -> None:
     """Render an artefact from the committed runs: the given budget, else the most complete one."""
-    spec = _guard(lambda: reproduce_mod.load_artefact(artefact))
+    spec = reproduce_mod.load_artefact(artefact)
     sources = committed.committed_sweeps(results_dir)
     name = budget or committed.most_complete_budget(spec, sources)
     if name is None:
         fail(f"{results_dir}: runs: expected committed {artefact} runs under {results_dir}/*/*/sweep, got none")
-    plan = _guard(lambda: grid.expand(spec, spec.budget(name)))
+    plan = grid.expand(spec, spec.budget(name))
     rendered = reproduce_mod.render(plan, sources, out or results_dir / artefact / name)
     for f in rendered.files:
         out_console.print(f"wrote {f}")
@@ -314,10 +325,8 @@ def _budget_text_of(refs: list[aggregate.MemberRef]) -> str:
     """Budget names from the sweep manifests of the runs, else their step counts."""
     names = set()
     for r in refs:
-        try:
-            names.add(json.loads((r.run_dir / "process.json").read_text()).get("budget"))
-        except (OSError, json.JSONDecodeError):
-            names.add(None)
+        if (r.run_dir / store.MANIFEST).exists():
+            names.add(store.read_manifest(r.run_dir).get("budget"))
     steps = sorted({r.steps for r in refs})
     step_text = f"{_fmt_steps(steps[0])}" if len(steps) == 1 else f"{_fmt_steps(steps[0])}-{_fmt_steps(steps[-1])}"
     known = sorted(n for n in names if n)

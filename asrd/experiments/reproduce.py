@@ -32,6 +32,21 @@ def spec_path(artefact: str) -> Path:
     return paper_dir() / f"{artefact}.yaml"
 
 
+def load_artefact(artefact_or_spec: str | Path) -> Spec:
+    """The spec of a paper artefact (``table1``, ...) or of a spec file."""
+    path = Path(artefact_or_spec)
+    return load_spec(path if path.suffix in (".yaml", ".yml") else spec_path(str(artefact_or_spec)))
+
+
+def results_folder(results_dir: Path, spec: Spec, budget: str) -> Path:
+    return Path(results_dir) / spec.artefact / budget
+
+
+def is_results_folder(path: Path) -> bool:
+    """A folder ``render`` or ``reproduce`` wrote into (it holds ``budget.txt`` or an archived ``sweep/``)."""
+    return (Path(path) / "budget.txt").exists() or (Path(path) / "sweep").is_dir()
+
+
 @dataclass
 class Rendered:
     out_dir: Path
@@ -97,12 +112,6 @@ def archive_sweep(plan: grid.Plan, sweep_dir: Path, archive_dir: Path) -> list[P
     return copied
 
 
-def load_artefact(artefact_or_spec: str | Path) -> Spec:
-    """The spec of an artefact name (``table1``, ...) or of a spec file."""
-    path = Path(artefact_or_spec)
-    return load_spec(path if path.suffix in (".yaml", ".yml") else spec_path(str(artefact_or_spec)))
-
-
 def result_sources(results_dir: Path, sweep_dir: Path | None) -> list[Path]:
     """Where finished runs are looked for: every committed sweep folder, then the local sweep folder."""
     sources = committed_sweeps(results_dir)
@@ -127,7 +136,7 @@ def render_artefact(plan: grid.Plan, sources: Sequence[Path], results_dir: Path,
     Runs trained in this call (``trained_in``) are archived into the output's ``sweep/`` first,
     so that the committed results alone rebuild the outputs.
     """
-    out_dir = Path(results_dir) / plan.spec.artefact / plan.budget.name
+    out_dir = results_folder(results_dir, plan.spec, plan.budget.name)
     archive = out_dir / "sweep"
     if trained_in is not None:
         archive_sweep(plan, trained_in, archive)
