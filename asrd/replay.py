@@ -11,6 +11,7 @@ own random generator.
 from __future__ import annotations
 
 import numpy as np
+import torch
 
 MIN_CHUNK = 4096
 
@@ -77,7 +78,10 @@ class ReplayBuffer:
         return sum(v.nbytes for v in self.data.values())
 
     def state_dict(self) -> dict:
-        return {"data": {k: v[: self.size].copy() for k, v in self.data.items()},
+        """The rows holding data, as tensors that share this buffer's memory (no copy): a
+        checkpoint written from it needs no second copy of the replay (``torch.save`` of numpy
+        arrays would hold several). Serialise it before the buffer changes."""
+        return {"data": {k: torch.from_numpy(v[: self.size]) for k, v in self.data.items()},
                 "size": self.size, "cursor": self.cursor}
 
     def load_state_dict(self, state: dict) -> None:
