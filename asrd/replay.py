@@ -16,6 +16,18 @@ import torch
 MIN_CHUNK = 4096
 
 
+def transition_fields(obs_dim: int, act_dim: int) -> dict[str, tuple[tuple[int, ...], np.dtype]]:
+    """The fields of a plain transition row (the top level's): obs, act, rew, done, obs_next, all float32."""
+    f32 = np.dtype(np.float32)
+    return {"obs": ((obs_dim,), f32), "act": ((act_dim,), f32), "rew": ((), f32), "done": ((), f32),
+            "obs_next": ((obs_dim,), f32)}
+
+
+def _to_numpy(rows: np.ndarray | torch.Tensor) -> np.ndarray:
+    """A new array owning a copy of ``rows`` (a tensor from a checkpoint, or an array from an older one)."""
+    return (rows.numpy() if isinstance(rows, torch.Tensor) else np.asarray(rows)).copy()
+
+
 class ReplayBuffer:
     """FIFO replay with fields ``name -> (shape, dtype)``; all fields share the row index."""
 
@@ -85,9 +97,11 @@ class ReplayBuffer:
                 "size": self.size, "cursor": self.cursor}
 
     def load_state_dict(self, state: dict) -> None:
+        """Copy the rows in; each loaded array leaves ``state`` as it is copied, so a resume holds
+        at most one array twice."""
         self.size = int(state["size"])
         self.cursor = int(state["cursor"])
-        self.data = {k: np.asarray(state["data"][k]).copy() for k in self.fields}
+        self.data = {k: _to_numpy(state["data"].pop(k)) for k in self.fields}
 
 
 class LowLevelReplay:

@@ -16,7 +16,6 @@ every ``test_frequency`` episodes, an evaluation.
 
 from __future__ import annotations
 
-import io
 import platform
 import resource
 import subprocess
@@ -35,7 +34,7 @@ from asrd.allocator import retain_freed_memory
 from asrd.config import RunConfig, buffer_sizes, from_dict
 from asrd.hierarchy import TwoLevels, two_levels
 from asrd.learner import learn
-from asrd.replay import LowLevelReplay, ReplayBuffer
+from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
 from asrd.rollout import Collector, EpisodeResult, Member
 from asrd.sac import BatchedSAC
 from asrd.srd import Criterion, SubgoalThreshold, make_criterion
@@ -82,12 +81,6 @@ def _seed_streams(seed: int) -> tuple[np.random.Generator, torch.Generator]:
     return np.random.default_rng(agent_seq), gen
 
 
-def _replay_fields(obs_dim: int, act_dim: int) -> dict:
-    f32 = np.dtype(np.float32)
-    return {"obs": ((obs_dim,), f32), "act": ((act_dim,), f32), "rew": ((), f32), "done": ((), f32),
-            "obs_next": ((obs_dim,), f32)}
-
-
 class Trainer:
     """All state of one run: members, both levels' batched SAC, metrics and the run folder."""
 
@@ -116,7 +109,7 @@ class Trainer:
                 srd=SubgoalThreshold(self.criterion.epsilon0, mc.srd_multiplier, mc.quantile, mc.window, cfg.srd_floor),
                 replay_low=LowLevelReplay(cap_low, len(self.view.low_obs_indices), lv.subgoal_dim, lv.low_act_dim,
                                           lv.delta_t_max if lv.timed else None),
-                replay_top=ReplayBuffer(cap_top, _replay_fields(lv.top_obs_dim, lv.top_act_dim)),
+                replay_top=ReplayBuffer(cap_top, transition_fields(lv.top_obs_dim, lv.top_act_dim)),
             ))
         k = cfg.n_members
         self.top = BatchedSAC(k, lv.top_obs_dim, lv.top_act_dim, cfg.top, gens)
@@ -306,9 +299,9 @@ class Trainer:
         assert self.run_dir is not None
         self._flush_subgoals()
         runs.write_metrics(self.run_dir, self.metrics, self.criterion.n_groups)
-        buf = io.BytesIO()
-        torch.save(self.state_dict(), buf)
-        runs.atomic_write_bytes(self.run_dir / "checkpoints" / f"round_{self.round:07d}.pt", buf.getvalue())
+        # streamed to the file: the replay goes out of its own memory, with no copy in between
+        runs.atomic_write(self.run_dir / "checkpoints" / f"round_{self.round:07d}.pt",
+                          lambda f: torch.save(self.state_dict(), f))
         runs.prune_checkpoints(self.run_dir)
 
     def load_latest_checkpoint(self, warn: Callable[[str], None] = print) -> bool:
