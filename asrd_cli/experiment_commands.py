@@ -17,7 +17,8 @@ from rich.console import Console
 from rich.table import Table
 
 from asrd import config as asrd_config
-from asrd.experiments import aggregate, grid, plots, reproduce as reproduce_mod, sweep as sweep_mod
+from asrd.experiments import aggregate, grid, memory, plots, reproduce as reproduce_mod, sweep as sweep_mod
+from asrd.experiments.slurm import SlurmError
 from asrd.experiments.spec import SpecError, load_spec
 from asrd_cli.errors import fail
 
@@ -35,6 +36,8 @@ def _guard(fn: Callable[[], T]) -> T:
     except asrd_config.ConfigError as err:
         fail(str(err))
     except FileNotFoundError as err:
+        fail(str(err))
+    except (memory.MemoryLimitError, SlurmError) as err:
         fail(str(err))
     raise AssertionError("unreachable")
 
@@ -65,16 +68,21 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
     out_console.print(f"in {sweep_dir}: {len(state.done)} runs done, {len(state.failed)} failed, "
                       f"{state.runs_in(state.to_run)} runs in {len(state.to_run)} unfinished processes to resume, "
                       f"{sum(len(p.runs) for p in state.new)} runs in {len(state.new)} new processes")
+    peaks = [memory.of_process(p.env, p.algo, p.overrides, len(p.runs)).peak_bytes for p in plan.processes]
+    if peaks:
+        out_console.print(f"expected peak memory per process: up to {memory.format_size(max(peaks))} "
+                          "(--backend slurm asks this much for each job, rounded up to 256 MB)")
     t = Table(title="processes (one trainer call each)")
-    for col in ("process", "env", "algo", "members", "steps", "member axes (values)"):
+    for col in ("process", "env", "algo", "members", "steps", "peak memory", "member axes (values)"):
         t.add_column(col)
-    for p in plan.processes:
+    for p, peak in zip(plan.processes, peaks):
         axes = []
         for axis in ("seed", "quantile", "srd_multiplier", "window", "goal_tolerance_scale"):
             vals = sorted({repr(r.member[axis]) for r in p.runs})
             if len(vals) > 1 or axis != "seed":
                 axes.append(f"{axis}={','.join(vals)}")
-        t.add_row(p.process_id, p.env, p.algo, str(len(p.runs)), _fmt_steps(p.steps), " ".join(axes))
+        t.add_row(p.process_id, p.env, p.algo, str(len(p.runs)), _fmt_steps(p.steps), memory.format_size(peak),
+                  " ".join(axes))
     out_console.print(t)
     if list_runs:
         rt = Table(title="runs")
@@ -107,7 +115,8 @@ def register(app: typer.Typer) -> None:
     def sweep_cmd(
         spec_path: Path = typer.Argument(..., help="A spec YAML, e.g. paper/table1.yaml."),
         budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke (or the spec's own)."),
-        jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes (one torch thread each)."),
+        jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes (one torch thread each); "
+                                 "with --backend slurm, the tasks of each job array that run at once."),
         backend: str = typer.Option("local", "--backend", help="local (process pool) or slurm (submitit job arrays)."),
         out: Optional[Path] = typer.Option(None, "--out", help="Sweep folder [default: sweeps/<artefact>]."),
         dry_run: bool = typer.Option(False, "--dry-run", help="Print the expanded grid and its cost; run nothing."),
@@ -115,25 +124,33 @@ def register(app: typer.Typer) -> None:
         retry_failed: bool = typer.Option(False, "--retry-failed", help="Rerun processes recorded as failed."),
         members_per_process: Optional[int] = typer.Option(None, "--members-per-process", min=1,
                                                           help="Override the budget's members per trainer process."),
-        slurm_cluster: str = typer.Option("slurm", "--slurm-cluster", help="submitit cluster: slurm, or local (for tests)."),
-        slurm_param: list[str] = typer.Option([], "--slurm-param", help="submitit parameter key=value, repeatable."),
+        max_mem_per_process: Optional[str] = typer.Option(
+            None, "--max-mem-per-process", help="e.g. 4G: fewer members per process where one would need more."),
+        slurm_param: list[str] = typer.Option([], "--slurm-param",
+                                              help="submitit parameter key=value, repeatable (e.g. slurm_partition=cpu)."),
     ) -> None:
         """Expand a spec into runs and train what is not finished yet (resume is the default)."""
         _check_backend(backend)
         spec = _guard(lambda: load_spec(spec_path))
         b = _guard(lambda: spec.budget(budget))
-        if members_per_process is not None:
-            from asrd.experiments.budgets import replace
+        from asrd.experiments.budgets import replace
 
+        if members_per_process is not None:
             b = replace(b, members_per_process=members_per_process)
+        if max_mem_per_process is not None:
+            try:
+                b = replace(b, max_mem_per_process=memory.parse_size(max_mem_per_process))
+            except ValueError as err:
+                fail(f"--max-mem-per-process: {err}")
         plan = _guard(lambda: grid.expand(spec, b))
         sweep_dir = out or Path("sweeps") / spec.artefact
         if dry_run:
             print_dry_run(plan, sweep_dir, list_runs)
             return
-        result = sweep_mod.run_sweep(plan, sweep_dir, jobs=jobs, backend=backend, retry_failed=retry_failed,
-                                     console=console, slurm_cluster=slurm_cluster,
-                                     slurm_parameters=_parse_params(slurm_param))
+        params = _parse_params(slurm_param)
+        result = _guard(lambda: sweep_mod.run_sweep(plan, sweep_dir, jobs=jobs, backend=backend,
+                                                    retry_failed=retry_failed, console=console,
+                                                    slurm_parameters=params))
         if not result.ok:
             raise typer.Exit(1)
 

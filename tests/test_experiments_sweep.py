@@ -1,5 +1,5 @@
-"""Sweeps with the real trainer: SIGKILL and resume, failures and retry, the submitit backend,
-and ``asrd reproduce table1 --budget smoke`` end to end."""
+"""Sweeps with the real trainer: SIGKILL and resume, failures and retry, and ``asrd reproduce
+table1 --budget smoke`` end to end (the Slurm backend: ``test_slurm.py``)."""
 
 from __future__ import annotations
 
@@ -129,20 +129,6 @@ def test_failure_is_recorded_and_retried(tmp_path: Path) -> None:
     res = sweep.run_sweep(plan, out, jobs=1, console=console, retry_failed=True)
     assert res.ok and runs.is_done(victim.path) and not (victim.path / store.FAILED).exists()
     assert sorted(_manifest_runs(out)) == sorted(r.run_id for r in plan.runs)
-
-
-def test_submitit_local_backend(tmp_path: Path) -> None:
-    pytest.importorskip("submitit")
-    spec_path = tmp_path / "small.yaml"
-    spec_path.write_text(SMALL_SPEC.replace("algo: [hac, hits], quantile: [null, 0.25]", "algo: hits, quantile: [null, 0.25]"))
-    out = tmp_path / "sweep"
-    cmd = ASRD + ["sweep", str(spec_path), "--budget", "tiny", "--out", str(out), "--backend", "slurm",
-                  "--slurm-cluster", "local", "-j", "2", "--slurm-param", "timeout_min=5"]
-    result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=240)
-    assert result.returncode == 0, result.stderr
-    dirs = list((out / "procs").iterdir())
-    assert len(dirs) == 2 and all(runs.is_done(d) for d in dirs)
-    assert list((out / "submitit").glob("*_log.out"))
 
 
 def test_reproduce_table1_smoke_end_to_end(tmp_path: Path) -> None:

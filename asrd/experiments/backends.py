@@ -1,5 +1,4 @@
-"""Where trainer processes run: a local process pool or submitit job arrays (Slurm, or submitit's
-local executor for tests).
+"""Where trainer processes run: a local process pool here, Slurm job arrays in ``slurm``.
 
 Both call ``run_process(proc_dir)``, which trains the members listed in ``proc_dir/process.json``
 with ``asrd.trainer.train`` under an exclusive ``flock`` on ``proc_dir/.lock`` (so a sweep that was
@@ -23,6 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
+from asrd import config as asrd_config
+from asrd import runs as asrd_runs
 from asrd.experiments import store
 
 Outcome = dict[str, Any]
@@ -30,7 +31,8 @@ OnDone = Callable[[str, Outcome], None]
 
 
 @contextlib.contextmanager
-def _locked(path: Path) -> Iterator[None]:
+def locked(path: Path) -> Iterator[None]:
+    """Hold an exclusive ``flock`` on ``path`` (created if missing); it is released if the process dies."""
     fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX)
@@ -60,25 +62,31 @@ def _redirect_output(log: Path) -> Iterator[None]:
             os.close(f)
 
 
+def read_manifest(proc_dir: Path) -> dict[str, Any]:
+    return json.loads((Path(proc_dir) / store.MANIFEST).read_text())
+
+
+def process_config(manifest: dict[str, Any]) -> asrd_config.RunConfig:
+    """The ``RunConfig`` of the members listed in a process manifest."""
+    return asrd_config.resolve(manifest["env"], manifest["algo"], manifest["overrides"],
+                               [r["member"] for r in manifest["runs"]])
+
+
 def run_process(proc_dir: str) -> Outcome:
     """Train one process folder to completion (or resume it); never raises."""
     path = Path(proc_dir)
     t0 = time.time()
     try:
-        import torch
-
-        torch.set_num_threads(1)
-        with _locked(path / ".lock"):
-            from asrd import runs as asrd_runs
-
-            if asrd_runs.is_done(path):
+        with locked(path / ".lock"):
+            if asrd_runs.is_done(path):  # e.g. a second job for a folder that another job finished
                 return {"status": "done", "seconds": 0.0}
-            manifest = json.loads((path / store.MANIFEST).read_text())
-            from asrd import config as asrd_config
+            import torch
+
             from asrd import trainer
 
-            cfg = asrd_config.resolve(manifest["env"], manifest["algo"], manifest["overrides"],
-                                      [r["member"] for r in manifest["runs"]])
+            torch.set_num_threads(1)
+            manifest = read_manifest(path)
+            cfg = process_config(manifest)
             with _redirect_output(path / store.LOG):
                 print(f"[asrd sweep] {time.strftime('%H:%M:%S')} start {manifest['process_id']} pid={os.getpid()}", flush=True)
                 trainer.train(cfg, path)
@@ -142,46 +150,3 @@ class LocalBackend:
                                    "log": str(Path(d) / store.LOG)}
                         store.record_failure(Path(d), outcome["error"])
                     on_done(d, outcome)
-
-
-@dataclass
-class SubmititBackend:
-    """submitit job arrays: ``cluster='slurm'`` submits to Slurm, ``'local'`` runs subprocesses.
-
-    ``parameters`` go to ``executor.update_parameters`` (e.g. ``slurm_partition``, ``timeout_min``).
-    """
-
-    folder: Path
-    jobs: int = 1
-    cluster: str = "slurm"
-    parameters: dict[str, Any] | None = None
-    poll_seconds: float = 1.0
-
-    def run(self, proc_dirs: list[str], on_start: Callable[[str], None], on_done: OnDone) -> None:
-        if not proc_dirs:
-            return
-        import submitit
-
-        executor = submitit.AutoExecutor(folder=str(self.folder), cluster=self.cluster)
-        params: dict[str, Any] = {"timeout_min": 24 * 60, "cpus_per_task": 1, "name": "asrd-sweep"}
-        if self.cluster == "slurm":
-            params["slurm_array_parallelism"] = max(1, self.jobs)
-        params.update(self.parameters or {})
-        executor.update_parameters(**params)
-        jobs = executor.map_array(run_process, proc_dirs)
-        for d in proc_dirs:
-            on_start(d)
-        pending = dict(zip(proc_dirs, jobs))
-        while pending:
-            for d, job in list(pending.items()):
-                if job.done():
-                    pending.pop(d)
-                    try:
-                        outcome = job.result()
-                    except Exception as err:  # the job itself failed (e.g. Slurm timeout)
-                        msg = f"submitit job {job.job_id} failed: {str(err).strip().splitlines()[-1] if str(err).strip() else type(err).__name__}"
-                        outcome = {"status": "failed", "error": msg, "log": str(job.paths.stderr)}
-                        store.record_failure(Path(d), msg)
-                    on_done(d, outcome)
-            if pending:
-                time.sleep(self.poll_seconds)

@@ -31,7 +31,9 @@ class Budget:
     ``steps`` (absolute env steps per run) wins over ``steps_scale`` (fraction of the preset's
     steps); ``seeds`` None keeps the spec's seeds, an int keeps the first n of them;
     ``restrict`` maps a grid axis (env, algo or a member axis) to the values kept; ``overrides`` are dotted config keys
-    applied to every run; ``members_per_process`` bounds the members of one trainer process.
+    applied to every run; ``members_per_process`` bounds the members of one trainer process, and
+    ``max_mem_per_process`` (bytes, from ``asrd sweep --max-mem-per-process``) bounds them further
+    so that each process's expected peak memory fits (``asrd.experiments.memory``).
     """
 
     name: str
@@ -42,6 +44,7 @@ class Budget:
     restrict: dict[str, tuple[Any, ...]] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
     members_per_process: int = 10
+    max_mem_per_process: int | None = None
 
     def run_steps(self, preset_steps: int) -> int:
         """Env steps of one run under this budget."""

@@ -7,7 +7,8 @@ and budget, so a finished run is never trained twice.
 
 A *process* is one call of ``asrd.trainer.train`` with K members: runs that share env, algorithm
 and every non-member hyperparameter (they differ only in seed, quantile, window, SRD multiplier or
-goal tolerance scale) are packed together, at most ``budget.members_per_process`` at a time.
+goal tolerance scale) are packed together, at most ``budget.members_per_process`` at a time, and
+no more than fit ``budget.max_mem_per_process`` by the memory estimate.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from asrd import config as asrd_config
+from asrd.experiments import memory
 from asrd.experiments.budgets import MEMBER_AXES, Budget
 from asrd.experiments.spec import AXES, Spec, cell_key
 
@@ -170,11 +172,26 @@ def expand(spec: Spec, budget: Budget) -> Plan:
             runs.append(Run(run_id=run_id(env, algo, overrides, member), env=env, algo=algo, seed=seed,
                             member=member, cell=dict(cell), overrides=overrides, steps=int(overrides["steps"]),
                             group_key=group_key))
-    return Plan(spec=spec, budget=budget, runs=tuple(runs), processes=tuple(group(runs, budget.members_per_process)))
+    return Plan(spec=spec, budget=budget, runs=tuple(runs), processes=tuple(group(runs, budget)))
 
 
-def group(runs: list[Run] | tuple[Run, ...], members_per_process: int) -> list[Process]:
-    """Pack compatible runs (same env, algo and overrides) into processes of at most K members.
+def members_per_process(run: Run, budget: Budget) -> int:
+    """The budget's members per process, fewer where its memory limit asks for it."""
+    limit = budget.max_mem_per_process
+    if limit is None:
+        return budget.members_per_process
+    one = memory.of_process(run.env, run.algo, run.overrides, 1)
+    fit = memory.members_that_fit(one, limit)
+    if fit == 0:
+        raise memory.MemoryLimitError(
+            f"--max-mem-per-process: expected at least {memory.format_size(one.peak_bytes)} (a process with one "
+            f"member of {run.env} {run.algo} at {run.steps:,} steps), got {memory.format_size(limit)}")
+    return min(budget.members_per_process, fit)
+
+
+def group(runs: list[Run] | tuple[Run, ...], budget: Budget) -> list[Process]:
+    """Pack compatible runs (same env, algo and overrides) into processes of at most K members
+    (``members_per_process``).
 
     Runs keep their order inside a group (cell by cell, seed by seed), so one process holds the
     seeds of neighbouring cells; duplicates (equal ids) are trained once.
@@ -188,7 +205,7 @@ def group(runs: list[Run] | tuple[Run, ...], members_per_process: int) -> list[P
         by_group.setdefault(r.group_key, []).append(r)
     out = []
     for members in by_group.values():
-        n_chunks = -(-len(members) // members_per_process)
+        n_chunks = -(-len(members) // members_per_process(members[0], budget))
         size = -(-len(members) // n_chunks)  # balanced chunks
         for i in range(0, len(members), size):
             chunk = tuple(members[i:i + size])

@@ -3,10 +3,12 @@
 Layout of ``SWEEP/``::
 
     spec.yaml                    copy of the spec last swept into this folder
+    .sweep.lock                  held (flock) while a driver plans and submits its processes
     procs/<process id>/          one trainer run folder (see ``asrd.runs``) per process, plus
         process.json             the manifest: env, algo, overrides, and the run id of every member
         train.log                stdout and stderr of the trainer
         FAILED                   JSON {error, log, time} when the trainer raised; removed on retry
+        slurm_job                the id of the Slurm job last submitted for it (``slurm``)
         .lock                    held (flock) while a trainer works in the folder
 
 The manifest is written atomically *before* training starts, so a sweep killed at any moment

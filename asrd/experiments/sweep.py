@@ -22,7 +22,10 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from asrd import runs as asrd_runs
 from asrd.experiments import grid, store
-from asrd.experiments.backends import LocalBackend, Outcome, SubmititBackend
+from asrd.experiments.backends import LocalBackend, Outcome, locked
+from asrd.experiments.slurm import SlurmBackend
+
+PLAN_LOCK = ".sweep.lock"
 
 
 @dataclass
@@ -55,7 +58,7 @@ def assess(plan: grid.Plan, sweep_dir: Path, retry_failed: bool = False) -> Swee
         else:
             to_run[loc.proc.process_id] = loc.proc
     state.to_run = list(to_run.values())
-    state.new = grid.group(fresh, plan.budget.members_per_process)
+    state.new = grid.group(fresh, plan.budget)
     return state
 
 
@@ -97,18 +100,28 @@ def last_budget(sweep_dir: Path) -> str | None:
 
 def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "local",
               retry_failed: bool = False, console: Console | None = None,
-              slurm_cluster: str = "slurm", slurm_parameters: dict[str, Any] | None = None) -> SweepResult:
-    """Bring every run of ``plan`` to DONE in ``sweep_dir``; failures are recorded, not raised."""
+              slurm_parameters: dict[str, Any] | None = None) -> SweepResult:
+    """Bring every run of ``plan`` to DONE in ``sweep_dir``; failures are recorded, not raised.
+
+    Drivers on one folder plan (and with Slurm, submit) one at a time, so a second driver finds
+    the first one's processes (and jobs) instead of making its own.
+    """
     console = console or Console(stderr=True)
     t0 = time.time()
     sweep_dir = Path(sweep_dir)
+    if backend not in ("local", "slurm"):
+        raise ValueError(f"backend: expected local or slurm, got {backend!r}")
     save_spec_copy(plan, sweep_dir)
-    state = assess(plan, sweep_dir, retry_failed)
-    records = list(state.to_run)
-    for proc in state.new:
-        records.append(store.write_manifest(sweep_dir, proc, plan.budget.name))
-    for rec in records:
-        store.clear_failure(rec.path)
+    slurm = SlurmBackend(sweep_dir / "submitit", jobs, slurm_parameters or {}, say=console.print)
+    with locked(sweep_dir / PLAN_LOCK):
+        state = assess(plan, sweep_dir, retry_failed)
+        records = list(state.to_run)
+        for proc in state.new:
+            records.append(store.write_manifest(sweep_dir, proc, plan.budget.name))
+        for rec in records:
+            store.clear_failure(rec.path)
+        dirs = [str(rec.path) for rec in records]
+        submitted = slurm.submit(dirs) if backend == "slurm" else {}
     wanted = {r.run_id for r in plan.runs}
     members_of = {str(rec.path): sum(1 for rid in rec.run_ids if rid in wanted) for rec in records}
     total = len(plan.runs)
@@ -155,15 +168,12 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
             progress.update(task, description=describe())
             console.print(f"[red]failed[/] {name} ({k} runs): {outcome.get('error')} (log: {outcome.get('log')})")
 
-    dirs = [str(rec.path) for rec in records]
     with progress:
         progress.update(task, description=describe())
-        if backend == "local":
-            LocalBackend(jobs).run(dirs, on_start, on_done)
-        elif backend == "slurm":
-            SubmititBackend(sweep_dir / "submitit", jobs, slurm_cluster, slurm_parameters).run(dirs, on_start, on_done)
+        if backend == "slurm":
+            slurm.wait(submitted, on_start, on_done)
         else:
-            raise ValueError(f"backend: expected local or slurm, got {backend!r}")
+            LocalBackend(jobs).run(dirs, on_start, on_done)
     final = assess(plan, sweep_dir)
     result = SweepResult(total_runs=total, done_runs=len(final.done), failed=failures, seconds=time.time() - t0)
     console.print(f"[bold]sweep finished[/]: {result.done_runs}/{total} runs done, "

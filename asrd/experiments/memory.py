@@ -1,0 +1,159 @@
+"""Expected peak memory of one trainer process, so that a cluster job asks for what it will use.
+
+One member's replay (``asrd.replay``) after s training env steps, with the capacities C_low and
+C_top of ``config.buffer_sizes`` (sized for S = ``config.capacity_steps`` env steps, k_top HER goals
+on the top level):
+
+    low transitions        r_low = min(C_low, ⌈C_low · s / S⌉)
+    top transitions        r_top = min(C_top, ⌈C_top · s / S⌉)
+    low observation table  r_tab = s + 2 · ⌈C_top / (k_top + 1) · s / S⌉
+
+The capacities hold the rows that S steps produce, so rows arrive in proportion to the steps. The
+table holds each step's partial observation once and the closing one of every subgoal episode;
+the capacity formula counts S / L · top_budget subgoals, and the factor 2 allows for subgoals that
+end halfway through their budget. Each array grows by doubling from ``replay.MIN_CHUNK`` rows up to
+its capacity, so it holds a(r) = min(C, MIN_CHUNK · 2^⌈log2(r / MIN_CHUNK)⌉) rows of b bytes, b the
+summed size of that array's fields (``replay.transition_fields``, ``replay.LowLevelReplay``).
+A checkpoint is streamed from the arrays to its file and costs no copy; a resume copies the loaded
+arrays in one field at a time, so it holds at most the largest field (f bytes per row) twice.
+
+A process of K members then peaks at
+
+    peak = BASE + K · (PER_MEMBER + Σ_arrays b · a(r) + max_fields f · r)
+
+BASE (the interpreter, torch, the envs' modules) and PER_MEMBER (networks, optimiser moments,
+batches, envs) are the largest values measured over the four envs and both algorithms by
+``benchmarks/memory.py`` (``results/benchmarks/memory.md``), which also checks the formula against
+the peak RSS of real runs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+import math
+import re
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+import envs
+from asrd import config as asrd_config
+from asrd.hierarchy import two_levels
+from asrd.replay import MIN_CHUNK, LowLevelReplay, transition_fields
+
+MB = 2**20
+BASE_BYTES = 290 * MB
+PER_MEMBER_BYTES = 20 * MB
+REQUEST_STEP_BYTES = 256 * MB  # Slurm requests are rounded up to a multiple of this
+
+
+class MemoryLimitError(ValueError):
+    """Not even one member fits the memory limit; the message is one line naming the option."""
+
+
+@dataclass(frozen=True)
+class ProcessMemory:
+    """The expected peak memory of one trainer process and its parts, in bytes."""
+
+    members: int
+    replay_bytes: int  # one member's replay arrays as allocated at the end of its run
+    resume_bytes: int  # its largest field, held twice while a resume copies it in
+
+    @property
+    def member_bytes(self) -> int:
+        return PER_MEMBER_BYTES + self.replay_bytes + self.resume_bytes
+
+    @property
+    def peak_bytes(self) -> int:
+        return BASE_BYTES + self.members * self.member_bytes
+
+    @property
+    def request_bytes(self) -> int:
+        """The peak rounded up to a multiple of ``REQUEST_STEP_BYTES`` (what a cluster job asks for)."""
+        return -(-self.peak_bytes // REQUEST_STEP_BYTES) * REQUEST_STEP_BYTES
+
+
+def _field_bytes(fields: dict[str, tuple[tuple[int, ...], np.dtype]]) -> list[int]:
+    return [int(np.prod(shape)) * np.dtype(dtype).itemsize for shape, dtype in fields.values()]
+
+
+_LAYOUTS: dict[tuple[str, str], dict[str, list[int]]] = {}
+
+
+def field_bytes(cfg: asrd_config.RunConfig) -> dict[str, list[int]]:
+    """Bytes per row of each field of the low transitions, the low observation table and the top
+    transitions (the layouts the trainer builds)."""
+    key = (cfg.env, cfg.algo)
+    if key not in _LAYOUTS:
+        view = envs.hierarchy_view(cfg.env)
+        probe = envs.env_class(cfg.env)()
+        levels = two_levels(cfg, view, probe)
+        probe.close()
+        low = LowLevelReplay(1, len(view.low_obs_indices), levels.subgoal_dim, levels.low_act_dim,
+                             levels.delta_t_max if levels.timed else None)
+        _LAYOUTS[key] = {"low": _field_bytes(low.transitions.fields), "table": _field_bytes(low.table.fields),
+                         "top": _field_bytes(transition_fields(levels.top_obs_dim, levels.top_act_dim))}
+    return _LAYOUTS[key]
+
+
+def allocated_rows(rows: int, capacity: int) -> int:
+    """Rows an array holds once ``rows`` arrived: doubling from ``MIN_CHUNK``, at most ``capacity``."""
+    if rows <= 0:
+        return 0
+    return min(capacity, MIN_CHUNK * 2 ** max(0, math.ceil(math.log2(rows / MIN_CHUNK))))
+
+
+def replay_rows(cfg: asrd_config.RunConfig, steps: int) -> dict[str, tuple[int, int]]:
+    """(rows holding data, capacity) of each replay array of one member after ``steps`` env steps."""
+    cap_low, cap_top = asrd_config.buffer_sizes(cfg)
+    fraction = steps / asrd_config.capacity_steps(cfg)
+    subgoals = math.ceil(cap_top / (cfg.top.n_hindsight_goals + 1) * fraction)
+    return {"low": (min(cap_low, math.ceil(cap_low * fraction)), cap_low),
+            "table": (steps + 2 * subgoals, 2**31 - 1),
+            "top": (min(cap_top, math.ceil(cap_top * fraction)), cap_top)}
+
+
+def estimate(cfg: asrd_config.RunConfig) -> ProcessMemory:
+    """Expected peak memory of one process training the members of ``cfg`` for ``cfg.steps`` steps."""
+    rows = replay_rows(cfg, cfg.steps)
+    fields = field_bytes(cfg)
+    replay = sum(sum(fields[k]) * allocated_rows(r, cap) for k, (r, cap) in rows.items())
+    resume = max(f * rows[k][0] for k in rows for f in fields[k])
+    return ProcessMemory(members=cfg.n_members, replay_bytes=replay, resume_bytes=resume)
+
+
+@functools.lru_cache(maxsize=None)
+def _one_member(env: str, algo: str, overrides_json: str) -> ProcessMemory:
+    return estimate(asrd_config.resolve(env, algo, json.loads(overrides_json), [{"seed": 0}]))
+
+
+def of_process(env: str, algo: str, overrides: dict[str, Any], members: int) -> ProcessMemory:
+    """``estimate`` for ``members`` members of (env, algo) with ``overrides`` (member fields do not
+    change the replay)."""
+    one = _one_member(env, algo, json.dumps(overrides, sort_keys=True))
+    return dataclasses.replace(one, members=members)
+
+
+def members_that_fit(one: ProcessMemory, limit_bytes: int) -> int:
+    """The most members of this kind whose process stays within ``limit_bytes`` (0 if none fits)."""
+    return max(0, (limit_bytes - BASE_BYTES) // one.member_bytes)
+
+
+_SIZE = re.compile(r"^\s*(\d+(?:\.\d+)?)\s*([KMGT])i?B?\s*$", re.IGNORECASE)
+_UNITS = {"K": 2**10, "M": 2**20, "G": 2**30, "T": 2**40}
+
+
+def parse_size(text: str) -> int:
+    """``4G``, ``4GB``, ``4GiB``, ``512M``, ``1.5G`` -> bytes (powers of 1024, as Slurm reads them)."""
+    match = _SIZE.match(text)
+    if not match or float(match.group(1)) <= 0:
+        raise ValueError(f"expected a size such as 4G or 512M, got '{text}'")
+    return int(float(match.group(1)) * _UNITS[match.group(2).upper()])
+
+
+def format_size(n_bytes: int) -> str:
+    """Bytes as ``1.2 GB`` or ``380 MB`` (powers of 1024)."""
+    return f"{n_bytes / 2**30:.1f} GB" if n_bytes >= 2**30 else f"{n_bytes / MB:.0f} MB"
