@@ -4,14 +4,16 @@ One member's replay (``asrd.replay``) after s training env steps, with the capac
 C_top of ``config.buffer_sizes`` (sized for S = ``config.capacity_steps`` env steps, k_top HER goals
 on the top level):
 
-    low transitions        r_low = min(C_low, ⌈C_low · s / S⌉)
-    top transitions        r_top = min(C_top, ⌈C_top · s / S⌉)
-    low observation table  r_tab = s + 2 · ⌈C_top / (k_top + 1) · s / S⌉
+    low transitions        r_low = min(C_low, ⌈1.1 · C_low · s / S⌉)
+    top transitions        r_top = min(C_top, ⌈3 · C_top · s / S⌉)
+    low observation table  r_tab = s + ⌈3 · C_top / (k_top + 1) · s / S⌉
 
-The capacities hold the rows that S steps produce, so rows arrive in proportion to the steps. The
-table holds each step's partial observation once and the closing one of every subgoal episode;
-the capacity formula counts S / L · top_budget subgoals, and the factor 2 allows for subgoals that
-end halfway through their budget. Each array grows by doubling from ``replay.MIN_CHUNK`` rows up to
+The capacities hold the rows that S steps produce, so rows arrive in proportion to the steps; the
+factor 1.1 covers the few per cent more low transitions that real runs store (2 % for Platforms
+HiTS). The capacity formula counts S / L · top_budget subgoals, each giving k_top + 1 top rows;
+the factor 3 allows for subgoals that end before their budget (a short run of Platforms HiTS
+under its first policies stores up to 2.0 times the formula's share of top rows). The table holds each step's partial
+observation once and the closing one of every subgoal episode. Each array grows by doubling from ``replay.MIN_CHUNK`` rows up to
 its capacity, so it holds a(r) = min(C, MIN_CHUNK · 2^⌈log2(r / MIN_CHUNK)⌉) rows of b bytes, b the
 summed size of that array's fields (``replay.transition_fields``, ``replay.LowLevelReplay``).
 A checkpoint is streamed from the arrays to its file and costs no copy; a resume copies the loaded
@@ -45,8 +47,10 @@ from asrd.hierarchy import two_levels
 from asrd.replay import MIN_CHUNK, LowLevelReplay, transition_fields
 
 MB = 2**20
-BASE_BYTES = 290 * MB
+BASE_BYTES = 400 * MB
 PER_MEMBER_BYTES = 20 * MB
+ROW_MARGIN = 1.1  # low transitions stored beyond the capacity formula's share of the steps
+SUBGOAL_MARGIN = 3  # subgoals (top rows) beyond it
 REQUEST_STEP_BYTES = 256 * MB  # Slurm requests are rounded up to a multiple of this
 
 
@@ -110,10 +114,10 @@ def replay_rows(cfg: asrd_config.RunConfig, steps: int) -> dict[str, tuple[int, 
     """(rows holding data, capacity) of each replay array of one member after ``steps`` env steps."""
     cap_low, cap_top = asrd_config.buffer_sizes(cfg)
     fraction = steps / asrd_config.capacity_steps(cfg)
-    subgoals = math.ceil(cap_top / (cfg.top.n_hindsight_goals + 1) * fraction)
-    return {"low": (min(cap_low, math.ceil(cap_low * fraction)), cap_low),
-            "table": (steps + 2 * subgoals, 2**31 - 1),
-            "top": (min(cap_top, math.ceil(cap_top * fraction)), cap_top)}
+    subgoals = math.ceil(SUBGOAL_MARGIN * cap_top / (cfg.top.n_hindsight_goals + 1) * fraction)
+    return {"low": (min(cap_low, math.ceil(ROW_MARGIN * cap_low * fraction)), cap_low),
+            "table": (steps + subgoals, 2**31 - 1),
+            "top": (min(cap_top, math.ceil(SUBGOAL_MARGIN * cap_top * fraction)), cap_top)}
 
 
 def estimate(cfg: asrd_config.RunConfig) -> ProcessMemory:

@@ -6,7 +6,8 @@
 # traffic on 127.0.0.1), makes a munge key if there is none, starts munged, slurmctld and slurmd
 # where they are not running yet, and returns once `sinfo` shows the node up. Jobs run as the
 # submitting user with no cgroup plugins (proctrack/linuxproc, task/none), so it works inside a
-# container. Idempotent: a second call finds everything running and returns at once.
+# container. Idempotent: a second call finds everything running and returns at once. A slurm.conf
+# that this script did not write is left alone (the tests then use that Slurm, if it answers).
 set -euo pipefail
 
 CONF=/etc/slurm/slurm.conf
@@ -18,8 +19,9 @@ for tool in slurmd slurmctld sinfo munged; do
 done
 [ "$(id -u)" -eq 0 ] || { echo "start-slurm: must run as root" >&2; exit 1; }
 if [ -e "$CONF" ] && ! head -n 1 "$CONF" | grep -qF "$MARKER"; then
-    echo "start-slurm: $CONF exists and was not written by this script; not touching it" >&2
-    exit 1
+    echo "start-slurm: $CONF was not written by this script; leaving it and its Slurm alone" >&2
+    sinfo >/dev/null  # the tests use that Slurm if it answers
+    exit
 fi
 
 host=$(hostname -s)
