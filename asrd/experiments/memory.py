@@ -23,10 +23,10 @@ A process of K members then peaks at
 
     peak = BASE + K · (PER_MEMBER + Σ_arrays b · a(r) + max_fields f · r)
 
-BASE (the interpreter, torch, the envs' modules) and PER_MEMBER (networks, optimiser moments,
-batches, envs) are the largest values measured over the four envs and both algorithms by
-``benchmarks/memory.py`` (``results/benchmarks/memory.md``), which also checks the formula against
-the peak RSS of real runs.
+BASE (the interpreter, torch, the envs' modules: 400 MB) and PER_MEMBER (networks, optimiser
+moments, batches, envs: 20 MB) are the largest values measured over the four envs and both
+algorithms by ``benchmarks/memory.py`` (371 MB and 14.7 MB; ``results/benchmarks/memory.md``),
+rounded up; the same script checks the estimate against the peak RSS of a run whose buffers grow.
 """
 
 from __future__ import annotations

@@ -112,7 +112,8 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
     if backend not in ("local", "slurm"):
         raise ValueError(f"backend: expected local or slurm, got {backend!r}")
     save_spec_copy(plan, sweep_dir)
-    slurm = SlurmBackend(sweep_dir / "submitit", jobs, slurm_parameters or {}, say=console.print)
+    slurm = SlurmBackend(sweep_dir / "submitit", jobs, slurm_parameters or {}, say=console.print) \
+        if backend == "slurm" else None
     with locked(sweep_dir / PLAN_LOCK):
         state = assess(plan, sweep_dir, retry_failed)
         records = list(state.to_run)
@@ -121,7 +122,7 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
         for rec in records:
             store.clear_failure(rec.path)
         dirs = [str(rec.path) for rec in records]
-        submitted = slurm.submit(dirs) if backend == "slurm" else {}
+        submitted = slurm.submit(dirs) if slurm else {}
     wanted = {r.run_id for r in plan.runs}
     members_of = {str(rec.path): sum(1 for rid in rec.run_ids if rid in wanted) for rec in records}
     total = len(plan.runs)
@@ -170,7 +171,7 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
 
     with progress:
         progress.update(task, description=describe())
-        if backend == "slurm":
+        if slurm:
             slurm.wait(submitted, on_start, on_done)
         else:
             LocalBackend(jobs).run(dirs, on_start, on_done)
