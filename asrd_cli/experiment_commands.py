@@ -16,8 +16,8 @@ import yaml
 from rich.console import Console
 from rich.table import Table
 
-from asrd.experiments import aggregate, committed, cost, grid, plots, reproduce as reproduce_mod, store, sweep as sweep_mod
-from asrd.experiments.budgets import MEMBER_AXES
+from asrd.experiments import aggregate, committed, cost, grid, memory, plots, reproduce as reproduce_mod, store, sweep as sweep_mod
+from asrd.experiments.budgets import MEMBER_AXES, replace
 from asrd.experiments.spec import load_spec
 from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
 
@@ -51,16 +51,21 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
     out_console.print(f"in {sweep_dir}: {len(state.done)} runs done, {len(state.failed)} failed, "
                       f"{state.runs_in(state.to_run)} runs in {len(state.to_run)} unfinished processes to resume, "
                       f"{sum(len(p.runs) for p in state.new)} runs in {len(state.new)} new processes")
+    peaks = [memory.of_process(p.env, p.algo, p.overrides, len(p.runs)).peak_bytes for p in plan.processes]
+    if peaks:
+        out_console.print(f"expected peak memory per process: up to {memory.format_size(max(peaks))} "
+                          "(--backend slurm asks this much for each job, rounded up to 256 MB)")
     t = Table(title="processes (one trainer call each)")
-    for col in ("process", "env", "algo", "members", "steps", "member axes (values)"):
+    for col in ("process", "env", "algo", "members", "steps", "peak memory", "member axes (values)"):
         t.add_column(col)
-    for p in plan.processes:
+    for p, peak in zip(plan.processes, peaks):
         axes = []
         for axis in ("seed", "quantile", "srd_multiplier", "window", "goal_tolerance_scale"):
             vals = sorted({repr(r.member[axis]) for r in p.runs})
             if len(vals) > 1 or axis != "seed":
                 axes.append(f"{axis}={','.join(vals)}")
-        t.add_row(p.process_id, p.env, p.algo, str(len(p.runs)), _fmt_steps(p.steps), " ".join(axes))
+        t.add_row(p.process_id, p.env, p.algo, str(len(p.runs)), _fmt_steps(p.steps), memory.format_size(peak),
+                  " ".join(axes))
     out_console.print(t)
     if list_runs:
         rt = Table(title="runs")
@@ -102,7 +107,7 @@ def print_coverage(cov: committed.Coverage, jobs: int, speeds: cost.Speeds) -> N
         for r in pair_runs:
             cells.setdefault(grid.cell_of(plan.spec, r), []).append(r.run_id in done_ids)
         missing = [r for r in pair_runs if r.run_id not in done_ids]
-        here, cluster = cost.estimate(grid.group(missing, plan.budget.members_per_process), jobs, speeds)
+        here, cluster = cost.estimate(grid.group(missing, plan.budget), jobs, speeds)
         t.add_row(env, algo, f"{sum(all(v) for v in cells.values())}/{len(cells)}",
                   f"{len(pair_runs) - len(missing)}/{len(pair_runs)}", f"{sum(r.steps for r in missing):,}",
                   _hours(here), _hours(cluster))
@@ -141,7 +146,8 @@ def register(app: typer.Typer) -> None:
     def sweep_cmd(
         spec_path: Path = typer.Argument(..., help="A spec YAML, e.g. paper/table1.yaml."),
         budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke (or the spec's own)."),
-        jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes (one torch thread each)."),
+        jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes (one torch thread each); "
+                                 "with --backend slurm, the tasks of each job array that run at once."),
         backend: str = typer.Option("local", "--backend", help="local (process pool) or slurm (submitit job arrays)."),
         out: Optional[Path] = typer.Option(None, "--out", help="Sweep folder [default: sweeps/<artefact>]."),
         dry_run: bool = typer.Option(False, "--dry-run", help="Print the expanded grid and its cost; run nothing."),
@@ -149,26 +155,31 @@ def register(app: typer.Typer) -> None:
         retry_failed: bool = typer.Option(False, "--retry-failed", help="Rerun processes recorded as failed."),
         members_per_process: Optional[int] = typer.Option(None, "--members-per-process", min=1,
                                                           help="Override the budget's members per trainer process."),
-        slurm_cluster: str = typer.Option("slurm", "--slurm-cluster", help="submitit cluster: slurm, or local (for tests)."),
-        slurm_param: list[str] = typer.Option([], "--slurm-param", help="submitit parameter key=value, repeatable."),
+        max_mem_per_process: Optional[str] = typer.Option(
+            None, "--max-mem-per-process", help="e.g. 4G: fewer members per process where one would need more."),
+        slurm_param: list[str] = typer.Option([], "--slurm-param",
+                                              help="submitit parameter key=value, repeatable (e.g. slurm_partition=cpu)."),
     ) -> None:
         """Expand a spec into runs and train what is not finished yet (resume is the default)."""
         _check_backend(backend)
         spec = load_spec(spec_path)
         b = spec.budget(budget)
         if members_per_process is not None:
-            from asrd.experiments.budgets import replace
-
             b = replace(b, members_per_process=members_per_process)
+        if max_mem_per_process is not None:
+            try:
+                b = replace(b, max_mem_per_process=memory.parse_size(max_mem_per_process))
+            except ValueError as err:
+                fail(f"--max-mem-per-process: {err}")
         plan = grid.expand(spec, b)
         sweep_dir = out or Path("sweeps") / spec.artefact
         _check_sweep_folder(sweep_dir, "--out")
         if dry_run:
             print_dry_run(plan, sweep_dir, list_runs)
             return
+        params = _parse_params(slurm_param)
         result = sweep_mod.run_sweep(plan, sweep_dir, jobs=jobs, backend=backend, retry_failed=retry_failed,
-                                     console=console, slurm_cluster=slurm_cluster,
-                                     slurm_parameters=_parse_params(slurm_param))
+                                     console=console, slurm_parameters=params)
         if not result.ok:
             raise typer.Exit(1)
 

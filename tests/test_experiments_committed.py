@@ -61,7 +61,10 @@ def test_measured_speeds_and_estimates() -> None:
     assert speeds[("drawbridge", "hac")][25] > speeds[("drawbridge", "hac")][1] > 0
     assert cost.measured_speeds(THROUGHPUT.with_name("missing.md")) == {}
     plan = smoke_plan()
-    proc = grid.group([r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"], 8)[0]
+    from asrd.experiments.budgets import replace
+
+    proc = grid.group([r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"],
+                      replace(plan.budget, members_per_process=8))[0]
     k = len(proc.runs)
     nearest = min(speeds[("drawbridge", "hac")], key=lambda m: abs(m - k))
     assert cost.process_seconds(proc, speeds) == pytest.approx(k * 500 / speeds[("drawbridge", "hac")][nearest])

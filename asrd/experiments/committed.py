@@ -31,7 +31,7 @@ class Coverage:
 
     @property
     def missing_processes(self) -> list[grid.Process]:
-        return grid.group(list(self.missing), self.plan.budget.members_per_process)
+        return grid.group(list(self.missing), self.plan.budget)
 
     @property
     def done_agent_env_steps(self) -> int:

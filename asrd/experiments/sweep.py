@@ -30,7 +30,8 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from asrd import runs as asrd_runs
 from asrd.experiments import grid, store
 from asrd.runs import RunFolderError, shown
-from asrd.experiments.backends import LocalBackend, Outcome, SubmititBackend
+from asrd.experiments.backends import LocalBackend, Outcome
+from asrd.experiments.slurm import SlurmBackend
 
 
 @dataclass
@@ -63,7 +64,7 @@ def assess(plan: grid.Plan, sweep_dir: Path, retry_failed: bool = False) -> Swee
         else:
             to_run[loc.proc.process_id] = loc.proc
     state.to_run = list(to_run.values())
-    state.new = grid.group(fresh, plan.budget.members_per_process)
+    state.new = grid.group(fresh, plan.budget)
     return state
 
 
@@ -112,15 +113,21 @@ def last_budget(sweep_dir: Path) -> str | None:
 
 def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "local",
               retry_failed: bool = False, console: Console | None = None,
-              slurm_cluster: str = "slurm", slurm_parameters: dict[str, Any] | None = None) -> SweepResult:
+              slurm_parameters: dict[str, Any] | None = None) -> SweepResult:
     """Bring every run of ``plan`` to DONE in ``sweep_dir``; failed trainings are recorded, not raised.
 
     A sweep folder that does not read back raises ``RunFolderError`` before anything is written.
+    Drivers on one folder plan (and with Slurm, submit) one at a time, under the folder's lock, so
+    a second driver finds the first one's processes (and jobs) instead of making its own.
     """
     console = console or Console(stderr=True)
     t0 = time.time()
     sweep_dir = Path(sweep_dir)
+    if backend not in ("local", "slurm"):
+        raise ValueError(f"backend: expected local or slurm, got {backend!r}")
     sweep_dir.mkdir(parents=True, exist_ok=True)
+    slurm = SlurmBackend(sweep_dir / "submitit", jobs, slurm_parameters or {}, say=console.print) \
+        if backend == "slurm" else None
     with store.locked(sweep_dir / store.LOCK):
         info = read_sweep_info(sweep_dir)
         state = assess(plan, sweep_dir, retry_failed)
@@ -130,6 +137,8 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
             records.append(store.write_manifest(sweep_dir, proc, plan.budget.name))
         for rec in records:
             store.clear_failure(rec.path)
+        dirs = [str(rec.path) for rec in records]
+        submitted = slurm.submit(dirs) if slurm else {}
     wanted = {r.run_id for r in plan.runs}
     members_of = {str(rec.path): sum(1 for rid in rec.run_ids if rid in wanted) for rec in records}
     total = len(plan.runs)
@@ -176,15 +185,12 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
             progress.update(task, description=describe())
             console.print(f"[red]failed[/] {name} ({k} runs): {outcome.get('error')} (log: {outcome.get('log')})")
 
-    dirs = [str(rec.path) for rec in records]
     with progress:
         progress.update(task, description=describe())
-        if backend == "local":
-            LocalBackend(jobs).run(dirs, on_start, on_done)
-        elif backend == "slurm":
-            SubmititBackend(sweep_dir / "submitit", jobs, slurm_cluster, slurm_parameters).run(dirs, on_start, on_done)
+        if slurm:
+            slurm.wait(submitted, on_start, on_done)
         else:
-            raise ValueError(f"backend: expected local or slurm, got {backend!r}")
+            LocalBackend(jobs).run(dirs, on_start, on_done)
     final = assess(plan, sweep_dir)
     result = SweepResult(total_runs=total, done_runs=len(final.done), failed=failures, seconds=time.time() - t0)
     console.print(f"[bold]sweep finished[/]: {result.done_runs}/{total} runs done, "
