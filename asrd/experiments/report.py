@@ -158,6 +158,13 @@ def claim_row(result: claims_mod.ClaimResult) -> str:
 
 # ----------------------------------------------------------------------------- compute
 
+def commits_of(plan: grid.Plan, sources: Sequence[Path]) -> list[str]:
+    """The asrd commits (short) the finished runs of a plan were trained with, as their run folders record."""
+    found = aggregate.plan_members(plan, sources)
+    commits = {str(_config_of(m.run_dir).get("versions", {}).get("asrd_commit", "unrecorded"))[:10] for m in found.values()}
+    return sorted(commits)
+
+
 def compute_of(plan: grid.Plan, sources: Sequence[Path]) -> tuple[int, float, float, int]:
     """(finished runs, CPU hours, peak RSS in GB, processes) of a plan's finished runs.
 
@@ -236,7 +243,8 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
             lines += [f"### {block.artefact}, budget `{block.budget}`", "",
                       f"{block.plan.budget.describe()}; {len(block.plan.runs)} runs planned, {n_done} finished; "
                       f"seeds {', '.join(map(str, block.plan.seeds()))}; compute of the finished runs "
-                      f"{hours:.1f} CPU hours in {n_procs} processes (peak RSS {rss:.1f} GB). Tables and figures: "
+                      f"{hours:.1f} CPU hours in {n_procs} processes (peak RSS {rss:.1f} GB); trained with asrd "
+                      f"{', '.join(commits_of(block.plan, sources)) or '—'}. Tables and figures: "
                       f"`{figure.as_posix()}/` (`asrd reproduce {block.artefact} --budget {block.budget}`).", ""]
             lines += cell_table(block, cl.cell_slack) + [""]
         rs = by_h.get(h, [])
