@@ -19,7 +19,6 @@ import typer
 
 from asrd.config import ConfigError
 from asrd.experiments.budgets import BudgetError
-from asrd.experiments.claims import ClaimsError
 from asrd.experiments.memory import MemoryLimitError
 from asrd.experiments.slurm import SlurmError
 from asrd.experiments.spec import SpecError
@@ -27,8 +26,8 @@ from asrd.runs import RunFolderError
 from asrd.trainer import CheckpointError
 from envs import UnknownEnvError
 
-USER_ERRORS = (ConfigError, UnknownEnvError, SpecError, BudgetError, ClaimsError, MemoryLimitError, SlurmError,
-               RunFolderError, CheckpointError)
+USER_ERRORS = (ConfigError, UnknownEnvError, SpecError, BudgetError, MemoryLimitError, SlurmError, RunFolderError,
+               CheckpointError)
 Command = TypeVar("Command", bound=Callable[..., Any])
 
 

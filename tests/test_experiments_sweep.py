@@ -148,5 +148,5 @@ def test_reproduce_table1_smoke_end_to_end(tmp_path: Path) -> None:
     # a second reproduce finds everything done and trains nothing
     again = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300,
                            env={**os.environ, "PYTHONPATH": str(ROOT)})
-    assert again.returncode == 0 and "64 done" in again.stderr and "0 to train" in again.stderr
+    assert again.returncode == 0 and "64 of 64 runs done; 0 missing" in again.stdout
     assert time.time() - t0 < 300

@@ -257,7 +257,7 @@ def test_sound_sweep_folder_reproduces_and_renders_again(trained_sweep: tuple[Pa
     for _ in range(2):  # the second time the results folder exists and is replaced
         result = cli("reproduce", spec, "--budget", "tiny", "--sweep-dir", sweep, "--results-dir", tmp_path / "results")
         assert result.exit_code == 0, result.output
-        assert "0 to train" in result.output
+        assert "0 missing" in result.output
     assert "| Drawbridge |" in (tmp_path / "results" / "failures" / "tiny" / "table.md").read_text()
     assert cli("plot", "table", sweep).exit_code == 0
     assert (sweep / "results" / "tiny" / "table.md").exists()

@@ -66,14 +66,16 @@ def test_estimate_bounds_the_peak_rss_of_a_real_process(tmp_path: Path) -> None:
     measured = json.loads((out / "summary.json").read_text())["peak_rss_mb"] * memory.MB
     cfg = resolve("drawbridge", "hac", {**FAST, "steps": 1000}, [{"seed": 0}, {"seed": 1}])
     estimated = memory.estimate(cfg).peak_bytes
-    assert measured <= estimated <= 1.5 * measured
+    # the freed heap the allocator keeps may or may not be in the peak; beyond it, within 1.5x
+    assert measured <= estimated <= 1.5 * measured + memory.RETAINED_BYTES
 
 
 def test_members_that_fit_and_sizes() -> None:
     one = memory.ProcessMemory(members=1, replay_bytes=300 * memory.MB, resume_bytes=100 * memory.MB)
-    assert memory.members_that_fit(one, memory.BASE_BYTES + 3 * one.member_bytes) == 3
-    assert memory.members_that_fit(one, memory.BASE_BYTES + 4 * one.member_bytes - 1) == 3
-    assert memory.members_that_fit(one, memory.BASE_BYTES) == 0
+    fixed = memory.BASE_BYTES + memory.RETAINED_BYTES
+    assert memory.members_that_fit(one, fixed + 3 * one.member_bytes) == 3
+    assert memory.members_that_fit(one, fixed + 4 * one.member_bytes - 1) == 3
+    assert memory.members_that_fit(one, fixed) == 0
     assert one.request_bytes % memory.REQUEST_STEP_BYTES == 0 and 0 <= one.request_bytes - one.peak_bytes < 256 * memory.MB
     assert memory.parse_size("4G") == memory.parse_size("4GiB") == memory.parse_size("4096M") == 4 * 2**30
     assert memory.parse_size("1.5G") == 3 * 2**29

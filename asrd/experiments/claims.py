@@ -27,6 +27,7 @@ from asrd import runs as asrd_runs
 from asrd.experiments import grid
 from asrd.experiments.aggregate import MemberRef, plan_members
 from asrd.experiments.plots import phase_of, subgoal_distances
+from asrd.experiments.spec import SpecError
 
 METRICS = ("final_success", "final_train_success", "subgoal_distance_mean", "subgoal_distance_std",
            "subgoal_distance_p90")
@@ -34,11 +35,8 @@ PHASES = 3
 VERDICTS = ("reproduced", "partly", "not reproduced", "not run")
 
 
-class ClaimsError(ValueError):
+class ClaimsError(SpecError):
     """A bad field of the claims file; the message is one line naming file and field."""
-
-    def __init__(self, path: Path, fieldname: str, expected: str, got: Any) -> None:
-        super().__init__(f"{path}: {fieldname}: expected {expected}, got {got!r}")
 
 
 @dataclass(frozen=True)

@@ -43,8 +43,10 @@ class Coverage:
 
 
 def coverage(plan: grid.Plan, sweep_dirs: Sequence[Path]) -> Coverage:
+    """Which runs of ``plan`` are finished in ``sweep_dirs``; a finished run whose files do not read
+    back raises ``RunFolderError`` naming the file."""
     index = store.scan_all(sweep_dirs)
-    done = tuple(r for r in plan.runs if r.run_id in index and index[r.run_id].proc.done)
+    done = tuple(r for r in plan.runs if r.run_id in index and index[r.run_id].proc.finished)
     ids = {r.run_id for r in done}
     return Coverage(plan, done, tuple(r for r in plan.runs if r.run_id not in ids))
 

@@ -21,9 +21,12 @@ arrays in one field at a time, so it holds at most the largest field (f bytes pe
 
 A process of K members then peaks at
 
-    peak = BASE + K · (PER_MEMBER + Σ_arrays b · a(r) + max_fields f · r)
+    peak = BASE + RETAINED + K · (PER_MEMBER + Σ_arrays b · a(r) + max_fields f · r)
 
-BASE (the interpreter, torch, the envs' modules: 400 MB) and PER_MEMBER (networks, optimiser
+RETAINED is the freed heap a trainer process may keep for reuse (``asrd.allocator`` sets glibc's
+trim threshold to 512 MiB): whether the peak RSS includes it depends on the order of allocations,
+so two runs of one configuration peaked at 0.33 and 0.89 GB. BASE (the interpreter, torch, the
+envs' modules: 400 MB) and PER_MEMBER (networks, optimiser
 moments, batches, envs: 20 MB) are the largest values measured over the four envs and both
 algorithms by ``benchmarks/memory.py`` (371 MB and 14.7 MB; ``results/benchmarks/memory.md``),
 rounded up; the same script checks the estimate against the peak RSS of a run whose buffers grow.
@@ -44,10 +47,12 @@ import numpy as np
 import envs
 from asrd import config as asrd_config
 from asrd.hierarchy import two_levels
+from asrd.allocator import TRIM_THRESHOLD_BYTES
 from asrd.replay import MIN_CHUNK, LowLevelReplay, transition_fields
 
 MB = 2**20
 BASE_BYTES = 400 * MB
+RETAINED_BYTES = TRIM_THRESHOLD_BYTES
 PER_MEMBER_BYTES = 20 * MB
 ROW_MARGIN = 1.1  # low transitions stored beyond the capacity formula's share of the steps
 SUBGOAL_MARGIN = 3  # subgoals (top rows) beyond it
@@ -72,7 +77,7 @@ class ProcessMemory:
 
     @property
     def peak_bytes(self) -> int:
-        return BASE_BYTES + self.members * self.member_bytes
+        return BASE_BYTES + RETAINED_BYTES + self.members * self.member_bytes
 
     @property
     def request_bytes(self) -> int:
@@ -143,7 +148,7 @@ def of_process(env: str, algo: str, overrides: dict[str, Any], members: int) -> 
 
 def members_that_fit(one: ProcessMemory, limit_bytes: int) -> int:
     """The most members of this kind whose process stays within ``limit_bytes`` (0 if none fits)."""
-    return max(0, (limit_bytes - BASE_BYTES) // one.member_bytes)
+    return max(0, (limit_bytes - BASE_BYTES - RETAINED_BYTES) // one.member_bytes)
 
 
 _SIZE = re.compile(r"^\s*(\d+(?:\.\d+)?)\s*([KMGT])i?B?\s*$", re.IGNORECASE)
