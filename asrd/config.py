@@ -3,6 +3,11 @@
 Every env x algorithm has a preset in ``asrd/presets/<env>_<algo>.yaml`` holding the original
 hyperparameters. A run is a preset, optional ``key=value`` overrides, and a list of members
 (independent agents that share env, algorithm and network shapes; see ``asrd.trainer``).
+
+An external goal env (any other gymnasium id or ``module:Class``, see ``envs.external``) takes its
+preset from ``asrd/presets/<id>_<algo>.yaml`` (the id lower-cased, other characters as ``_``) where
+one exists, else from ``goal_env_<algo>.yaml``; its ``env_settings`` override what asrd derives
+from the env, and a null ``top_budget`` (``child_failure_penalty``) becomes ⌈√L⌉ (−top budget).
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ from typing import Any, Sequence
 import yaml
 
 import envs
+from envs.external import EnvSettings, GoalEnvError, GoalEnvInfo
 
 ALGOS = ("hac", "hits")
 HER_STRATEGIES = ("future", "episode", "final")
@@ -87,6 +93,7 @@ class RunConfig:
     checkpoint_every: int = 20
     eval_first: bool = False  # also evaluate the untrained members, at env step 0
     capacity_steps: int | None = None  # env steps the replay capacities derive from (None: see capacity_steps())
+    env_settings: EnvSettings | None = None  # an external env's settings; None for the built-in envs
 
     @property
     def n_members(self) -> int:
@@ -104,13 +111,21 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def preset_file(env: str, algo: str) -> str:
+    """The preset file of ``algo`` on ``env`` in ``asrd/presets`` (see the module docstring)."""
+    if envs.is_builtin(env):
+        return f"{envs.entry(env).name}_{algo}.yaml"
+    stem = "".join(c if c.isalnum() else "_" for c in env.lower())
+    own = f"{stem}_{algo}.yaml"
+    return own if resources.files("asrd.presets").joinpath(own).is_file() else f"goal_env_{algo}.yaml"
+
+
 def load_preset(env: str, algo: str) -> dict[str, Any]:
     """The original hyperparameters of ``algo`` on ``env`` as a plain nested dict."""
     if algo not in ALGOS:
         raise ConfigError(f"algo: unknown algorithm '{algo}'; expected one of {', '.join(ALGOS)}")
-    env_name = envs.entry(env).name
-    data = yaml.safe_load(resources.files("asrd.presets").joinpath(f"{env_name}_{algo}.yaml").read_text())
-    data["env"] = env_name
+    data = yaml.safe_load(resources.files("asrd.presets").joinpath(preset_file(env, algo)).read_text())
+    data["env"] = envs.entry(env).name if envs.is_builtin(env) else env
     return data
 
 
@@ -225,6 +240,42 @@ def member(data: dict[str, Any], index: int = 0) -> MemberConfig:
     )
 
 
+def _numbers(value: Any, fieldname: str, positive: bool = False) -> tuple[float, ...] | None:
+    values = [value] if _is_num(value) else value
+    _check(value is None or (isinstance(values, list) and len(values) > 0 and
+                             all(_is_num(v) and (v > 0 or not positive) for v in values)),
+           fieldname, f"null, a {'positive ' if positive else ''}number or a list of them", value)
+    return None if value is None else tuple(float(v) for v in values)
+
+
+def env_settings(data: Any) -> EnvSettings:
+    """Validate the ``env_settings`` mapping of an external env (missing keys: derive from the env)."""
+    data = {} if data is None else data
+    _check(isinstance(data, dict), "env_settings", "a mapping", data)
+    names = {f.name for f in dataclasses.fields(EnvSettings)}
+    for key in data:
+        _check(key in names, f"env_settings.{key}", f"one of {sorted(names)}", key)
+    kwargs = data.get("kwargs") or {}
+    _check(isinstance(kwargs, dict) and all(isinstance(k, str) for k in kwargs), "env_settings.kwargs",
+           "a mapping of constructor arguments", kwargs)
+    length = data.get("episode_length")
+    _check(length is None or (_is_int(length) and length > 0), "env_settings.episode_length",
+           "null or a positive integer", length)
+    return EnvSettings(
+        kwargs=dict(kwargs), subgoal_low=_numbers(data.get("subgoal_low"), "env_settings.subgoal_low"),
+        subgoal_high=_numbers(data.get("subgoal_high"), "env_settings.subgoal_high"),
+        epsilon0=_numbers(data.get("epsilon0"), "env_settings.epsilon0", positive=True), episode_length=length,
+    )
+
+
+def external_env(env: str, settings: EnvSettings) -> GoalEnvInfo:
+    """What asrd derives from an external env; an env it cannot use is a ``ConfigError``."""
+    try:
+        return envs.describe_external(env, settings)
+    except GoalEnvError as exc:
+        raise ConfigError(str(exc)) from None
+
+
 def from_dict(data: dict[str, Any]) -> RunConfig:
     """Validate a plain nested dict (a preset with overrides and members) into a ``RunConfig``."""
     _check(isinstance(data, dict), "config", "a mapping", type(data).__name__)
@@ -233,7 +284,18 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         _check(key in names or key == "versions", key, "a known configuration key", key)
     for name in names - _OPTIONAL_KEYS:
         _check(name in data, name, "a value (missing key)", None)
-    env = envs.entry(str(data["env"])).name
+    builtin = envs.is_builtin(str(data["env"]))
+    env = envs.entry(str(data["env"])).name if builtin else str(data["env"])
+    _check(not builtin or data.get("env_settings") is None, "env_settings", "null for a built-in env",
+           data.get("env_settings"))
+    settings = None if builtin else env_settings(data.get("env_settings"))
+    info = None if settings is None else external_env(env, settings)
+    if info is not None:
+        data = {**data}
+        if data["top_budget"] is None:
+            data["top_budget"] = info.default_top_budget()
+        if data["child_failure_penalty"] is None:
+            data["child_failure_penalty"] = -float(data["top_budget"])
     _check(data["algo"] in ALGOS, "algo", f"one of {ALGOS}", data["algo"])
     for key in ("steps", "test_frequency", "n_test_episodes", "checkpoint_every"):
         if key in data:
@@ -262,11 +324,14 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
     raw_members = data.get("members") or [{"seed": data["seed"]}]
     _check(isinstance(raw_members, (list, tuple)), "members", "a list of member mappings", raw_members)
     members = tuple(member(m, i) for i, m in enumerate(raw_members))
-    view = envs.hierarchy_view(env)
+    view = envs.hierarchy_view(env, settings)
     for i, m in enumerate(members):
         if isinstance(m.quantile, tuple):
             _check(len(m.quantile) == view.n_groups, f"members[{i}].quantile",
                    f"{view.n_groups} quantile orders (one per norm group of {env})", list(m.quantile))
+        if info is not None and info.distance_threshold is None:
+            _check(m.goal_tolerance_scale == 1.0, f"members[{i}].goal_tolerance_scale",
+                   f"1 ({env} has no distance_threshold to scale)", m.goal_tolerance_scale)
     cfg = RunConfig(
         env=env, algo=data["algo"], steps=int(data["steps"]), test_frequency=int(data["test_frequency"]),
         n_test_episodes=int(data["n_test_episodes"]), seed=int(data["seed"]), top_budget=budget,
@@ -276,7 +341,7 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         low_budget=low_budget, delta_t_max=None if dtm is None else float(dtm),
         deterministic_subgoal_tests=bool(data.get("deterministic_subgoal_tests", False)),
         srd_criterion=crit, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),
-        eval_first=bool(data.get("eval_first", False)), capacity_steps=cap_steps,
+        eval_first=bool(data.get("eval_first", False)), capacity_steps=cap_steps, env_settings=settings,
     )
     return cfg
 
@@ -292,12 +357,17 @@ def resolve(env: str, algo: str, overrides: dict[str, Any] | None = None,
 
 # ----- derived quantities (the original derives them; the presets leave them null) -----
 
+def episode_length(cfg: RunConfig) -> int:
+    """The env's episode length L."""
+    return envs.episode_length(cfg.env, cfg.env_settings)
+
+
 def low_budget(cfg: RunConfig) -> int:
     """HAC low-level budget: L / top budget, rounded up because the original tests ``n ≥ budget``."""
     if cfg.low_budget is not None:
         return cfg.low_budget
     assert cfg.top_budget is not None
-    return math.ceil(envs.entry(cfg.env).episode_length / cfg.top_budget - 1e-9)
+    return math.ceil(episode_length(cfg) / cfg.top_budget - 1e-9)
 
 
 def delta_t_max(cfg: RunConfig) -> float:
@@ -305,7 +375,7 @@ def delta_t_max(cfg: RunConfig) -> float:
     if cfg.delta_t_max is not None:
         return cfg.delta_t_max
     assert cfg.top_budget is not None
-    return envs.entry(cfg.env).episode_length / cfg.top_budget
+    return episode_length(cfg) / cfg.top_budget
 
 
 def capacity_steps(cfg: RunConfig) -> int:
@@ -327,7 +397,7 @@ def buffer_sizes(cfg: RunConfig) -> tuple[int, int]:
     HiTS low: S · (k + 1), with S = ``capacity_steps(cfg)``. The buffers are FIFO; memory grows as
     data arrives.
     """
-    length = envs.entry(cfg.env).episode_length
+    length = episode_length(cfg)
     steps = capacity_steps(cfg)
     top_budget = cfg.top_budget if cfg.top_budget is not None else length
     low_k, top_k = cfg.low.n_hindsight_goals, cfg.top.n_hindsight_goals

@@ -62,7 +62,7 @@ def _git_commit() -> str:
 
 def versions() -> dict[str, str]:
     out = {"python": sys.version.split()[0], "platform": platform.platform(), "asrd_commit": _git_commit()}
-    for pkg in ("asrd", "torch", "numpy", "gymnasium", "mujoco", "pymunk"):
+    for pkg in ("asrd", "torch", "numpy", "gymnasium", "gymnasium-robotics", "mujoco", "pymunk"):
         try:
             out[pkg] = metadata.version(pkg)
         except metadata.PackageNotFoundError:
@@ -96,9 +96,9 @@ class Trainer:
         retain_freed_memory()
         self.cfg = cfg
         self.run_dir = None if run_dir is None else Path(run_dir)
-        self.view = envs.hierarchy_view(cfg.env)
+        self.view = envs.hierarchy_view(cfg.env, cfg.env_settings)
         self.criterion: Criterion = make_criterion(self.view, cfg.srd_criterion)
-        env_cls = envs.env_class(cfg.env)
+        env_cls = envs.env_class(cfg.env, cfg.env_settings)
         gens = []
         self.members: list[Member] = []
         cap_low, cap_top = buffer_sizes(cfg)

@@ -1,4 +1,4 @@
-"""``asrd envs``: list the envs, check them against the original's reference values, render frames."""
+"""``asrd envs``: list the envs, inspect any goal env, check them against the original's reference values, render frames."""
 
 from __future__ import annotations
 
@@ -10,10 +10,13 @@ from rich.console import Console
 from rich.table import Table
 
 import envs
+from asrd import config
+from asrd_cli.errors import fail
 from envs import fidelity
 
 console = Console()
-envs_app = typer.Typer(help="The four benchmark envs: list, check fidelity, render.", invoke_without_command=True)
+envs_app = typer.Typer(help="The four benchmark envs: list, check fidelity, render; inspect any goal env.",
+                       invoke_without_command=True)
 
 
 @envs_app.callback()
@@ -35,6 +38,57 @@ def list_envs(ctx: typer.Context) -> None:
             f"{view.top_budget['hac']}/{view.top_budget['hits']}",
         )
         env.close()
+    console.print(table)
+
+
+def _numbers(values) -> str:
+    return ", ".join(f"{v:g}" for v in values)
+
+
+@envs_app.command("inspect")
+def inspect(
+    env_id: str = typer.Argument(..., help="A built-in env, a gymnasium id (PointMaze_UMaze-v3) or module:Class."),
+    set_: list[str] = typer.Option([], "--set", help="Override a preset value, e.g. env_settings.epsilon0=0.1."),
+) -> None:
+    """What asrd derives from an env (dims, subgoal bounds, ε0, budgets, episode length), or why it cannot use it."""
+    try:
+        overrides = dict(config.parse_override(s) for s in set_)
+        cfgs = {algo: config.resolve(env_id, algo, overrides) for algo in config.ALGOS}
+    except config.ConfigError as exc:
+        fail(str(exc))
+    hac, hits = cfgs["hac"], cfgs["hits"]
+    view = envs.hierarchy_view(hac.env, hac.env_settings)
+    env = envs.env_class(hac.env, hac.env_settings)()
+    spaces = env.observation_space
+    rows = [
+        ("env", hac.env),
+        ("presets", ", ".join(config.preset_file(env_id, algo) for algo in config.ALGOS)),
+        ("observation / goal / action dims", f"{spaces['observation'].shape[0]} / {spaces['desired_goal'].shape[0]} / "
+                                             f"{env.action_space.shape[0]}"),
+        ("episode length", str(config.episode_length(hac))),
+        ("subgoal low", _numbers(view.subgoal_low)),
+        ("subgoal high", _numbers(view.subgoal_high)),
+        ("ε0", _numbers(view.epsilon0)),
+        ("HAC: top budget, low-level budget", f"{hac.top_budget}, {config.low_budget(hac)}"),
+        ("HiTS: top budget, Δt_max", f"{hits.top_budget}, {config.delta_t_max(hits):g}"),
+    ]
+    env.close()
+    if hac.env_settings is not None:
+        info = envs.describe_external(hac.env, hac.env_settings)
+        rows[2] = (rows[2][0] + " (the levels' observation: achieved goal + observation)",
+                   f"{info.obs_dim} / {info.goal_dim} / {info.act_dim}")
+        threshold = info.distance_threshold
+        rows += [
+            ("ε0 from", info.epsilon0_source),
+            ("success from", info.success_source),
+            ("goal tolerance scale", "only 1 (no distance_threshold)" if threshold is None
+             else f"scales distance_threshold {threshold:g}"),
+            ("rgb_array frames (GIFs)", "yes" if info.renders_rgb_array else "no"),
+            ("env kwargs", str(hac.env_settings.kwargs or "none")),
+        ]
+    table = Table(title=f"what asrd derives from {hac.env}", show_header=False)
+    for key, value in rows:
+        table.add_row(key, value)
     console.print(table)
 
 

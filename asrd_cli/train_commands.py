@@ -89,6 +89,8 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def train(
         env: str = typer.Option("drawbridge", help="drawbridge | platforms | pendulum | ur5reacher"),
+        env_id: Optional[str] = typer.Option(None, help="Instead of --env: any gymnasium goal env, by registered id "
+                                             "(PointMaze_UMaze-v3) or module:Class; see 'asrd envs inspect'."),
         algo: str = typer.Option("hits", help="hac | hits"),
         quantile: Optional[str] = typer.Option(None, help="ASRD quantile order q in (0, 1), or one per norm group "
                                                "(comma list). Omit for the fixed-SRD baseline."),
@@ -119,10 +121,11 @@ def register(app: typer.Typer) -> None:
                 members = [{"seed": s, "quantile": list(q) if isinstance(q, tuple) else q, "window": window,
                             "srd_multiplier": srd_multiplier, "goal_tolerance_scale": goal_tolerance_scale}
                            for s in parse_seeds(seed, seeds)]
-                cfg = resolve(env, algo, overrides, members)
+                cfg = resolve(env_id or env, algo, overrides, members)
                 srd = "fixed" if q is None else f"q{quantile}-w{window}"
                 seed_tag = seeds or str(seed)
-                run_dir = out or Path("runs") / f"{cfg.env}-{algo}-{srd}-m{srd_multiplier:g}-s{seed_tag}"
+                env_tag = "".join(c if c.isalnum() or c in "._-" else "_" for c in cfg.env)
+                run_dir = out or Path("runs") / f"{env_tag}-{algo}-{srd}-m{srd_multiplier:g}-s{seed_tag}"
             if runs.is_done(run_dir):
                 console.print(f"{run_dir} is already finished (DONE); nothing to do.")
                 return
@@ -169,6 +172,9 @@ def register(app: typer.Typer) -> None:
             trainer = load_trainer(run_dir)
         except (CheckpointError, ConfigError) as exc:
             fail(str(exc))
+        settings = trainer.cfg.env_settings
+        if gif is not None and settings is not None and not envs.describe_external(trainer.cfg.env, settings).renders_rgb_array:
+            fail(f"--gif: {trainer.cfg.env} does not render rgb_array frames")
         table = Table(title=f"{trainer.cfg.algo.upper()} on {trainer.cfg.env}: {episodes} deterministic episodes")
         for col in ("member", "seed", "env steps trained", "success", "return", "length", "subgoals"):
             table.add_column(col)

@@ -1,8 +1,10 @@
-"""The four benchmark envs of the paper as gymnasium goal envs, registered under the ``asrd/`` namespace.
+"""The four benchmark envs of the paper as gymnasium goal envs, registered under the ``asrd/`` namespace,
+and any other gymnasium goal env through ``envs.external``.
 
 Importing this package registers ``asrd/Drawbridge-v1``, ``asrd/Platforms-v1``, ``asrd/Pendulum-v1``
 and ``asrd/UR5Reacher-v1`` with the original episode lengths; ``gymnasium.register_envs(envs)``
-works as well.
+works as well. ``env_class``, ``hierarchy_view`` and ``episode_length`` take a built-in name or an
+external env's id with its ``EnvSettings``.
 """
 
 from __future__ import annotations
@@ -12,6 +14,8 @@ from dataclasses import dataclass
 
 import gymnasium
 
+from envs import external
+from envs.external import EnvSettings, GoalEnvInfo
 from envs.hierarchy import HierarchyView
 
 
@@ -47,14 +51,46 @@ def entry(name: str) -> EnvEntry:
     raise UnknownEnvError(f"env: unknown env '{name}'; expected one of {', '.join(ENV_TABLE)}")
 
 
-def env_class(name: str) -> type:
+def is_builtin(name: str) -> bool:
+    """Whether ``name`` is one of the four built-in envs (by short name or gymnasium id)."""
+    try:
+        entry(name)
+    except UnknownEnvError:
+        return False
+    return True
+
+
+_EXTERNAL: dict[tuple[str, str], GoalEnvInfo] = {}
+
+
+def describe_external(env_id: str, settings: EnvSettings) -> GoalEnvInfo:
+    """``external.describe``, once per env and settings in a process (it builds and steps the env)."""
+    key = (env_id, repr(settings))
+    if key not in _EXTERNAL:
+        _EXTERNAL[key] = external.describe(env_id, settings)
+    return _EXTERNAL[key]
+
+
+def env_class(name: str, settings: EnvSettings | None = None) -> type:
+    """The env class; an external env's is its adapter, built as the built-in classes are."""
+    if settings is not None:
+        return external.adapter_class(name, settings, describe_external(name, settings))
     item = entry(name)
     return getattr(importlib.import_module(item.module), item.class_name)
 
 
-def hierarchy_view(name: str) -> HierarchyView:
-    """The hierarchy view of an env (see ``envs.hierarchy``)."""
+def hierarchy_view(name: str, settings: EnvSettings | None = None) -> HierarchyView:
+    """The hierarchy view of an env (see ``envs.hierarchy``); an external env's with its default top budget."""
+    if settings is not None:
+        info = describe_external(name, settings)
+        return info.hierarchy_view(info.default_top_budget())
     return importlib.import_module(entry(name).module).HIERARCHY
+
+
+def episode_length(name: str, settings: EnvSettings | None = None) -> int:
+    if settings is not None:
+        return describe_external(name, settings).episode_length
+    return entry(name).episode_length
 
 
 def make(name: str, **kwargs) -> gymnasium.Env:
