@@ -170,13 +170,21 @@ def register(app: typer.Typer) -> None:
         out: Path = typer.Option(Path("curves.png"), "--out", "-o", help="Output file; a .pdf is written next to it."),
         title: str = typer.Option("Success rate vs env steps", "--title"),
         budget_text: str = typer.Option("", "--budget-text", help="Budget line for the title [default: from the runs]."),
+        x: str = typer.Option("env_steps", "--x", help="x axis: env_steps | wall_time_s."),
+        panels: Optional[str] = typer.Option(None, "--panels", help="Axes that split the panels, comma separated, "
+                                             "or 'none' for one panel [default: env and algo where they vary]."),
     ) -> None:
         """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant."""
+        if x not in plots.X_AXES:
+            fail(f"--x: expected one of {', '.join(plots.X_AXES)}, got '{x}'")
+        panel_axes = None if panels is None else [] if panels == "none" else panels.split(",")
+        if panel_axes and any(a not in plots.AXES for a in panel_axes):
+            fail(f"--panels: expected 'none' or axes among {', '.join(plots.AXES)}, got '{panels}'")
         refs = _guard(lambda: aggregate.discover(paths))
         if not refs:
             fail(f"{paths[0]}: runs: expected at least one run, got none")
         text = budget_text or _budget_text_of(refs)
-        for f in plots.plot_curves(refs, out.with_suffix(""), title, text):
+        for f in plots.plot_curves(refs, out.with_suffix(""), title, text, panels=panel_axes, x=x):
             out_console.print(f"wrote {f}")
 
     @plot_app.command("histograms")

@@ -17,12 +17,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
+from asrd.config import ALGOS  # noqa: E402
 from asrd.experiments.aggregate import CellResult, MemberRef  # noqa: E402
 from asrd.experiments.budgets import MEMBER_AXES  # noqa: E402
 from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
 
 AXES = ("env", "algo") + MEMBER_AXES
 CURVE_POINTS = 60
+X_AXES = {"env_steps": "training env steps (per agent)", "wall_time_s": "wall-clock seconds of training"}
 CURVE_RESAMPLES = 2000
 
 
@@ -41,6 +43,8 @@ def variant_label(axis: str, value: Any, algo: str | None = None) -> str:
     """A readable legend text for one axis value."""
     if axis == "quantile":
         base = show("algo", algo) if algo else ""
+        if value is None and algo is not None and algo not in ALGOS:  # a flat agent has no SRD
+            return base
         if value is None:
             return f"{base} (fixed SRD)".strip() if base else "fixed SRD"
         return f"{base}+ASRD q={value:g}".strip("+") if base else f"ASRD q={value:g}"
@@ -54,7 +58,10 @@ def variant_label(axis: str, value: Any, algo: str | None = None) -> str:
 
 
 def varying_axes(refs: Sequence[MemberRef], axes: Iterable[str] = AXES) -> list[str]:
-    return [a for a in axes if len({repr(axis_value(r, a)) for r in refs}) > 1]
+    """Axes with more than one value; a member without a value (a flat agent's window) does not count,
+    except for ``quantile``, where none is the fixed SRD."""
+    return [a for a in axes
+            if len({repr(axis_value(r, a)) for r in refs if a == "quantile" or axis_value(r, a) is not None}) > 1]
 
 
 def _group(refs: Sequence[MemberRef], axes: Sequence[str]) -> dict[tuple[Any, ...], list[MemberRef]]:
@@ -116,8 +123,9 @@ def _band(y: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
 
 def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success rate vs env steps",
                 budget_text: str = "", panels: Sequence[str] | None = None,
-                lines: Sequence[str] | None = None) -> list[Path]:
-    """Eval success (%) vs env steps: mean over seeds and a 95 % bootstrap CI band, one line per variant."""
+                lines: Sequence[str] | None = None, x: str = "env_steps") -> list[Path]:
+    """Eval success (%) vs env steps (or another ``X_AXES`` column): mean over seeds and a 95 % bootstrap
+    CI band, one line per variant."""
     if not refs:
         raise ValueError("no runs to plot")
     vary = varying_axes(refs)
@@ -132,9 +140,9 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
         for lkey, lrefs in _group(prefs, line_axes).items():
             series = []
             for r in lrefs:
-                rows = sorted(r.metrics(), key=lambda row: row["env_steps"])
+                rows = sorted(r.metrics(), key=lambda row: row[x])
                 if rows:
-                    series.append((np.array([row["env_steps"] for row in rows]),
+                    series.append((np.array([row[x] for row in rows]),
                                    100.0 * np.array([row["eval_success"] for row in rows])))
             if not series:
                 continue
@@ -154,7 +162,7 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
             elif band is not None:
                 ax.errorbar(xs, mean, yerr=[mean - band[0], band[1] - mean], color=line.get_color(), capsize=3)
         ax.set_title(_panel_title(panel_axes, pkey))
-        ax.set_xlabel("training env steps (per agent)")
+        ax.set_xlabel(X_AXES[x])
         ax.set_ylabel("eval success rate (%)")
         ax.set_ylim(-3, 103)
         ax.grid(alpha=0.3)

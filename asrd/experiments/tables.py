@@ -19,7 +19,7 @@ from asrd.experiments.grid import Plan
 from asrd.experiments.spec import Spec
 
 ENV_NAMES = {"drawbridge": "Drawbridge", "pendulum": "Pendulum", "platforms": "Platforms", "ur5reacher": "UR5Reacher"}
-ALGO_NAMES = {"hac": "HAC", "hits": "HiTS"}
+ALGO_NAMES = {"hac": "HAC", "hits": "HiTS", "sac_her": "SAC+HER (flat)"}  # sac_her: benchmarks/flat_baseline.py
 AXIS_TITLES = {"env": "Env", "algo": "Method", "quantile": "Q order", "srd_multiplier": "SRD multiplier",
                "window": "Window length", "goal_tolerance_scale": "Goal tolerance scale"}
 
