@@ -58,13 +58,19 @@ def inspect(
         fail(str(exc))
     hac, hits = cfgs["hac"], cfgs["hits"]
     view = envs.hierarchy_view(hac.env, hac.env_settings)
-    env = envs.env_class(hac.env, hac.env_settings)()
-    spaces = env.observation_space
+    settings = hac.env_settings
+    info = None if settings is None else envs.describe_external(hac.env, settings)
+    if info is None:
+        env = envs.env_class(hac.env)()
+        dims = (env.observation_space["observation"].shape[0], env.observation_space["desired_goal"].shape[0],
+                env.action_space.shape[0])
+        env.close()
+    else:  # the env's own observation; the levels see the achieved goal before it
+        dims = (info.obs_dim, info.goal_dim, info.act_dim)
     rows = [
         ("env", hac.env),
         ("presets", ", ".join(config.preset_file(env_id, algo) for algo in config.ALGOS)),
-        ("observation / goal / action dims", f"{spaces['observation'].shape[0]} / {spaces['desired_goal'].shape[0]} / "
-                                             f"{env.action_space.shape[0]}"),
+        ("observation / goal / action dims", " / ".join(str(d) for d in dims)),
         ("episode length", str(config.episode_length(hac))),
         ("subgoal low", _numbers(view.subgoal_low)),
         ("subgoal high", _numbers(view.subgoal_high)),
@@ -72,11 +78,7 @@ def inspect(
         ("HAC: top budget, low-level budget", f"{hac.top_budget}, {config.low_budget(hac)}"),
         ("HiTS: top budget, Δt_max", f"{hits.top_budget}, {config.delta_t_max(hits):g}"),
     ]
-    env.close()
-    if hac.env_settings is not None:
-        info = envs.describe_external(hac.env, hac.env_settings)
-        rows[2] = (rows[2][0] + " (the levels' observation: achieved goal + observation)",
-                   f"{info.obs_dim} / {info.goal_dim} / {info.act_dim}")
+    if info is not None:
         threshold = info.distance_threshold
         rows += [
             ("ε0 from", info.epsilon0_source),
@@ -84,7 +86,7 @@ def inspect(
             ("goal tolerance scale", "only 1 (no distance_threshold)" if threshold is None
              else f"scales distance_threshold {threshold:g}"),
             ("rgb_array frames (GIFs)", "yes" if info.renders_rgb_array else "no"),
-            ("env kwargs", str(hac.env_settings.kwargs or "none")),
+            ("env kwargs", str(settings.kwargs or "none")),
         ]
     table = Table(title=f"what asrd derives from {hac.env}", show_header=False)
     for key, value in rows:

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The result runs of ASRD on Gymnasium-Robotics' mazes beside the flat SAC + HER baseline.
+#
+#   benchmarks/external_campaign.sh OUT_DIR [POINTMAZE_STEPS] [ANTMAZE_STEPS]
+#
+# PointMaze_UMaze-v3: HAC and HiTS, each with fixed SRD and ASRD (q = 0.1), 5 seeds as the 5 members
+# of one process, and SAC + HER, one process per seed. AntMaze_UMaze-v5: HiTS fixed vs ASRD (q = 0.1)
+# and SAC + HER, 3 seeds. Two lanes of one core each. Every asrd run resumes where it stopped
+# (rerun the script); a flat-baseline run that did not finish starts again. Needs the robotics and
+# baselines extras: pip install -e '.[robotics,baselines]'.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+out=${1:?usage: benchmarks/external_campaign.sh OUT_DIR [POINTMAZE_STEPS] [ANTMAZE_STEPS]}
+pm_steps=${2:-300000}
+am_steps=${3:-1000000}
+asrd=${ASRD:-asrd}
+python=${PYTHON:-python}
+pm=PointMaze_UMaze-v3
+am=AntMaze_UMaze-v5
+
+hier() {  # hier ENV ALGO SEEDS STEPS NAME [--quantile Q]
+    local env=$1 algo=$2 seeds=$3 steps=$4 name=$5
+    shift 5
+    echo "$(date -Is) start $name"
+    "$asrd" train --env-id "$env" --algo "$algo" --seeds "$seeds" --steps "$steps" --quiet "$@" --out "$out/runs/$name"
+    echo "$(date -Is) end $name (exit $?)"
+}
+
+flat() {  # flat ENV SEED STEPS NAME
+    echo "$(date -Is) start $4"
+    "$python" benchmarks/flat_baseline.py --env-id "$1" --seed "$2" --steps "$3" --out "$out/runs/$4"
+    echo "$(date -Is) end $4 (exit $?)"
+}
+
+(
+    hier $pm hac 0-4 "$pm_steps" pointmaze-hac-fixed
+    hier $pm hac 0-4 "$pm_steps" pointmaze-hac-q0.1 --quantile 0.1
+    hier $pm hits 0-4 "$pm_steps" pointmaze-hits-fixed
+    hier $pm hits 0-4 "$pm_steps" pointmaze-hits-q0.1 --quantile 0.1
+    hier $am hits 0-2 "$am_steps" antmaze-hits-fixed
+    hier $am hits 0-2 "$am_steps" antmaze-hits-q0.1 --quantile 0.1
+) &
+(
+    for seed in 0 1 2 3 4; do flat $pm $seed "$pm_steps" "pointmaze-sac_her-s$seed"; done
+    for seed in 0 1 2; do flat $am $seed "$am_steps" "antmaze-sac_her-s$seed"; done
+) &
+wait
+
+for env in pointmaze antmaze; do
+    "$asrd" summarize "$out"/runs/$env-* --out "$out/$env-final.md"
+    "$asrd" plot curves "$out"/runs/$env-* --panels none --title "$env: eval success vs env steps" \
+        --out "$out/$env-curves-steps.png"
+    "$asrd" plot curves "$out"/runs/$env-* --panels none --x wall_time_s --title "$env: eval success vs wall-clock" \
+        --out "$out/$env-curves-wallclock.png"
+done
