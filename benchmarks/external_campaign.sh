@@ -5,14 +5,15 @@
 #
 # PointMaze_UMaze-v3: HAC and HiTS, each with fixed SRD and ASRD (q = 0.1), 5 seeds as the 5 members
 # of one process, and SAC + HER, one process per seed. AntMaze_UMaze-v5: HiTS fixed vs ASRD (q = 0.1)
-# and SAC + HER, 3 seeds. Two lanes of one core each. Every asrd run resumes where it stopped
-# (rerun the script); a flat-baseline run that did not finish starts again. Needs the robotics and
-# baselines extras: pip install -e '.[robotics,baselines]'.
+# and SAC + HER, 3 seeds. Two lanes of one core each; a flat agent costs about 20x an asrd agent per
+# env step, so lane 1 runs the asrd runs and AntMaze's flat runs, lane 2 PointMaze's flat runs.
+# Every asrd run resumes where it stopped (rerun the script); a flat-baseline run that did not
+# finish starts again. Needs the extras: pip install -e '.[robotics,baselines]'.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: benchmarks/external_campaign.sh OUT_DIR [POINTMAZE_STEPS] [ANTMAZE_STEPS]}
-pm_steps=${2:-300000}
-am_steps=${3:-1000000}
+pm_steps=${2:-200000}
+am_steps=${3:-300000}
 asrd=${ASRD:-asrd}
 python=${PYTHON:-python}
 pm=PointMaze_UMaze-v3
@@ -39,10 +40,10 @@ flat() {  # flat ENV SEED STEPS NAME
     hier $pm hits 0-4 "$pm_steps" pointmaze-hits-q0.1 --quantile 0.1
     hier $am hits 0-2 "$am_steps" antmaze-hits-fixed
     hier $am hits 0-2 "$am_steps" antmaze-hits-q0.1 --quantile 0.1
+    for seed in 0 1 2; do flat $am $seed "$am_steps" "antmaze-sac_her-s$seed"; done
 ) &
 (
     for seed in 0 1 2 3 4; do flat $pm $seed "$pm_steps" "pointmaze-sac_her-s$seed"; done
-    for seed in 0 1 2; do flat $am $seed "$am_steps" "antmaze-sac_her-s$seed"; done
 ) &
 wait
 
