@@ -11,6 +11,7 @@ from rich.console import Console
 from rich.live import Live
 from rich.table import Table
 
+import envs
 from asrd import runs
 from asrd.config import parse_override, resolve, validate_quantile
 from asrd.trainer import load_trainer, read_run_config
@@ -89,6 +90,8 @@ def register(app: typer.Typer) -> None:
     @one_line_errors
     def train(
         env: str = typer.Option("drawbridge", help="drawbridge | platforms | pendulum | ur5reacher"),
+        env_id: Optional[str] = typer.Option(None, help="Instead of --env: any gymnasium goal env, by registered id "
+                                             "(PointMaze_UMaze-v3) or module:Class; see 'asrd envs inspect'."),
         algo: str = typer.Option("hits", help="hac | hits"),
         quantile: Optional[str] = typer.Option(None, help="ASRD quantile order q in (0, 1), or one per norm group "
                                                "(comma list). Omit for the fixed-SRD baseline."),
@@ -119,10 +122,11 @@ def register(app: typer.Typer) -> None:
             members = [{"seed": s, "quantile": list(q) if isinstance(q, tuple) else q, "window": window,
                         "srd_multiplier": srd_multiplier, "goal_tolerance_scale": goal_tolerance_scale}
                        for s in parse_seeds(seed, seeds)]
-            cfg = resolve(env, algo, overrides, members)
+            cfg = resolve(env_id or env, algo, overrides, members)
             srd = "fixed" if q is None else f"q{quantile}-w{window}"
             seed_tag = seeds or str(seed)
-            run_dir = out or Path("runs") / f"{cfg.env}-{algo}-{srd}-m{srd_multiplier:g}-s{seed_tag}"
+            env_tag = "".join(c if c.isalnum() or c in "._-" else "_" for c in cfg.env)
+            run_dir = out or Path("runs") / f"{env_tag}-{algo}-{srd}-m{srd_multiplier:g}-s{seed_tag}"
             check_output_folder(run_dir, "--out", runs.is_run_folder, "run folder")
             if runs.is_run_folder(run_dir):
                 runs.check_run_folder(run_dir)
@@ -170,6 +174,9 @@ def register(app: typer.Typer) -> None:
             check_output_file(gif, "--gif")
         runs.check_run_folder(run_dir)
         trainer = load_trainer(run_dir)
+        settings = trainer.cfg.env_settings
+        if gif is not None and settings is not None and not envs.describe_external(trainer.cfg.env, settings).renders_rgb_array:
+            fail(f"--gif: {trainer.cfg.env} does not render rgb_array frames")
         table = Table(title=f"{trainer.cfg.algo.upper()} on {trainer.cfg.env}: {episodes} deterministic episodes")
         for col in ("member", "seed", "env steps trained", "success", "return", "length", "subgoals"):
             table.add_column(col)
