@@ -149,11 +149,29 @@ def read_config(run_dir: Path) -> dict[str, Any]:
     if isinstance(fmt, bool) or fmt != RUN_FOLDER_FORMAT:
         raise RunFolderError(path, f"versions.run_folder_format: expected {RUN_FOLDER_FORMAT}, the format this "
                                    f"asrd reads, got {shown(fmt)} (written by asrd {versions.get('asrd', 'unknown')})")
+    if data.get("algo") in FLAT_BASELINE_ALGOS:
+        _check_flat_baseline_config(path, data)
+        return data
     try:
         from_dict(data)
     except (ConfigError, UnknownEnvError) as err:
         raise RunFolderError(path, str(err)) from None
     return data
+
+
+FLAT_BASELINE_ALGOS = ("sac_her",)  # run folders of benchmarks/flat_baseline.py: no hierarchy, no RunConfig
+
+
+def _check_flat_baseline_config(path: Path, data: dict[str, Any]) -> None:
+    """What readers of a flat-baseline run folder use: env, steps and one mapping with a seed per member."""
+    if not isinstance(data.get("env"), str):
+        raise RunFolderError(path, f"env: expected an env id, got {shown(data.get('env'))}")
+    steps = data.get("steps")
+    if not isinstance(steps, int) or isinstance(steps, bool) or steps <= 0:
+        raise RunFolderError(path, f"steps: expected a positive integer, got {shown(steps)}")
+    members = data.get("members")
+    if not isinstance(members, list) or not members or not all(isinstance(m, dict) and "seed" in m for m in members):
+        raise RunFolderError(path, f"members: expected a list of mappings with a seed, got {shown(members)}")
 
 
 def metrics_csv_text(rows: Iterable[dict[str, Any]], n_groups: int) -> str:
@@ -318,8 +336,12 @@ def check_run_folder(run_dir: Path) -> None:
     """
     run_dir = Path(run_dir)
     done = is_done(run_dir)
-    config = from_dict(read_config(run_dir))
-    n_members = config.n_members
+    data = read_config(run_dir)
+    if data.get("algo") in FLAT_BASELINE_ALGOS:  # read_config checked these two
+        n_members, steps = len(data["members"]), int(data["steps"])
+    else:
+        config = from_dict(data)
+        n_members, steps = config.n_members, config.steps
     rows = read_metrics(run_dir)
     for row in rows:
         if row["member"] >= n_members:
@@ -337,10 +359,10 @@ def check_run_folder(run_dir: Path) -> None:
                                                            f"(one per member), got {len(values)}")
     if done:
         for member in range(n_members):
-            if not any(r["member"] == member and r["env_steps"] >= config.steps for r in rows):
+            if not any(r["member"] == member and r["env_steps"] >= steps for r in rows):
                 raise RunFolderError(run_dir / "metrics.csv", f"truncated: the run is finished (DONE) but "
                                                               f"member {member} has no evaluation at env step "
-                                                              f"{config.steps:,}")
+                                                              f"{steps:,}")
 
 
 @dataclass(frozen=True)

@@ -205,6 +205,8 @@ def register(app: typer.Typer) -> None:
         local = sweep_dir or Path("sweeps") / spec.artefact
         _check_sweep_folder(local, "--sweep-dir")
         _check_results_folder(reproduce_mod.results_folder(results_dir, spec, budget), "--results-dir")
+        if store.procs_dir(local).is_dir():
+            sweep_mod.read_sweep_info(local)  # a garbled sweep.json stops here, before anything is written
         sources = reproduce_mod.result_sources(results_dir, local)
         cov = committed.coverage(plan, sources)
         print_coverage(cov, jobs, cost.measured_speeds(results_dir / "benchmarks" / "throughput.md"))

@@ -128,7 +128,8 @@ def test_sweep_runs_to_completion_asking_each_process_its_memory(slurm: None, tm
     for proc in _procs(out):
         array = recorded_job(proc).split("_")[0]
         script = (out / "submitit" / f"{array}_submission.sh").read_text()
-        asked = int(re.search(r"#SBATCH --mem=(\d+)MB", script).group(1))
+        amount, unit = re.search(r"#SBATCH --mem=(\d+)(MB|GB)", script).groups()
+        asked = int(amount) * (1024 if unit == "GB" else 1)
         expected = memory.estimate(process_config(read_manifest(proc))).request_bytes // memory.MB
         assert asked == expected and asked % 256 == 0
     # a second run finds everything finished and submits nothing
