@@ -210,7 +210,7 @@ def register(app: typer.Typer) -> None:
         sources = reproduce_mod.result_sources(results_dir, local)
         cov = committed.coverage(plan, sources)
         print_coverage(cov, jobs, cost.measured_speeds(results_dir / "benchmarks" / "throughput.md"))
-        trained_in = None
+        trained_in = local if store.procs_dir(local).is_dir() else None
         result = None
         if cov.missing:
             train = yes or backend == "slurm"

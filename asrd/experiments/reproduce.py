@@ -87,7 +87,7 @@ def render(plan: grid.Plan, sweep_dirs: Path | Sequence[Path], out_dir: Path) ->
 
 
 def archive_sweep(plan: grid.Plan, sweep_dir: Path, archive_dir: Path) -> list[Path]:
-    """Copy the processes of a sweep folder that hold runs of ``plan`` into an archive, without checkpoints.
+    """Copy the finished processes of a sweep folder that hold runs of ``plan`` into an archive, without checkpoints.
 
     The archive holds every such run's config, metrics, subgoal records and summary, so the results
     can be rebuilt from it alone. Processes of other artefacts or budgets that share the sweep
@@ -97,7 +97,7 @@ def archive_sweep(plan: grid.Plan, sweep_dir: Path, archive_dir: Path) -> list[P
     if sweep_dir.resolve() == archive_dir.resolve():
         return []
     wanted = {r.run_id for r in plan.runs}
-    procs = sorted({loc.proc.path for rid, loc in store.scan(sweep_dir).items() if rid in wanted})
+    procs = sorted({loc.proc.path for rid, loc in store.scan(sweep_dir).items() if rid in wanted and loc.proc.done})
     store.procs_dir(archive_dir).mkdir(parents=True, exist_ok=True)
     for name in ("spec.yaml", "sweep.json"):
         if (sweep_dir / name).exists():
@@ -133,8 +133,9 @@ def render_artefact(plan: grid.Plan, sources: Sequence[Path], results_dir: Path,
                     trained_in: Path | None = None) -> Rendered:
     """Render ``results/<artefact>/<budget>/`` from the finished runs in ``sources``.
 
-    Runs trained in this call (``trained_in``) are archived into the output's ``sweep/`` first,
-    so that the committed results alone rebuild the outputs.
+    The finished runs of the plan in the local sweep folder (``trained_in``: trained in this call
+    or by an earlier ``asrd sweep``) are archived into the output's ``sweep/`` first, so that the
+    committed results alone rebuild the outputs.
     """
     out_dir = results_folder(results_dir, plan.spec, plan.budget.name)
     archive = out_dir / "sweep"
