@@ -267,14 +267,10 @@ def register(app: typer.Typer) -> None:
         panel_axes = None if panels is None else [] if panels == "none" else panels.split(",")
         if panel_axes and any(a not in plots.AXES for a in panel_axes):
             fail(f"--panels: expected 'none' or axes among {', '.join(plots.AXES)}, got '{panels}'")
-        if not paths:
-            _render_committed("figure4", out)
+        found = _runs_to_plot(paths, out, "figure4", "curves.png")
+        if found is None:
             return
-        out = out or Path("curves.png")
-        _check_figure_file(out)
-        refs = aggregate.discover(paths)
-        if not refs:
-            fail(f"{paths[0]}: runs: expected at least one run, got none")
+        refs, out = found
         text = budget_text or _budget_text_of(refs)
         for f in plots.plot_curves(refs, out.with_suffix(""), title, text, panels=panel_axes, x=x):
             out_console.print(f"wrote {f}")
@@ -292,14 +288,10 @@ def register(app: typer.Typer) -> None:
         """Normalised histograms of subgoal distance per training phase, baseline vs ASRD."""
         if compare not in MEMBER_AXES:
             fail(f"--compare: expected one of {', '.join(MEMBER_AXES)}, got '{compare}'")
-        if not paths:
-            _render_committed("figure5", out)
+        found = _runs_to_plot(paths, out, "figure5", "histograms.png")
+        if found is None:
             return
-        out = out or Path("histograms.png")
-        _check_figure_file(out)
-        refs = aggregate.discover(paths)
-        if not refs:
-            fail(f"{paths[0]}: runs: expected at least one run, got none")
+        refs, out = found
         text = budget_text or _budget_text_of(refs)
         for f in plots.plot_histograms(refs, out.with_suffix(""), title, text, compare=compare, phases=phases):
             out_console.print(f"wrote {f}")
@@ -326,6 +318,21 @@ def register(app: typer.Typer) -> None:
         rendered = reproduce_mod.render(plan, sweep_dir, out_dir)
         for f in rendered.files:
             out_console.print(f"wrote {f}")
+
+
+def _runs_to_plot(paths: Optional[list[Path]], out: Optional[Path], artefact: str,
+                  default_file: str) -> tuple[list[aggregate.MemberRef], Path] | None:
+    """The runs under ``paths`` and the output file; with no paths, ``artefact`` is rendered from
+    the committed runs instead and None is returned."""
+    if not paths:
+        _render_committed(artefact, out)
+        return None
+    out = out or Path(default_file)
+    _check_figure_file(out)
+    refs = aggregate.discover(paths)
+    if not refs:
+        fail(f"{paths[0]}: runs: expected at least one run, got none")
+    return refs, out
 
 
 def _render_committed(artefact: str, out: Optional[Path], budget: Optional[str] = None,
