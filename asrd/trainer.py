@@ -31,7 +31,6 @@ import torch
 
 import envs
 from asrd import runs
-from asrd.allocator import retain_freed_memory
 from asrd.config import RunConfig, buffer_sizes, from_dict
 from asrd.hierarchy import TwoLevels, two_levels
 from asrd.learner import learn
@@ -89,11 +88,13 @@ def _replay_fields(obs_dim: int, act_dim: int) -> dict:
 
 
 class Trainer:
-    """All state of one run: members, both levels' batched SAC, metrics and the run folder."""
+    """All state of one run: members, both levels' batched SAC, metrics and the run folder.
+
+    The process-wide settings (one torch thread, the heap) are the entry point's to set
+    (``asrd.process.configure_training_process``).
+    """
 
     def __init__(self, cfg: RunConfig, run_dir: Path | None = None) -> None:
-        torch.set_num_threads(1)
-        retain_freed_memory()
         self.cfg = cfg
         self.run_dir = None if run_dir is None else Path(run_dir)
         self.view = envs.hierarchy_view(cfg.env)

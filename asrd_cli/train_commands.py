@@ -14,6 +14,7 @@ from rich.table import Table
 import envs
 from asrd import runs
 from asrd.config import ConfigError, parse_override, resolve, validate_quantile
+from asrd.process import configure_training_process
 from asrd.trainer import CheckpointError, load_trainer, read_run_config
 from asrd.trainer import train as run_training
 from asrd_cli.errors import fail
@@ -140,6 +141,7 @@ def register(app: typer.Typer) -> None:
                 for hook in hooks:
                     hook(info)
 
+            configure_training_process()
             if view is None:
                 run_training(cfg, run_dir, progress, warn=console.print)
             else:

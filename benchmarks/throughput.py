@@ -62,12 +62,11 @@ def _category_times(stats: pstats.Stats) -> dict[str, float]:
 
 
 def measure(env: str, algo: str, k: int, window_rounds: int, max_ls: int) -> dict:
-    import torch
-
     from asrd.config import resolve
+    from asrd.process import configure_training_process
     from asrd.trainer import Trainer
 
-    torch.set_num_threads(1)
+    configure_training_process()
     probe = resolve(env, algo)
     overrides = {"steps": 10**9, "test_frequency": 10**9,
                  "low.learning_starts": min(probe.low.learning_starts, max_ls),

@@ -29,8 +29,8 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
-from asrd.allocator import retain_freed_memory  # noqa: E402
 from asrd.config import LevelConfig, resolve  # noqa: E402
+from asrd.process import configure_training_process  # noqa: E402
 from asrd.sac import BatchedSAC  # noqa: E402
 from asrd.trainer import Trainer  # noqa: E402
 from reference import ORIGINAL  # noqa: E402  (benchmarks/reference.py)
@@ -76,8 +76,7 @@ def main() -> None:
     parser.add_argument("--members", nargs="+", type=int, default=[1, 5, 25])
     parser.add_argument("--out", type=Path, default=Path("results/benchmarks/update_cost.md"))
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    retain_freed_memory()
+    configure_training_process()
     lines = ["# Cost of one batched SAC step, and the speed it allows", "",
              f"Rebuilt by `python benchmarks/update_cost.py --members {' '.join(map(str, args.members))}`. "
              "One process, one torch thread, original network and batch sizes. 'step' is one gradient "

@@ -65,9 +65,9 @@ def run_process(proc_dir: str) -> Outcome:
     path = Path(proc_dir)
     t0 = time.time()
     try:
-        import torch
+        from asrd.process import configure_training_process
 
-        torch.set_num_threads(1)
+        configure_training_process()
         with _locked(path / ".lock"):
             from asrd import runs as asrd_runs
 
