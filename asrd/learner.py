@@ -17,7 +17,7 @@ import torch
 
 from asrd.config import LevelConfig
 from asrd.replay import LowLevelReplay, ReplayBuffer
-from asrd.rollout import Member
+from asrd.member import Member
 from asrd.sac import BatchedSAC
 
 

@@ -27,35 +27,11 @@ from typing import Any, Callable
 import numpy as np
 
 from asrd import her
-from asrd.config import MemberConfig, RunConfig
+from asrd.config import RunConfig
 from asrd.hierarchy import TwoLevels
-from asrd.replay import LowLevelReplay, ReplayBuffer
+from asrd.member import Member
 from asrd.sac import BatchedSAC
-from asrd.srd import Criterion, SubgoalThreshold
-
-
-@dataclass
-class Member:
-    """Everything one member owns: its env copies, RNG stream, replay, ASRD buffer and counters."""
-
-    index: int
-    cfg: MemberConfig
-    rng: np.random.Generator
-    env: Any
-    eval_env: Any
-    srd: SubgoalThreshold
-    replay_low: LowLevelReplay
-    replay_top: ReplayBuffer
-    total_step: int = 0
-    last_learn_step: int | None = None
-    train_episodes: int = 0
-    env_seeded: bool = False
-    eval_env_seeded: bool = False
-    subgoal_log: list[tuple] = field(default_factory=list)
-
-    def goal_reached(self, achieved: np.ndarray, desired: np.ndarray) -> np.ndarray:
-        """The env's own success test (with its goal tolerance scale), vectorised."""
-        return np.asarray(self.env.compute_reward(achieved, desired, {})) == 0.0
+from asrd.srd import Criterion
 
 
 @dataclass

@@ -35,7 +35,8 @@ from asrd.config import RunConfig, buffer_sizes, from_dict
 from asrd.hierarchy import TwoLevels, two_levels
 from asrd.learner import learn
 from asrd.replay import LowLevelReplay, ReplayBuffer
-from asrd.rollout import Collector, EpisodeResult, Member
+from asrd.member import Member
+from asrd.rollout import Collector, EpisodeResult
 from asrd.sac import BatchedSAC
 from asrd.srd import Criterion, SubgoalThreshold, make_criterion
 
@@ -44,6 +45,28 @@ ProgressHook = Callable[[dict[str, Any]], None]
 
 class CheckpointError(RuntimeError):
     """No usable checkpoint in a run folder."""
+
+
+CHECKPOINT_LAYOUT = 2
+_FIRST_LAYOUT_MEMBER_LISTS = ("window_train", "finished_eval", "last_eval_wall", "last_eval_steps")
+
+
+def upgraded_checkpoint(state: dict[str, Any]) -> dict[str, Any]:
+    """A checkpoint state in the current layout.
+
+    The first layout (no ``layout`` key) kept four per-member lists beside ``members``:
+    ``window_train``, ``finished_eval``, ``last_eval_wall`` and ``last_eval_steps``, item i
+    belonging to member i. They now live in each member's own state.
+    """
+    layout = state.get("layout", 1)
+    if layout == CHECKPOINT_LAYOUT:
+        return state
+    if layout != 1:
+        raise CheckpointError(f"checkpoint: unknown layout {layout!r} (this asrd writes layout {CHECKPOINT_LAYOUT})")
+    members = [{**ms, **{key: state[key][i] for key in _FIRST_LAYOUT_MEMBER_LISTS}}
+               for i, ms in enumerate(state["members"])]
+    rest = {k: v for k, v in state.items() if k not in _FIRST_LAYOUT_MEMBER_LISTS}
+    return {**rest, "layout": CHECKPOINT_LAYOUT, "members": members}
 
 
 def _git_commit() -> str:
@@ -125,13 +148,9 @@ class Trainer:
         self.collector = Collector(cfg, lv, self.criterion, self.top, self.low)
         self.round = 0
         self.metrics: list[dict[str, Any]] = []
-        self.window_train: list[list[EpisodeResult]] = [[] for _ in range(k)]
-        self.finished_eval = [False] * k
         self.wall_time = 0.0
         self.cpu_time = 0.0  # CPU seconds of this run's processes, summed over resumes
         self.peak_rss_mb = 0.0  # the largest peak RSS of any of them
-        self.last_eval_wall = [0.0] * k
-        self.last_eval_steps = [0] * k
         self._reported_rows = 0
         self._latest_row: dict[int, dict[str, Any]] = {}
 
@@ -148,7 +167,7 @@ class Trainer:
         for r in results:
             member = self.members[r.member]
             member.train_episodes += 1
-            self.window_train[r.member].append(r)
+            member.window_train.append(r)
             trained[r.member] = not r.budget_exhausted
         learn(self.members, trained, self.top, self.low, self.cfg.top, self.cfg.low)
         self.round += 1
@@ -166,9 +185,9 @@ class Trainer:
         rows = []
         for idx, results in evals.items():
             m = self.members[idx]
-            train = self.window_train[idx]
+            train = m.window_train
             dists = [d for r in train for d in r.subgoal_distances]
-            elapsed = max(self.wall_time - self.last_eval_wall[idx], 1e-9)
+            elapsed = max(self.wall_time - m.last_eval_wall, 1e-9)
             row = {
                 "member": idx, "round": self.round, "env_steps": m.total_step, "train_episodes": m.train_episodes,
                 "eval_success": float(np.mean([r.success for r in results])),
@@ -176,15 +195,15 @@ class Trainer:
                 "eval_return": float(np.mean([r.env_return for r in results])),
                 "n_subgoals": float(np.mean([r.n_subgoals for r in results])),
                 "mean_subgoal_distance": float(np.mean(dists)) if dists else float("nan"),
-                "steps_per_s": (m.total_step - self.last_eval_steps[idx]) / elapsed,
+                "steps_per_s": (m.total_step - m.last_eval_steps) / elapsed,
                 "wall_time_s": self.wall_time,
             }
             for j, eps in enumerate(m.srd.epsilon()):
                 row[f"eps_{j}"] = float(eps)
             rows.append(row)
-            self.window_train[idx] = []
-            self.last_eval_wall[idx] = self.wall_time
-            self.last_eval_steps[idx] = m.total_step
+            m.window_train = []
+            m.last_eval_wall = self.wall_time
+            m.last_eval_steps = m.total_step
         return rows
 
     def run(self, progress: ProgressHook | None = None, stop_after_rounds: int | None = None) -> None:
@@ -195,13 +214,13 @@ class Trainer:
         while self.active_members():
             start, cpu_start = time.perf_counter(), time.process_time()
             self.train_round()
-            due = [m for m in self.members if not self.finished_eval[m.index] and
+            due = [m for m in self.members if not m.finished_eval and
                    (m.total_step >= self.cfg.steps or self.round % self.cfg.test_frequency == 0)]
             if due:
                 self.metrics += self._metric_rows(self.evaluate(due))
                 for m in due:
                     if m.total_step >= self.cfg.steps:
-                        self.finished_eval[m.index] = True
+                        m.finished_eval = True
             self.wall_time += time.perf_counter() - start
             self.cpu_time += time.process_time() - cpu_start
             self.peak_rss_mb = max(self.peak_rss_mb, peak_rss_mb())
@@ -269,38 +288,20 @@ class Trainer:
 
     def state_dict(self) -> dict[str, Any]:
         return {
-            "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
+            "layout": CHECKPOINT_LAYOUT, "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
             "cpu_time": self.cpu_time, "peak_rss_mb": self.peak_rss_mb,
             "top": self.top.state_dict(), "low": self.low.state_dict(),
-            "finished_eval": self.finished_eval, "last_eval_wall": self.last_eval_wall,
-            "last_eval_steps": self.last_eval_steps,
-            "window_train": self.window_train,
-            "members": [{
-                "rng": m.rng.bit_generator.state, "total_step": m.total_step, "last_learn_step": m.last_learn_step,
-                "train_episodes": m.train_episodes, "env_seeded": m.env_seeded, "eval_env_seeded": m.eval_env_seeded,
-                "env": m.env.get_state(), "eval_env": m.eval_env.get_state(), "srd": m.srd.state_dict(),
-                "replay_low": m.replay_low.state_dict(), "replay_top": m.replay_top.state_dict(),
-            } for m in self.members],
+            "members": [m.state_dict() for m in self.members],
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
+        state = upgraded_checkpoint(state)
         self.round, self.wall_time, self.metrics = state["round"], state["wall_time"], state["metrics"]
         self.cpu_time, self.peak_rss_mb = state.get("cpu_time", 0.0), state.get("peak_rss_mb", 0.0)
         self.top.load_state_dict(state["top"])
         self.low.load_state_dict(state["low"])
-        self.finished_eval = list(state["finished_eval"])
-        self.last_eval_wall = list(state["last_eval_wall"])
-        self.last_eval_steps = list(state["last_eval_steps"])
-        self.window_train = state["window_train"]
         for m, ms in zip(self.members, state["members"]):
-            m.rng.bit_generator.state = ms["rng"]
-            m.total_step, m.last_learn_step, m.train_episodes = ms["total_step"], ms["last_learn_step"], ms["train_episodes"]
-            m.env_seeded, m.eval_env_seeded = ms["env_seeded"], ms["eval_env_seeded"]
-            m.env.set_state(ms["env"])
-            m.eval_env.set_state(ms["eval_env"])
-            m.srd.load_state_dict(ms["srd"])
-            m.replay_low.load_state_dict(ms["replay_low"])
-            m.replay_top.load_state_dict(ms["replay_top"])
+            m.load_state_dict(ms)
 
     def save_checkpoint(self) -> None:
         """Write subgoal records, metrics and the full state; keep the two newest checkpoints."""

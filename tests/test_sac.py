@@ -17,7 +17,7 @@ import torch.nn.functional as F
 from asrd.config import LevelConfig
 from asrd.learner import burst_sizes, grad_steps
 from asrd.replay import ReplayBuffer
-from asrd.rollout import Member
+from asrd.member import Member
 from asrd.sac import BatchedSAC, RowAdam
 from asrd.srd import SubgoalThreshold
 

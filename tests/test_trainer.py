@@ -98,6 +98,32 @@ def test_resumed_run_equals_uninterrupted_run(tmp_path: Path, algo: str) -> None
     assert runs.read_summary(tmp_path / "straight")["final_success"] == runs.read_summary(tmp_path / "resumed")["final_success"]
 
 
+FIRST_LAYOUT_LISTS = ("window_train", "finished_eval", "last_eval_wall", "last_eval_steps")
+
+
+def first_layout(state: dict) -> dict:
+    """A checkpoint as the first layout wrote it: four per-member lists beside ``members``, no ``layout``."""
+    members = [{k: v for k, v in ms.items() if k not in FIRST_LAYOUT_LISTS} for ms in state["members"]]
+    lists = {key: [ms[key] for ms in state["members"]] for key in FIRST_LAYOUT_LISTS}
+    return {**{k: v for k, v in state.items() if k != "layout"}, "members": members, **lists}
+
+
+def test_checkpoint_of_the_first_layout_resumes_bit_identical(tmp_path: Path) -> None:
+    """Runs of a campaign checkpointed by the first layout resume to the same end as an uninterrupted run."""
+    cfg = resolve("drawbridge", "hac", {**SMALL, "steps": 5000, "checkpoint_every": 3},
+                  [{"seed": 1, "quantile": 0.5, "window": 4}, {"seed": 2}])
+    train(cfg, tmp_path / "straight")
+    interrupted = Trainer(cfg, tmp_path / "resumed")
+    runs.write_config(tmp_path / "resumed", cfg.to_dict())
+    interrupted.run(stop_after_rounds=4)  # checkpoint at round 3, one training episode after an evaluation
+    ref = runs.list_checkpoints(tmp_path / "resumed")[0]
+    old = first_layout(torch.load(ref.path, weights_only=False))
+    assert "layout" not in old and all(len(w) == 1 for w in old["window_train"])
+    torch.save(old, ref.path)
+    train(cfg, tmp_path / "resumed")
+    assert_same(_final_state(tmp_path / "straight"), _final_state(tmp_path / "resumed"))
+
+
 def test_corrupt_latest_checkpoint_falls_back_to_previous(tmp_path: Path) -> None:
     cfg = resolve("drawbridge", "hac", {**SMALL, "steps": 4000}, [{"seed": 1}])
     trainer = Trainer(cfg, tmp_path)
