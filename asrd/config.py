@@ -259,6 +259,9 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
     if budget is None:
         _check(data["algo"] == "hits" and dtm is not None, "top_budget",
                "a budget (null is allowed only for HiTS with an explicit delta_t_max)", budget)
+    low, top = _level(data["low"], "low"), _level(data["top"], "top")
+    _check(data["algo"] != "hits" or low.her_strategy != "episode", "low.her_strategy",
+           "'future' or 'final' for HiTS (timed HER has no 'episode')", low.her_strategy)
     raw_members = data.get("members") or [{"seed": data["seed"]}]
     _check(isinstance(raw_members, (list, tuple)), "members", "a list of member mappings", raw_members)
     members = tuple(member(m, i) for i, m in enumerate(raw_members))
@@ -272,7 +275,7 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         n_test_episodes=int(data["n_test_episodes"]), seed=int(data["seed"]), top_budget=budget,
         child_failure_penalty=float(data["child_failure_penalty"]), delta_t_aux_weight=float(data["delta_t_aux_weight"]),
         testing_fraction=float(data["testing_fraction"]), fully_random_fraction=float(data["fully_random_fraction"]),
-        low=_level(data["low"], "low"), top=_level(data["top"], "top"), members=members,
+        low=low, top=top, members=members,
         low_budget=low_budget, delta_t_max=None if dtm is None else float(dtm),
         deterministic_subgoal_tests=bool(data.get("deterministic_subgoal_tests", False)),
         srd_criterion=crit, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),

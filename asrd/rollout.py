@@ -10,11 +10,12 @@ Per env step, from the top down (the original's forward pass, env step, then bac
 3. **Who ended and why.** The low level ends when its subgoal is reached (HAC) or its time is up
    (HiTS), when its action budget is used (HAC), or when the env episode ends. The top level
    ends when the env goal is reached, when its action budget is used, or when the env ends.
-4. **What each level records** (training only). At a low-level end its subgoal episode is
-   relabeled and stored; the top level registers one transition (child achieved?, the child's
-   achieved goal, test flag), and ASRD gets one sample, the per-group distances between the
-   achieved state and the subgoal (``Criterion.distances``). At a top-level end
-   the env episode's top transitions are relabeled and stored.
+4. **What each level records** (training only). At a low-level end (``_end_subgoal``) its
+   subgoal episode is relabeled and stored; the top level registers one transition (child
+   achieved?, the child's achieved goal, test flag); last, ASRD gets one sample, the per-group
+   distances between the achieved state and the subgoal (``Criterion.distances``), which sets
+   ε for the next subgoal. At a top-level end (``_end_episode``) the env episode's top
+   transitions are relabeled and stored.
 
 A member whose training budget runs out stops at once, mid-episode, as the original does.
 """
@@ -28,7 +29,7 @@ import numpy as np
 
 from asrd import her
 from asrd.config import RunConfig
-from asrd.hierarchy import TwoLevels
+from asrd.levels import TwoLevels
 from asrd.member import Member
 from asrd.sac import BatchedSAC
 from asrd.srd import Criterion
@@ -185,9 +186,10 @@ class Collector:
             s.low_time_left = [s.time_left]
 
     def _env_step(self, s: Running, u: np.ndarray) -> None:
-        lv, member, training = self.levels, s.member, s.training
-        env_action = u * self.act_scale + self.act_mid
-        obs, reward, terminated, truncated, _ = s.env.step(env_action)
+        """One env step of one member: the env steps, the subgoal is tested, then the end of the
+        subgoal and the end of the episode are handled, in that order."""
+        lv, member = self.levels, s.member
+        obs, reward, terminated, truncated, _ = s.env.step(u * self.act_scale + self.act_mid)
         s.obs = obs
         s.ep_step += 1
         s.env_return += float(reward)
@@ -195,12 +197,12 @@ class Collector:
         env_done = bool(terminated or truncated)
         achieved_sub = lv.view.achieved_subgoal(obs["observation"])
         s.n_taken += 1
-        s.time_left -= 1.0
+        s.time_left = lv.time_left_after_step(s.time_left)
         epsilon = member.srd.epsilon()
         distances = self.criterion.distances(achieved_sub, s.subgoal)
         reached_now = bool(np.all(distances < epsilon))  # Criterion.reached, reusing the distances
         child_achieved, low_ended = lv.low_step_end(reached_now, s.n_taken, s.time_left, env_done)
-        if training:
+        if s.training:
             s.low_obs.append(obs["observation"][self.low_idx])
             s.low_actions.append(u)
             s.low_achieved.append(achieved_sub)
@@ -211,30 +213,46 @@ class Collector:
                 return
         if not low_ended:
             return
-        # the low level's episode ended: flush it, then the top level registers its transition
+        self._end_subgoal(s, achieved_sub, distances, epsilon, child_achieved)
+        if lv.top_ended(s.n_subgoals, env_done):
+            self._end_episode(s)
+        else:
+            s.need_subgoal = True
+
+    def _end_subgoal(self, s: Running, achieved_sub: np.ndarray, distances: np.ndarray, epsilon: np.ndarray,
+                     child_achieved: bool) -> None:
+        """The low level's subgoal ended (after ``s.obs``); in training, each level records it.
+
+        The order matters (paper Algorithm 1): the subgoal episode is relabeled with the ε that
+        was in force while it ran (its rewards are fixed now and never recomputed), the top level
+        registers its transition, and the record of the ended subgoal keeps that ε; only then
+        does the ended subgoal's distance enter the ASRD window, which gives ε for the next
+        subgoal. The member's stream draws the low level's HER goals first, then (HiTS) the
+        hindsight action's time.
+        """
+        lv, member = self.levels, s.member
         s.n_subgoals += 1
         s.distances.append(float(np.linalg.norm(achieved_sub - s.subgoal)))
-        if training:
-            ep = her.LowEpisode(np.asarray(s.low_obs), np.clip(np.asarray(s.low_actions), -1, 1),
-                                np.asarray(s.low_achieved), s.subgoal,
-                                np.asarray(s.low_time_left) if lv.timed else None)
-            member.replay_low.add_episode(ep.obs, lv.low_transitions(ep, self.criterion, epsilon, self.cfg, member.rng))
-            s.top_actions.append(s.action)
-            s.top_hindsight.append(lv.hindsight_action(achieved_sub, s.n_taken, member.rng.random() if lv.timed else 0.0))
-            s.top_child_achieved.append(child_achieved)
-            s.top_test_flags.append(s.test_flag)
-            s.top_env_achieved.append(np.asarray(obs["achieved_goal"], np.float64))
-            s.top_obs.append(_top_observation(obs))
-            member.subgoal_log.append((member.total_step, np.abs(achieved_sub - s.subgoal), child_achieved,
-                                       epsilon.copy()))
-            member.srd.record(distances)
-        top_done = env_done or (lv.top_budget is not None and s.n_subgoals >= lv.top_budget)
-        if not top_done:
-            s.need_subgoal = True
+        if not s.training:
             return
+        ep = lv.low_episode(s.low_obs, s.low_actions, s.low_achieved, s.subgoal, s.low_time_left)
+        member.replay_low.add_episode(ep.obs, lv.low_transitions(ep, self.criterion, epsilon, member.rng))
+        s.top_actions.append(s.action)
+        s.top_hindsight.append(lv.hindsight_action(achieved_sub, s.n_taken, member.rng))
+        s.top_child_achieved.append(child_achieved)
+        s.top_test_flags.append(s.test_flag)
+        s.top_env_achieved.append(np.asarray(s.obs["achieved_goal"], np.float64))
+        s.top_obs.append(_top_observation(s.obs))
+        member.subgoal_log.append((member.total_step, np.abs(achieved_sub - s.subgoal), child_achieved,
+                                   epsilon.copy()))
+        member.srd.record(distances)  # ε for the next subgoal
+
+    def _end_episode(self, s: Running) -> None:
+        """The top level ended: the episode is over; in training its top transitions are relabeled and stored."""
         s.done = True
-        if training:
-            ep = her.TopEpisode(np.asarray(s.top_obs), np.asarray(s.top_actions), np.asarray(s.top_hindsight),
-                                np.asarray(s.top_child_achieved, bool), np.asarray(s.top_test_flags, bool),
-                                np.asarray(s.top_env_achieved), np.asarray(obs["desired_goal"], np.float64))
-            member.replay_top.add(lv.top_transitions(ep, member.goal_reached, self.cfg, member.rng))
+        if not s.training:
+            return
+        ep = her.TopEpisode(np.asarray(s.top_obs), np.asarray(s.top_actions), np.asarray(s.top_hindsight),
+                            np.asarray(s.top_child_achieved, bool), np.asarray(s.top_test_flags, bool),
+                            np.asarray(s.top_env_achieved), np.asarray(s.obs["desired_goal"], np.float64))
+        s.member.replay_top.add(self.levels.top_transitions(ep, s.member.goal_reached, s.member.rng))

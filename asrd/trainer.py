@@ -32,7 +32,7 @@ import torch
 import envs
 from asrd import runs
 from asrd.config import RunConfig, buffer_sizes, from_dict
-from asrd.hierarchy import TwoLevels, two_levels
+from asrd.levels import TwoLevels, two_levels
 from asrd.learner import learn
 from asrd.replay import LowLevelReplay, ReplayBuffer
 from asrd.member import Member

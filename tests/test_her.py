@@ -1,4 +1,4 @@
-"""Value tests of asrd.her and asrd.hierarchy: every transition kind the original writes, by value.
+"""Value tests of asrd.her and asrd.levels: every transition kind the original writes, by value.
 
 Episodes are hand-built with values that are exact in binary (multiples of 1/8), so the expected
 "reached" table is written out by hand. Each output row is decoded back to its source index i
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from asrd import her
-from asrd.hierarchy import TwoLevels
+from asrd.levels import TwoLevels
 from asrd.srd import Criterion
 from envs.hierarchy import HierarchyView
 
@@ -294,25 +294,34 @@ def two_levels(timed: bool, low_budget: int = 3) -> TwoLevels:
     )
     return TwoLevels(timed=timed, view=view, env_obs_dim=3, env_goal_dim=1, env_act_low=-np.ones(1),
                      env_act_high=np.ones(1), top_budget=10, low_budget=low_budget,
-                     delta_t_max=DT_MAX if timed else 0.0)
+                     delta_t_max=DT_MAX if timed else 0.0, low_her_strategy="future", low_her_goals=3,
+                     top_her_strategy="future", top_her_goals=3, child_failure_penalty=-10.0,
+                     delta_t_aux_weight=0.0)
 
 
 def test_hindsight_action_hits_time_and_goal() -> None:
-    """τ = convert(e − u) = 2(4 − 0.25)/10 − 1 = −0.25; goal normalised by the box (±2, ±4)."""
+    """τ = convert(e − u) = 2(4 − u)/10 − 1 with u the member stream's next U[0, 1) draw; goal
+    normalised by the box (±2, ±4)."""
     lv = two_levels(timed=True)
-    np.testing.assert_allclose(lv.hindsight_action(np.array([1.0, -2.0]), 4, 0.25), [-0.25, 0.5, -0.5])
+    u = np.random.default_rng(3).random()
+    out = lv.hindsight_action(np.array([1.0, -2.0]), 4, np.random.default_rng(3))
+    np.testing.assert_allclose(out, [2 * (4 - u) / DT_MAX - 1, 0.5, -0.5])
 
 
 def test_hindsight_action_clipped_to_unit_box() -> None:
-    """An achieved goal outside the box and e − u > Δt_max are clipped to [−1, 1]."""
+    """An achieved goal outside the box, e − u > Δt_max and e − u < 0 are clipped to [−1, 1]."""
     lv = two_levels(timed=True)
-    np.testing.assert_allclose(lv.hindsight_action(np.array([3.0, -8.0]), 12, 0.0), [1.0, 1.0, -1.0])
-    np.testing.assert_allclose(lv.hindsight_action(np.array([0.0, 0.0]), 0, 0.5), [-1.0, 0.0, 0.0])
+    rng = np.random.default_rng(0)
+    np.testing.assert_allclose(lv.hindsight_action(np.array([3.0, -8.0]), 12, rng), [1.0, 1.0, -1.0])
+    np.testing.assert_allclose(lv.hindsight_action(np.array([0.0, 0.0]), 0, rng), [-1.0, 0.0, 0.0])
 
 
-def test_hindsight_action_hac_has_no_time() -> None:
+def test_hindsight_action_hac_has_no_time_and_draws_nothing() -> None:
     lv = two_levels(timed=False)
-    np.testing.assert_allclose(lv.hindsight_action(np.array([1.0, 6.0]), 4, 0.0), [0.5, 1.0])
+    rng = np.random.default_rng(0)
+    before = rng.bit_generator.state
+    np.testing.assert_allclose(lv.hindsight_action(np.array([1.0, 6.0]), 4, rng), [0.5, 1.0])
+    assert rng.bit_generator.state == before
 
 
 def test_subgoal_from_action() -> None:
@@ -331,6 +340,13 @@ def test_low_observation_time_left() -> None:
     np.testing.assert_allclose(obs, [-0.5, 0.5, 0.25, 7.0, 9.0])
     obs = two_levels(timed=False).low_observation(np.array([0.5, 0.25]), np.array([7.0, 8.0, 9.0]), 2.5)
     np.testing.assert_allclose(obs, [0.5, 0.25, 7.0, 9.0])
+
+
+def test_subgoal_time_runs_down_only_in_hits_and_the_top_level_ends_at_its_budget() -> None:
+    assert two_levels(timed=True).time_left_after_step(2.5) == 1.5
+    assert two_levels(timed=False).time_left_after_step(0.0) == 0.0
+    lv = two_levels(timed=False)  # top budget 10
+    assert not lv.top_ended(9, False) and lv.top_ended(10, False) and lv.top_ended(1, True)
 
 
 def test_low_step_end_hits() -> None:

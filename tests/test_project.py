@@ -46,6 +46,7 @@ def _asrd(*args: str):
     (["train", "--srd-multiplier", "-2"], "srd_multiplier"),
     (["train", "--goal-tolerance-scale", "0"], "goal_tolerance_scale"),
     (["train", "--algo", "ddpg"], "algo"),
+    (["train", "--algo", "hits", "--set", "low.her_strategy=episode"], "low.her_strategy"),
     (["evaluate", "/nonexistent/run"], "run_dir"),
 ])
 def test_cli_bad_input_gives_one_line_error_naming_the_field(args: list[str], field: str) -> None:

@@ -1,5 +1,6 @@
-"""Where HAC and HiTS differ: the shape of the top action, the low level's observation and its
-end-of-step test, and which low-level transitions are written.
+"""The level rules of both hierarchies, and every place where HAC and HiTS differ: the shape of
+the top action, the low level's time, observation and end-of-step test, the hindsight action,
+and which transitions each level writes.
 
 Both graphs have two levels. The top level is an HAC level on the env goal in both. The low level:
 - HAC: pursues a subgoal g; the subgoal counts as reached as soon as every norm-group distance is
@@ -8,7 +9,8 @@ Both graphs have two levels. The top level is an HAC level on the env goal in bo
 - HiTS: pursues a timed subgoal (g, τ) with τ ∈ [−1, 1] and τ_steps = (τ + 1)/2 · Δt_max; it sees
   the time left, 2(τ_steps − elapsed)/Δt_max − 1, and ends when the time left is ≤ 0; only then is
   the subgoal judged. Reward 1 if reached at the deadline else 0; done = time up.
-Both also end when the env episode ends.
+Both also end when the env episode ends. The HER parameters of both levels are fixed when the
+levels are built (``two_levels``).
 """
 
 from __future__ import annotations
@@ -36,6 +38,12 @@ class TwoLevels:
     top_budget: int | None
     low_budget: int
     delta_t_max: float
+    low_her_strategy: str
+    low_her_goals: int
+    top_her_strategy: str
+    top_her_goals: int
+    child_failure_penalty: float
+    delta_t_aux_weight: float
 
     @property
     def subgoal_dim(self) -> int:
@@ -67,18 +75,27 @@ class TwoLevels:
         tau_steps = (float(action[0]) + 1.0) / 2.0 * self.delta_t_max if self.timed else 0.0
         return goal, tau_steps
 
-    def hindsight_action(self, achieved: np.ndarray, steps_run: int, u: float) -> np.ndarray:
+    def hindsight_action(self, achieved: np.ndarray, steps_run: int, rng: np.random.Generator) -> np.ndarray:
         """The child's achieved (goal[, time]) as a normalised top action, clipped to [−1, 1].
 
-        HiTS' achieved time is convert(e − u) with e the env steps the child ran, u ~ U[0, 1).
+        HiTS' achieved time is convert(e − u) with e the env steps the child ran and u ~ U[0, 1)
+        drawn from ``rng``; HAC draws nothing.
         """
         lo, hi = self.view.subgoal_low, self.view.subgoal_high
         g = (achieved - (hi + lo) / 2) / ((hi - lo) / 2)
         if self.timed:
-            g = np.concatenate([[her.convert_time(steps_run - u, self.delta_t_max)], g])
+            g = np.concatenate([[her.convert_time(steps_run - rng.random(), self.delta_t_max)], g])
         return np.clip(g, -1.0, 1.0)
 
+    def top_ended(self, n_subgoals: int, env_done: bool) -> bool:
+        """The top level ends when the env episode ends or its action budget is used."""
+        return env_done or (self.top_budget is not None and n_subgoals >= self.top_budget)
+
     # ----- the low level -----
+
+    def time_left_after_step(self, time_left: float) -> float:
+        """HiTS: one env step less of the subgoal's time; an HAC subgoal has no time (0)."""
+        return time_left - 1.0 if self.timed else 0.0
 
     def low_observation(self, subgoal: np.ndarray, env_obs: np.ndarray, time_left: float) -> np.ndarray:
         partial = env_obs[list(self.view.low_obs_indices)]
@@ -97,19 +114,23 @@ class TwoLevels:
             return reached_now and time_up, time_up or env_done
         return reached_now, reached_now or n_taken >= self.low_budget or env_done
 
-    def low_transitions(self, ep: her.LowEpisode, criterion: Criterion, epsilon: np.ndarray, cfg: RunConfig,
-                        rng: np.random.Generator) -> dict[str, np.ndarray]:
-        lvl = cfg.low
-        if self.timed:
-            return her.hits_low_transitions(ep, criterion, epsilon, lvl.her_strategy, lvl.n_hindsight_goals,
-                                            rng, self.delta_t_max)
-        return her.hac_low_transitions(ep, criterion, epsilon, lvl.her_strategy, lvl.n_hindsight_goals, rng)
+    def low_episode(self, obs: list, actions: list, achieved: list, subgoal: np.ndarray,
+                    time_left: list) -> her.LowEpisode:
+        """One subgoal episode of the low level; only HiTS keeps its time left."""
+        return her.LowEpisode(np.asarray(obs), np.clip(np.asarray(actions), -1, 1), np.asarray(achieved), subgoal,
+                              np.asarray(time_left) if self.timed else None)
 
-    def top_transitions(self, ep: her.TopEpisode, goal_reached: her.GoalTest, cfg: RunConfig,
+    def low_transitions(self, ep: her.LowEpisode, criterion: Criterion, epsilon: np.ndarray,
                         rng: np.random.Generator) -> dict[str, np.ndarray]:
-        lvl = cfg.top
-        return her.top_transitions(ep, goal_reached, lvl.her_strategy, lvl.n_hindsight_goals, rng,
-                                   cfg.child_failure_penalty, cfg.delta_t_aux_weight, timed=self.timed)
+        if self.timed:
+            return her.hits_low_transitions(ep, criterion, epsilon, self.low_her_strategy, self.low_her_goals,
+                                            rng, self.delta_t_max)
+        return her.hac_low_transitions(ep, criterion, epsilon, self.low_her_strategy, self.low_her_goals, rng)
+
+    def top_transitions(self, ep: her.TopEpisode, goal_reached: her.GoalTest,
+                        rng: np.random.Generator) -> dict[str, np.ndarray]:
+        return her.top_transitions(ep, goal_reached, self.top_her_strategy, self.top_her_goals, rng,
+                                   self.child_failure_penalty, self.delta_t_aux_weight, timed=self.timed)
 
 
 def two_levels(cfg: RunConfig, view: HierarchyView, env) -> TwoLevels:
@@ -123,4 +144,7 @@ def two_levels(cfg: RunConfig, view: HierarchyView, env) -> TwoLevels:
         top_budget=cfg.top_budget,
         low_budget=low_budget(cfg) if cfg.top_budget is not None or cfg.low_budget is not None else 0,
         delta_t_max=delta_t_max(cfg) if timed else 0.0,
+        low_her_strategy=cfg.low.her_strategy, low_her_goals=cfg.low.n_hindsight_goals,
+        top_her_strategy=cfg.top.her_strategy, top_her_goals=cfg.top.n_hindsight_goals,
+        child_failure_penalty=cfg.child_failure_penalty, delta_t_aux_weight=cfg.delta_t_aux_weight,
     )
