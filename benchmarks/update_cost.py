@@ -26,7 +26,6 @@ import argparse  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
 from asrd.config import LevelConfig, resolve  # noqa: E402

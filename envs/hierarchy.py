@@ -14,7 +14,6 @@ Conventions (they follow how the original framework flattens observations):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -69,22 +68,3 @@ class HierarchyView:
     @property
     def n_groups(self) -> int:
         return len(self.norm_groups)
-
-    def low_budget(self, algo: str = "hac") -> int:
-        """HAC low-level action budget: L / top budget, rounded up (the original tests ``n ≥ budget``)."""
-        top = self.top_budget[algo]
-        if top is None:
-            raise ValueError(f"{self.name}: an unlimited top budget gives no derived low-level budget")
-        return math.ceil(self.episode_length / top - 1e-9)
-
-    def delta_t_max(self, algo: str = "hits") -> float:
-        """HiTS Δt_max in env steps: L / top budget (a float, e.g. 1000/22 for Pendulum)."""
-        top = self.top_budget[algo]
-        if top is None:
-            raise ValueError(f"{self.name}: an unlimited top budget needs an explicit delta_t_max")
-        return self.episode_length / top
-
-    def group_distances(self, achieved: np.ndarray, subgoal: np.ndarray) -> np.ndarray:
-        """Per-group L2 distances ``(..., n_groups)``; equals |Δ| per dimension for 1-D groups."""
-        diff = np.asarray(achieved, dtype=np.float64) - np.asarray(subgoal, dtype=np.float64)
-        return np.stack([np.linalg.norm(diff[..., list(g)], axis=-1) for g in self.norm_groups], axis=-1)

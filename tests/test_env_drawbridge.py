@@ -8,6 +8,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs
+from asrd.config import delta_t_max, low_budget, resolve
+from asrd.srd import make_criterion
 from envs.checks import drawbridge as checks
 from envs.drawbridge import HIERARCHY, DrawbridgeEnv
 
@@ -76,7 +78,7 @@ def test_hierarchy_view():
     assert HIERARCHY.low_obs_indices == (0, 1, 2, 3)
     assert HIERARCHY.top_budget == {"hac": 5, "hits": 5}
     np.testing.assert_array_equal(HIERARCHY.epsilon0, [0.1, 0.05, 0.2])
-    assert HIERARCHY.low_budget("hac") == 200 and HIERARCHY.delta_t_max("hits") == 200
+    assert low_budget(resolve("drawbridge", "hac")) == 200 and delta_t_max(resolve("drawbridge", "hits")) == 200
     obs = np.array([[0.1, 0.2, 0.3, 0.4], [-1.0, 1.0, -1.0, 1.0], [0.0, 1.5, -2.0, 3.0]])
     sub = HIERARCHY.achieved_subgoal(obs)
     # sorted keys: sails_unfurled, ship_pos, ship_vel; no wrapping or clipping, a copy
@@ -84,7 +86,7 @@ def test_hierarchy_view():
     sub[0, 0] = 99.0
     assert obs[0, 1] == 0.2
     assert HIERARCHY.achieved_subgoal(obs[0]).shape == (3,)
-    d = HIERARCHY.group_distances(np.array([0.0, 0.0, 0.0]), np.array([0.05, -0.04, 0.3]))
+    d = make_criterion(HIERARCHY).distances(np.array([0.0, 0.0, 0.0]), np.array([0.05, -0.04, 0.3]))
     np.testing.assert_allclose(d, [0.05, 0.04, 0.3])
 
 

@@ -12,6 +12,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs
+from asrd.config import delta_t_max, low_budget, resolve
 from envs.checks import pendulum as checks
 from envs.pendulum import ANGLE_TOL, HIERARCHY, PendulumEnv, wrap_angle
 
@@ -75,8 +76,8 @@ def test_episode_truncates_at_1000():
 def test_hierarchy_mapping_and_edge_cases():
     assert HIERARCHY.low_obs_indices == (0, 1, 2)
     assert HIERARCHY.top_budget == {"hac": 27, "hits": 22}
-    assert HIERARCHY.low_budget("hac") == 38
-    assert HIERARCHY.delta_t_max("hits") == pytest.approx(1000 / 22)
+    assert low_budget(resolve("pendulum", "hac")) == 38
+    assert delta_t_max(resolve("pendulum", "hits")) == pytest.approx(1000 / 22)
     np.testing.assert_array_equal(HIERARCHY.epsilon0, [0.16580627893946132, 0.6])
     obs = np.array([
         [math.cos(0.3), math.sin(0.3), 2.0],

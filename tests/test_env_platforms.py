@@ -10,6 +10,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs
+from asrd.config import delta_t_max, low_budget, resolve
+from asrd.srd import make_criterion
 from envs.checks import platforms as checks
 from envs.platforms import HIERARCHY, MAX_ACT_TIME, PlatformsEnv
 
@@ -130,14 +132,14 @@ def test_hierarchy_view():
     assert HIERARCHY.norm_groups == ((0, 1), (2, 3))
     np.testing.assert_array_equal(HIERARCHY.epsilon0, [0.05, 0.2])
     assert HIERARCHY.top_budget == {"hac": 10, "hits": 10}
-    assert HIERARCHY.low_budget("hac") == 50 and HIERARCHY.delta_t_max("hits") == 50
+    assert low_budget(resolve("platforms", "hac")) == 50 and delta_t_max(resolve("platforms", "hits")) == 50
     obs = np.arange(26, dtype=float).reshape(2, 13) / 10.0 - 1.0
     obs[1, 11] = 5.0  # out-of-range values are passed through (no clipping in the original)
     sub = HIERARCHY.achieved_subgoal(obs)
     np.testing.assert_array_equal(sub, obs[:, 9:13])
     sub[0, 0] = 99.0
     assert obs[0, 9] != 99.0
-    d = HIERARCHY.group_distances(np.zeros(4), np.array([0.03, 0.04, 0.12, 0.16]))
+    d = make_criterion(HIERARCHY).distances(np.zeros(4), np.array([0.03, 0.04, 0.12, 0.16]))
     np.testing.assert_allclose(d, [0.05, 0.2])
 
 

@@ -12,6 +12,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs  # noqa: F401  (registers the asrd/ ids)
+from asrd.config import delta_t_max, low_budget, resolve
 from envs.checks import ur5_reacher as checks
 from envs.ur5_reacher import (HIERARCHY, JOINT_TOL, UR5ReacherEnv, bound_angle, goal_is_valid, joint_points,
                               wrist_height)
@@ -108,7 +109,7 @@ def test_episode_truncates_at_600():
 def test_hierarchy_mapping_and_edge_cases():
     assert HIERARCHY.low_obs_indices == (0, 1, 2, 3, 4, 5)
     assert HIERARCHY.top_budget == {"hac": 24, "hits": 24}
-    assert HIERARCHY.low_budget("hac") == 25 and HIERARCHY.delta_t_max("hits") == 25
+    assert low_budget(resolve("ur5reacher", "hac")) == 25 and delta_t_max(resolve("ur5reacher", "hits")) == 25
     np.testing.assert_array_equal(HIERARCHY.epsilon0, [0.174532925] * 3 + [2.0] * 3)
     np.testing.assert_allclose(HIERARCHY.subgoal_high, [2 * math.pi] * 3 + [4.0] * 3)
     obs = np.array([

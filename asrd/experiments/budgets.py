@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable
 
 MEMBER_AXES = ("quantile", "srd_multiplier", "window", "goal_tolerance_scale")
-RESTRICT_AXES = ("env", "algo") + MEMBER_AXES
+AXES = ("env", "algo") + MEMBER_AXES  # the grid axes of every spec
 BUDGET_FIELDS = ("description", "steps", "steps_scale", "seeds", "restrict", "overrides", "members_per_process")
 
 
@@ -128,8 +128,8 @@ def parse_budget(name: str, data: Any, prefix: str, suggest: Callable[[str, list
         raise BudgetError(f"{prefix}.restrict", "a mapping of grid axis to a list of values", restrict)
     parsed: dict[str, tuple[Any, ...]] = {}
     for axis, values in restrict.items():
-        if axis not in RESTRICT_AXES:
-            raise BudgetError(f"{prefix}.restrict.{axis}", f"one of {', '.join(RESTRICT_AXES)}{suggest(str(axis), list(RESTRICT_AXES))}", axis)
+        if axis not in AXES:
+            raise BudgetError(f"{prefix}.restrict.{axis}", f"one of {', '.join(AXES)}{suggest(str(axis), list(AXES))}", axis)
         if not isinstance(values, list) or not values:
             raise BudgetError(f"{prefix}.restrict.{axis}", "a non-empty list of values", values)
         parsed[axis] = tuple(values)

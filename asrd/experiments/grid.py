@@ -20,7 +20,7 @@ from typing import Any
 
 from asrd import config as asrd_config
 from asrd.experiments.budgets import MEMBER_AXES, Budget
-from asrd.experiments.spec import AXES, Spec, cell_key
+from asrd.experiments.spec import AXES, Spec
 
 ID_LENGTH = 12
 
@@ -194,10 +194,6 @@ def group(runs: list[Run] | tuple[Run, ...], members_per_process: int) -> list[P
             chunk = tuple(members[i:i + size])
             out.append(Process(env=chunk[0].env, algo=chunk[0].algo, overrides=chunk[0].overrides, runs=chunk))
     return out
-
-
-def cell_of(spec: Spec, run: Run) -> tuple[Any, ...]:
-    return cell_key(spec, run.cell)
 
 
 __all__ = ["AXES", "Plan", "Process", "Run", "expand", "group", "run_id", "budget_seeds"]

@@ -18,10 +18,9 @@ import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
 from asrd.experiments.aggregate import CellResult, MemberRef  # noqa: E402
-from asrd.experiments.budgets import MEMBER_AXES  # noqa: E402
+from asrd.experiments.budgets import AXES  # noqa: E402
 from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
 
-AXES = ("env", "algo") + MEMBER_AXES
 CURVE_POINTS = 60
 CURVE_RESAMPLES = 2000
 

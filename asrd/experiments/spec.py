@@ -42,9 +42,8 @@ import yaml
 import envs
 from asrd import config as asrd_config
 from asrd.experiments import budgets as budgets_mod
-from asrd.experiments.budgets import MEMBER_AXES, Budget, BudgetError
+from asrd.experiments.budgets import AXES, Budget, BudgetError
 
-AXES = ("env", "algo") + MEMBER_AXES
 TOP_KEYS = ("artefact", "title", "paper_ref", "seeds", "overrides", "blocks", "render", "reported", "budgets", "notes")
 REQUIRED_TOP = ("artefact", "title", "seeds", "blocks", "render")
 RENDER_KINDS = ("table", "curves", "histograms")
