@@ -277,33 +277,55 @@ class BatchedSAC:
             self.alpha = self.log_alpha.exp()
 
     def _step(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor, noise_now: torch.Tensor) -> None:
-        """The gradient step of every member of this batch (see ``update``).
+        """The gradient step of every member of this batch (see ``update``), in the original order:
+        the critics, the actor with the just-updated critics, α, then the Polyak update of the
+        target critics."""
+        self.critic_opt.step(self.critic_grad(batch, noise_next))
+        grad_actor, log_prob = self.actor_grad(batch["obs"], noise_now)
+        self.actor_opt.step(grad_actor)
+        self._numpy_actor = None
+        if self.alpha_opt is not None:
+            self.alpha_opt.step(self.alpha_grad(log_prob))
+            self.alpha = self.log_alpha.exp()
+        self.critic_target.lerp_(self.critic.flat, self.cfg.tau)
 
-        Gradients are computed by a hand-written backward pass (``nets.mlp_backward``), which gives
-        the same values as autograd on these losses with far fewer operations.
+    # The three gradients, by a hand-written backward pass (``nets.mlp_backward``) that gives the
+    # same values as autograd on these losses with far fewer operations. Each loss is a sum over
+    # members of the member's own batch mean, so each member's rows get only its own gradient.
+
+    def critic_grad(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor) -> torch.Tensor:
+        """∂/∂θ of Σ_c mean_b (Q_c(s, a) − y)² for both critics of every member, ``(2K, P)``.
+
+        y = r + γ(1 − done)(min_c Q′_c(s′, a′) − α log π(a′|s′)), a′ sampled from the current
+        actor, is a constant. ∂L/∂Q_c = 2(Q_c − y)/B; with ``force_negative``, Q = log sigmoid(z)
+        and ∂Q/∂z = sigmoid(−z).
         """
-        cfg, k, n_act = self.cfg, self.k, self.act_dim
+        cfg = self.cfg
         obs, act, rew, done, obs_next = batch["obs"], batch["act"], batch["rew"], batch["done"], batch["obs_next"]
-        batch_size = obs.shape[1]
-        actor_p, critic_p, critic_t = self.actor.views(), self.critic.views(), self.critic.transposed_weights()
-
-        # target: y = r + γ(1 − done)(min Q′(s′, a′) − α log π(a′|s′)), a′ sampled from the current actor
-        a_next, logp_next = self._sample(obs_next, noise_next, actor_p)
+        a_next, logp_next = self._sample(obs_next, noise_next, self.actor.views())
         q_next = self._q(obs_next, a_next, self.critic.views(self.critic_target)).min(dim=1).values
         target = rew + cfg.gamma * (1.0 - done) * (q_next - self.alpha * logp_next)
-
-        # critics: Σ over both critics of mean (Q − y)²
-        z, inputs = mlp_forward_cached(critic_p, self._critic_input(obs, act))
+        z, inputs = mlp_forward_cached(self.critic.views(), self._critic_input(obs, act))
         z = z.squeeze(-1)
         q = F.logsigmoid(z) if cfg.force_negative else z
-        dz = (2.0 / batch_size) * (q - target.repeat_interleave(2, dim=0))
+        dz = (2.0 / obs.shape[1]) * (q - target.repeat_interleave(2, dim=0))
         if cfg.force_negative:
             dz = dz * torch.sigmoid(-z)
-        grad_critic = self.critic.flatten_grads(mlp_backward(critic_t, inputs, dz.unsqueeze(-1))[0])
-        self.critic_opt.step(grad_critic)
+        return self.critic.flatten_grads(mlp_backward(self.critic.transposed_weights(), inputs, dz.unsqueeze(-1))[0])
 
-        # actor: mean(α log π(ã|s) − min Q(s, ã)) with the just-updated critics
-        out, actor_inputs = mlp_forward_cached(actor_p, obs)
+    def actor_grad(self, obs: torch.Tensor, noise_now: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """∂/∂φ of mean_b(α log π(ã|s) − min_c Q_c(s, ã)) for every member's actor, ``(K, P)``, and
+        log π(ã|s) where α is tuned (else None).
+
+        ã = tanh(x) with x = μ + σ·ε, ε the given noise (reparameterised). With t = tanh(x):
+        ∂L/∂t = −∂Q_min/∂a / B + (α/B) · 2t / (1 − t² + ε_f32), the second term from
+        −log(1 − t² + ε_f32); ∂t/∂x = 1 − t². ∂x/∂μ = 1; ∂x/∂σ = ε, and −log σ adds −α/(Bσ);
+        σ = exp(s) gives ∂σ/∂s = exp(s). The clamps of μ and σ pass gradient only inside their
+        ranges (bounds included), and the min passes it to the smaller critic (the first on a tie).
+        """
+        k, n_act, batch_size = self.k, self.act_dim, obs.shape[1]
+        critic_p, critic_t = self.critic.views(), self.critic.transposed_weights()
+        out, actor_inputs = mlp_forward_cached(self.actor.views(), obs)
         mu_raw, s_raw = out[..., :n_act], out[..., n_act:]
         mu = mu_raw.clamp(-MU_CLAMP, MU_CLAMP)
         s_exp = s_raw.exp()
@@ -312,10 +334,10 @@ class BatchedSAC:
         one_minus = 1 - tanh_x * tanh_x + TANH_EPS
         zq, q_inputs = mlp_forward_cached(critic_p, self._critic_input(obs, tanh_x.clamp(-1.0, 1.0)))
         zq = zq.squeeze(-1)
-        qa = (F.logsigmoid(zq) if cfg.force_negative else zq).view(k, 2, batch_size)
+        qa = (F.logsigmoid(zq) if self.cfg.force_negative else zq).view(k, 2, batch_size)
         first = qa[:, 0] <= qa[:, 1]
         dq = torch.stack([first, ~first], dim=1).to(zq.dtype).mul_(-1.0 / batch_size).view(2 * k, batch_size)
-        if cfg.force_negative:
+        if self.cfg.force_negative:
             dq = dq * torch.sigmoid(-zq)
         _, d_action = mlp_backward(critic_t, q_inputs, dq.unsqueeze(-1), slice(self.obs_dim, self.obs_dim + n_act),
                                    param_grads=False)
@@ -325,20 +347,16 @@ class BatchedSAC:
         d_mu = d_x * ((mu_raw >= -MU_CLAMP) & (mu_raw <= MU_CLAMP))
         d_sigma = d_x * noise_now - alpha_b / sigma
         d_s = d_sigma * s_exp * ((s_exp >= SIGMA_MIN) & (s_exp <= SIGMA_MAX))
-        grad_actor = self.actor.flatten_grads(mlp_backward(self.actor.transposed_weights(), actor_inputs,
-                                                            torch.cat([d_mu, d_s], dim=-1))[0])
-        self.actor_opt.step(grad_actor)
-        self._numpy_actor = None
+        grad = self.actor.flatten_grads(mlp_backward(self.actor.transposed_weights(), actor_inputs,
+                                                      torch.cat([d_mu, d_s], dim=-1))[0])
+        if self.alpha_opt is None:
+            return grad, None
+        log_prob = (-0.5 * noise_now * noise_now - sigma.log() - LOG_SQRT_2PI).sum(-1) - one_minus.log().sum(-1)
+        return grad, log_prob
 
-        # α: loss −mean(log α · (log π + H_target)), log π detached
-        if self.alpha_opt is not None:
-            logp = (-0.5 * noise_now * noise_now - sigma.log() - LOG_SQRT_2PI).sum(-1) - one_minus.log().sum(-1)
-            grad_alpha = -(logp + self.target_entropy).mean(dim=-1, keepdim=True)
-            self.alpha_opt.step(grad_alpha)
-            self.alpha = self.log_alpha.exp()
-
-        # Polyak averaging of the target critics, once per gradient step
-        self.critic_target.lerp_(self.critic.flat, cfg.tau)
+    def alpha_grad(self, log_prob: torch.Tensor) -> torch.Tensor:
+        """∂/∂log α of −mean_b(log α · (log π + H_target)), log π held constant, ``(K, 1)``."""
+        return -(log_prob + self.target_entropy).mean(dim=-1, keepdim=True)
 
     # ----- checkpointing -----
 

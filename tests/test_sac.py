@@ -1,8 +1,10 @@
 """Value tests of asrd.sac and asrd.learner.grad_steps against the SAC the original runs used.
 
-The SAC step is compared with an independent reference written with plain torch tensors and
-torch.optim.Adam, in the original order (critic 1 and 2 on MSE, then the actor with the
-just-updated critics, then α, then Polyak once per gradient step).
+Each gradient of the hand-written backward pass (critics, actor, α, and ``mlp_backward``) is
+compared with ``torch.autograd.grad`` on the same inputs. The whole SAC step is compared with an
+independent reference written with plain torch tensors and torch.optim.Adam, in the original
+order (critic 1 and 2 on MSE, then the actor with the just-updated critics, then α, then Polyak
+once per gradient step).
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ from asrd.config import LevelConfig
 from asrd.learner import burst_sizes, grad_steps
 from asrd.replay import ReplayBuffer
 from asrd.member import Member
-from asrd.sac import BatchedSAC, RowAdam
+from asrd.nets import init_mlp, mlp_backward, mlp_forward_cached
+from asrd.sac import BatchedSAC, FlatParams, RowAdam
 from asrd.srd import SubgoalThreshold
 
 OBS_DIM, ACT_DIM, BATCH = 5, 2, 16
@@ -243,6 +246,121 @@ def test_sac_step_matches_reference(alpha, force_negative: bool) -> None:
         for mine, theirs in zip(sac.critic.views(sac.critic_target), ref.targets[c]):
             torch.testing.assert_close(mine[c], theirs, **tol)
     torch.testing.assert_close(sac.alpha.flatten(), ref.alpha.flatten(), **tol)
+
+
+# =====================================================================================
+# The hand-written backward pass against autograd on the same inputs (no optimiser step)
+# =====================================================================================
+
+K3, HIDDEN3 = 3, (8, 8, 8)
+
+
+def _clamping_sac(force_negative: bool) -> BatchedSAC:
+    """K = 3 members, three hidden layers, α tuned; last-layer biases push some μ beyond ±3 and some
+    σ beyond [1e−3, 6], so both clamps act on some rows and not on others."""
+    sac = BatchedSAC(K3, OBS_DIM, ACT_DIM, level_cfg(alpha=(-2.0, 0.3, 3e-3), force_negative=force_negative,
+                                                     hidden=HIDDEN3), gens(21, 22, 23))
+    with torch.no_grad():
+        bias = sac.actor.views()[-1]
+        bias[0, 0, 0] += 3.5    # member 0: μ_0 mostly above 3
+        bias[1, 0, 1] -= 3.5    # member 1: μ_1 mostly below −3
+        bias[1, 0, ACT_DIM] -= 7.5   # member 1: σ_0 = exp(s) mostly below 1e−3
+        bias[2, 0, ACT_DIM + 1] += 2.2   # member 2: σ_1 mostly above 6
+    sac._numpy_actor = None
+    return sac
+
+
+def _batch_k3(seed: int) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.Tensor]:
+    return stack_members([make_batch(1, seed + i) for i in range(K3)])
+
+
+def _q_both(params: list[torch.Tensor], obs: torch.Tensor, act: torch.Tensor, force_negative: bool) -> torch.Tensor:
+    """Both critics of every member, ``(K, 2, B)``: member k's critics are rows 2k and 2k + 1."""
+    z = _ref_mlp(params, torch.cat([obs, act], -1).repeat_interleave(2, dim=0)).squeeze(-1)
+    q = -F.softplus(-z) if force_negative else z
+    return q.view(obs.shape[0], 2, -1)
+
+
+def _policy(params: list[torch.Tensor], obs: torch.Tensor, noise: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    out = _ref_mlp(params, obs)
+    mu = out[..., :ACT_DIM].clamp(-3.0, 3.0)
+    sigma = out[..., ACT_DIM:].exp().clamp(1e-3, 6.0)
+    x = mu + sigma * noise
+    a = torch.tanh(x)
+    logp = torch.distributions.Normal(mu, sigma).log_prob(x).sum(-1) - torch.log(
+        1 - a.pow(2) + np.finfo(np.float32).eps).sum(-1)
+    return a.clamp(-1, 1), logp
+
+
+def _leaves(params: list[torch.Tensor]) -> list[torch.Tensor]:
+    return [p.detach().clone().requires_grad_(True) for p in params]
+
+
+def _assert_grads(flat: FlatParams, mine: torch.Tensor, theirs: list[torch.Tensor]) -> None:
+    """Each parameter's gradient within float32 rounding of autograd's (1e−4 of the block's largest entry)."""
+    for got, expected in zip(flat.views(mine), theirs):
+        scale = float(expected.abs().max())
+        assert scale > 0
+        torch.testing.assert_close(got, expected.reshape(got.shape), rtol=1e-4, atol=1e-4 * scale)
+
+
+def test_the_clamps_act_on_some_rows_and_not_on_others() -> None:
+    """Precondition of the gradient tests below: each clamp is active somewhere and inactive somewhere."""
+    sac = _clamping_sac(True)
+    out = _ref_mlp(list(sac.actor.views()), _batch_k3(0)[0]["obs"])
+    mu_raw, sigma_raw = out[..., :ACT_DIM], out[..., ACT_DIM:].exp()
+    for outside in (mu_raw > 3, mu_raw < -3, sigma_raw < 1e-3, sigma_raw > 6):
+        assert outside.any() and not outside.all()
+
+
+@pytest.mark.parametrize("force_negative", [True, False])
+def test_critic_grad_equals_autograd(force_negative: bool) -> None:
+    sac = _clamping_sac(force_negative)
+    batch, noise_next, _ = _batch_k3(10)
+    critic = _leaves(sac.critic.views())
+    with torch.no_grad():
+        a_next, logp_next = _policy(list(sac.actor.views()), batch["obs_next"], noise_next)
+        q_next = _q_both(list(sac.critic.views(sac.critic_target)), batch["obs_next"], a_next, force_negative)
+        y = batch["rew"] + 0.97 * (1 - batch["done"]) * (q_next.min(dim=1).values - sac.alpha * logp_next)
+    q = _q_both(critic, batch["obs"], batch["act"], force_negative)
+    loss = ((q - y[:, None]) ** 2).mean(dim=-1).sum()
+    _assert_grads(sac.critic, sac.critic_grad(batch, noise_next), list(torch.autograd.grad(loss, critic)))
+
+
+@pytest.mark.parametrize("force_negative", [True, False])
+def test_actor_and_alpha_grads_equal_autograd(force_negative: bool) -> None:
+    sac = _clamping_sac(force_negative)
+    batch, _, noise_now = _batch_k3(20)
+    actor = _leaves(sac.actor.views())
+    log_alpha = sac.log_alpha.detach().clone().requires_grad_(True)
+    a, logp = _policy(actor, batch["obs"], noise_now)
+    q_min = _q_both(list(sac.critic.views()), batch["obs"], a, force_negative).min(dim=1).values
+    actor_loss = (sac.alpha.detach() * logp - q_min).mean(dim=-1).sum()
+    alpha_loss = -(log_alpha * (logp.detach() + sac.target_entropy)).mean(dim=-1).sum()
+    grad_actor, log_prob = sac.actor_grad(batch["obs"], noise_now)
+    _assert_grads(sac.actor, grad_actor, list(torch.autograd.grad(actor_loss, actor)))
+    assert log_prob is not None
+    torch.testing.assert_close(log_prob, logp.detach(), rtol=1e-5, atol=1e-4)
+    (expected_alpha,) = torch.autograd.grad(alpha_loss, log_alpha)
+    torch.testing.assert_close(sac.alpha_grad(log_prob), expected_alpha, rtol=1e-5, atol=1e-6)
+
+
+def test_mlp_backward_equals_autograd() -> None:
+    """K = 3 networks, three hidden layers: parameter gradients and the gradient of some input columns."""
+    sizes = [7, *HIDDEN3, 4]
+    params = init_mlp(gens(1, 2, 3), sizes)
+    g = torch.Generator().manual_seed(4)
+    x = torch.randn(K3, 16, sizes[0], generator=g)
+    grad_out = torch.randn(K3, 16, sizes[-1], generator=g)
+    out, inputs = mlp_forward_cached(params, x)
+    grads, grad_input = mlp_backward([w.transpose(1, 2) for w in params[0::2]], inputs, grad_out, slice(2, 5))
+    leaves, x_leaf = _leaves(params), x.clone().requires_grad_(True)
+    expected = torch.autograd.grad((_ref_mlp(leaves, x_leaf) * grad_out).sum(), [*leaves, x_leaf])
+    assert grads is not None and grad_input is not None
+    assert (inputs[1] == 0).any(), "some ReLUs must be off"
+    for got, want in zip(grads, expected[:-1]):
+        torch.testing.assert_close(got, want.reshape(K3, -1), rtol=1e-5, atol=1e-6)
+    torch.testing.assert_close(grad_input, expected[-1][..., 2:5], rtol=1e-5, atol=1e-6)
 
 
 # =====================================================================================
