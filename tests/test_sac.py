@@ -379,13 +379,11 @@ def _set_actor_output(sac: BatchedSAC, mu: float, log_sigma: float) -> None:
 
 @pytest.mark.parametrize("mu", [50.0, -50.0, 3.5])
 def test_deterministic_action_bounded_by_tanh3(mu: float) -> None:
+    """μ beyond ±3 acts as μ = ±3 exactly: the action is ±tanh(3), with the sign of μ."""
     sac = BatchedSAC(2, OBS_DIM, ACT_DIM, level_cfg(), gens(1, 2))
     _set_actor_output(sac, mu, 0.0)
     a = sac.act(np.random.default_rng(0).normal(size=(2, OBS_DIM)).astype(np.float32), None)
-    bound = math.tanh(3.0)
-    assert np.all(np.abs(a) <= bound + 1e-7)
-    np.testing.assert_allclose(np.abs(a), bound, rtol=1e-6)   # mu clamped to ±3 exactly
-    assert bound < 0.9951
+    np.testing.assert_allclose(a, np.full_like(a, math.copysign(math.tanh(3.0), mu)), rtol=1e-6)
 
 
 def test_deterministic_action_unclamped_inside() -> None:
@@ -400,9 +398,9 @@ def test_sigma_clamped(log_sigma: float, expected: float) -> None:
     _set_actor_output(sac, 0.0, log_sigma)
     mu, sigma = sac._actor_dist(torch.zeros(1, 3, OBS_DIM), sac.actor.views())
     torch.testing.assert_close(sigma, torch.full_like(sigma, expected), rtol=1e-6, atol=0)
-    # with μ = 0 and σ = 6 the stochastic action must still lie in [−1, 1]
+    # acting uses the same clamped σ: with μ = 0 and noise 40 the action is tanh(40σ)
     a = sac.act(np.zeros((1, OBS_DIM), np.float32), np.full((1, ACT_DIM), 40.0, np.float32))
-    assert np.all(np.abs(a) <= 1.0)
+    np.testing.assert_allclose(a, np.full_like(a, math.tanh(40.0 * expected)), rtol=1e-5)
 
 
 def test_log_prob_matches_tanh_gaussian() -> None:

@@ -193,7 +193,6 @@ def test_floor_keeps_adaptive_epsilon_positive() -> None:
 def test_floor_applies_to_fixed_epsilon() -> None:
     thr = SubgoalThreshold(np.array([0.0, 0.2]), quantile=None, floor=1e-4)
     np.testing.assert_allclose(thr.epsilon(), [1e-4, 0.2])
-    assert np.all(thr.epsilon() > 0)
 
 
 def test_floor_does_not_raise_epsilon_above_floor() -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -143,7 +144,8 @@ def test_run_folder_is_self_describing(tmp_path: Path) -> None:
     train(cfg, tmp_path)
     config = runs.read_config(tmp_path)
     assert config["members"][0]["quantile"] == 0.1 and "torch" in config["versions"]
-    assert config["versions"]["asrd_commit"] != ""
+    commit = config["versions"]["asrd_commit"]
+    assert commit == "unknown" or re.fullmatch(r"[0-9a-f]{40}(\+dirty)?", commit), commit
     rows = runs.read_metrics(tmp_path)
     assert rows and rows[-1]["env_steps"] == cfg.steps
     assert {"eps_0", "eps_1", "eps_2", "eval_success", "train_success", "n_subgoals"} <= rows[0].keys()
