@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any, Sequence
@@ -114,12 +115,16 @@ def load_preset(env: str, algo: str) -> dict[str, Any]:
     return data
 
 
+_EXPONENT_NUMBER = re.compile(r"\s*[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+\s*")
+
+
 def parse_override(text: str) -> tuple[str, Any]:
-    """Parse ``key.sub=value``; the value is read as YAML (numbers, lists, null, true)."""
+    """Parse ``key.sub=value``; the value is read as YAML (numbers, lists, null, true), and a
+    number in exponent notation is a number even without YAML's dot and sign (``1e6``)."""
     if "=" not in text:
         raise ConfigError(f"--set: expected key=value, got '{text}'")
     key, raw = text.split("=", 1)
-    return key.strip(), yaml.safe_load(raw)
+    return key.strip(), float(raw) if _EXPONENT_NUMBER.fullmatch(raw) else yaml.safe_load(raw)
 
 
 def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:

@@ -50,11 +50,14 @@ def _batch(members: list[Member], replay_of, batch_size: int,
             torch.from_numpy(noise_now))
 
 
-def update_once(members: list[Member], active: np.ndarray, sac: BatchedSAC, level: LevelConfig, replay_of) -> None:
-    """One batched SAC step of one level for the members where ``active`` is true."""
+def update_once(members: list[Member], active: np.ndarray, sac: BatchedSAC, level: LevelConfig,
+                replay_of) -> list[Member]:
+    """One batched SAC step of one level for the members where ``active`` is true; returns those
+    whose networks hold a non-finite value after it."""
     stepping = [m for m in members if active[m.index]]
     batch, noise_next, noise_now = _batch(stepping, replay_of, level.batch_size, sac.act_dim)
-    sac.update_members(np.array([m.index for m in stepping], np.int64), batch, noise_next, noise_now)
+    bad = sac.update_members(np.array([m.index for m in stepping], np.int64), batch, noise_next, noise_now)
+    return [members[i] for i in bad]
 
 
 def burst_sizes(member: Member, top_cfg: LevelConfig, low_cfg: LevelConfig) -> tuple[int, int]:
@@ -66,17 +69,26 @@ def burst_sizes(member: Member, top_cfg: LevelConfig, low_cfg: LevelConfig) -> t
 
 
 def learn(members: list[Member], trained: list[bool], top: BatchedSAC, low: BatchedSAC,
-          top_cfg: LevelConfig, low_cfg: LevelConfig) -> None:
+          top_cfg: LevelConfig, low_cfg: LevelConfig) -> list[tuple[Member, str]]:
     """The end-of-episode learning burst of every member that trained in this round.
 
     Member k takes its n_k steps per level; step u of a level runs for the members with n_k > u,
-    batched together, so the burst costs Σ n_k member-steps, not K · max n_k.
+    batched together, so the burst costs Σ n_k member-steps, not K · max n_k. A member whose
+    networks turn non-finite takes no further step; it is returned with its level (``"low"`` or
+    ``"top"``), in the order found.
     """
     counts = np.zeros((2, len(members)), np.int64)
     for m in members:
         if trained[m.index]:
             counts[:, m.index] = burst_sizes(m, top_cfg, low_cfg)
-    for level, sac, cfg, replay_of in ((0, low, low_cfg, lambda m: m.replay_low),
-                                       (1, top, top_cfg, lambda m: m.replay_top)):
+    diverged: list[tuple[Member, str]] = []
+    for level, name, sac, cfg, replay_of in ((0, "low", low, low_cfg, lambda m: m.replay_low),
+                                             (1, "top", top, top_cfg, lambda m: m.replay_top)):
         for step in range(int(counts[level].max(initial=0))):
-            update_once(members, counts[level] > step, sac, cfg, replay_of)
+            active = counts[level] > step
+            if not active.any():  # the members still stepping diverged
+                break
+            for m in update_once(members, active, sac, cfg, replay_of):
+                diverged.append((m, name))
+                counts[:, m.index] = 0
+    return diverged

@@ -29,6 +29,10 @@ class Member:
     wall time and the member's env steps at that evaluation; ``finished_eval`` is set once the
     member was evaluated at the end of its budget. ``subgoal_log`` collects the ended subgoals
     until the next checkpoint writes them out.
+
+    ``stop_reason`` is set when the member stopped before its budget (its networks turned
+    non-finite); it then takes no further part, its network rows are cleared, and
+    ``last_good_checkpoint`` is the round of the newest checkpoint written before (None if none).
     """
 
     index: int
@@ -49,13 +53,22 @@ class Member:
     last_eval_wall: float = 0.0
     last_eval_steps: int = 0
     subgoal_log: list[tuple] = field(default_factory=list)
+    stop_reason: str = ""
+    last_good_checkpoint: int | None = None
 
     def goal_reached(self, achieved: np.ndarray, desired: np.ndarray) -> np.ndarray:
         """The env's own success test (with its goal tolerance scale), vectorised."""
         return np.asarray(self.env.compute_reward(achieved, desired, {})) == 0.0
 
     def state_dict(self) -> dict[str, Any]:
-        """The member's full state (``subgoal_log`` excepted: a checkpoint writes it out first)."""
+        """The member's full state (``subgoal_log`` excepted: a checkpoint writes it out first).
+
+        A stopped member keeps only why and when it stopped; its last good state is in the
+        checkpoint ``last_good_checkpoint``.
+        """
+        if self.stop_reason:
+            return {"stop_reason": self.stop_reason, "last_good_checkpoint": self.last_good_checkpoint,
+                    "total_step": self.total_step, "train_episodes": self.train_episodes}
         return {
             "rng": self.rng.bit_generator.state, "total_step": self.total_step,
             "last_learn_step": self.last_learn_step, "train_episodes": self.train_episodes,
@@ -67,9 +80,13 @@ class Member:
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
+        self.total_step, self.train_episodes = state["total_step"], state["train_episodes"]
+        self.stop_reason = state.get("stop_reason", "")
+        if self.stop_reason:
+            self.last_good_checkpoint = state["last_good_checkpoint"]
+            return
         self.rng.bit_generator.state = state["rng"]
-        self.total_step, self.last_learn_step = state["total_step"], state["last_learn_step"]
-        self.train_episodes = state["train_episodes"]
+        self.last_learn_step = state["last_learn_step"]
         self.env_seeded, self.eval_env_seeded = state["env_seeded"], state["eval_env_seeded"]
         self.env.set_state(state["env"])
         self.eval_env.set_state(state["eval_env"])

@@ -5,17 +5,20 @@ Layout of ``RUN/``:
 - ``metrics.csv``: one row per evaluation and member (columns ``METRIC_COLUMNS`` then ``eps_<j>``);
 - ``subgoals/part_<round>.npz``: every ended subgoal of training (member, env step, |Δ| vector,
   achieved flag, ε at the time), appended at each checkpoint;
-- ``checkpoints/round_<round>.pt``: full training state; the two newest are kept;
+- ``checkpoints/round_<round>.pt``: full training state; the two newest are kept, and the
+  last one written before a member stopped;
 - ``summary.json``: final success per member, the paper's metric (mean eval success over the
-  last 10 % of training steps);
+  last 10 % of training steps), and each member's status (``finished`` or ``stopped``, with why);
 - ``DONE``: written atomically when training finished.
 
 Every file is written atomically (write to a temporary file, then rename), so a killed run
-never leaves a half-written file behind.
+never leaves a half-written file behind, and a write that fails (disk full, no permission)
+raises ``RunFolderError`` naming the file, with the files written before intact.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -36,18 +39,44 @@ SUBGOAL_FIELDS = ("member", "env_step", "delta", "achieved", "epsilon")
 FINAL_FRACTION = 0.1
 
 
+class RunFolderError(RuntimeError):
+    """A file of a run folder could not be written (disk full, no permission); one line that names it."""
+
+
+def _write_failed(path: Path, exc: OSError) -> RunFolderError:
+    return RunFolderError(f"{path}: could not write it ({exc.strerror or exc}); what was written before is intact")
+
+
+def make_folder(path: Path) -> None:
+    """Create a folder of a run (and its parents) if it is missing."""
+    try:
+        Path(path).mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise _write_failed(Path(path), exc) from exc
+
+
 def atomic_write_bytes(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    """Write ``path`` whole or not at all: a temporary file beside it, synced, then renamed over it.
+
+    A failed write (disk full, no permission) removes the temporary file, leaves any earlier
+    ``path`` as it was and raises ``RunFolderError``.
+    """
+    make_folder(path.parent)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise _write_failed(path, exc) from exc
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
+    except BaseException as exc:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise _write_failed(path, exc) from exc
         raise
 
 
@@ -152,6 +181,10 @@ class CheckpointRef:
     path: Path
 
 
+def checkpoint_path(run_dir: Path, round_index: int) -> Path:
+    return Path(run_dir) / "checkpoints" / f"round_{round_index:07d}.pt"
+
+
 def list_checkpoints(run_dir: Path) -> list[CheckpointRef]:
     """Checkpoints of a run, newest first."""
     found = []
@@ -163,9 +196,12 @@ def list_checkpoints(run_dir: Path) -> list[CheckpointRef]:
     return sorted(found, key=lambda c: -c.round_index)
 
 
-def prune_checkpoints(run_dir: Path, keep: int = 2) -> None:
+def prune_checkpoints(run_dir: Path, keep: int = 2, also_keep: Iterable[int] = ()) -> None:
+    """Delete all but the ``keep`` newest checkpoints and those of the rounds ``also_keep``."""
+    kept = set(also_keep)
     for ref in list_checkpoints(run_dir)[keep:]:
-        ref.path.unlink(missing_ok=True)
+        if ref.round_index not in kept:
+            ref.path.unlink(missing_ok=True)
 
 
 def window_means(rows: list[dict[str, float]], member: int, lo: float, hi: float, key: str) -> float:

@@ -231,17 +231,51 @@ class BatchedSAC:
         self.update_members(idx, {k: v[idx] for k, v in batch.items()}, noise_next[idx], noise_now[idx])
 
     def update_members(self, members: np.ndarray, batch: dict[str, torch.Tensor], noise_next: torch.Tensor,
-                       noise_now: torch.Tensor) -> None:
-        """``update`` for the members ``members`` (sorted indices), with batch rows for those members only."""
+                       noise_now: torch.Tensor) -> np.ndarray:
+        """``update`` for the members ``members`` (sorted indices), with batch rows for those members only.
+
+        Returns the members among ``members`` that hold a non-finite value after the step (see
+        ``nonfinite``).
+        """
         if len(members) == 0:
-            return
+            return np.zeros(0, np.int64)
         if len(members) == self.k:
             self._step(batch, noise_next, noise_now)
-            return
+            return members[self.nonfinite()]
         idx = torch.as_tensor(members)
         sub = self.rows(idx)
         sub._step(batch, noise_next, noise_now)
         self.set_rows(idx, sub)
+        self._numpy_actor = None
+        return members[sub.nonfinite()]
+
+    def nonfinite(self) -> np.ndarray:
+        """The members (rows of this batch) whose actor, critics, log α or Adam second moments hold a NaN or ±inf.
+
+        A non-finite loss shows here at the step where it appears: its gradient makes the second
+        moments, and through them the parameters, non-finite. The common case costs one sum per
+        tensor (a sum is finite only if every term is, or where finite terms overflow, which only
+        a diverged member's do); the members are told apart only when a sum is not finite.
+        """
+        tensors = (self.actor.flat, self.actor_opt.v, self.critic.flat, self.critic_opt.v, self.log_alpha)
+        if math.isfinite(sum(float(np.add.reduce(t.numpy(), axis=None)) for t in tensors)):
+            return np.zeros(0, np.int64)
+        rows = torch.cat([t.reshape(self.k, -1) for t in tensors], dim=1)  # critic rows 2k, 2k + 1: member k
+        return np.flatnonzero(~torch.isfinite(rows.sum(dim=1)).numpy())
+
+    def clear_members(self, members: np.ndarray) -> None:
+        """Set the network rows and optimiser state of ``members`` to zero (a stopped member's)."""
+        idx = torch.as_tensor(members, dtype=torch.int64)
+        idx2 = self._critic_rows(idx)
+        with torch.no_grad():
+            for tensor, rows in ((self.actor.flat, idx), (self.critic.flat, idx2), (self.critic_target, idx2),
+                                 (self.log_alpha, idx)):
+                tensor[rows] = 0.0
+        for opt, rows in ((self.actor_opt, idx), (self.critic_opt, idx2), (self.alpha_opt, idx)):
+            if opt is not None:
+                opt.m[rows], opt.v[rows], opt.step_count[rows] = 0.0, 0.0, 0.0
+        if self.alpha_opt is not None:
+            self.alpha = self.log_alpha.exp()
         self._numpy_actor = None
 
     @staticmethod

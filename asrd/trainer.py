@@ -117,9 +117,10 @@ class Trainer:
     (``asrd.process.configure_training_process``).
     """
 
-    def __init__(self, cfg: RunConfig, run_dir: Path | None = None) -> None:
+    def __init__(self, cfg: RunConfig, run_dir: Path | None = None, warn: Callable[[str], None] = print) -> None:
         self.cfg = cfg
         self.run_dir = None if run_dir is None else Path(run_dir)
+        self.warn = warn  # tells the user of a member that stopped
         self.view = envs.hierarchy_view(cfg.env)
         self.criterion: Criterion = make_criterion(self.view, cfg.srd_criterion)
         env_cls = envs.env_class(cfg.env)
@@ -151,13 +152,14 @@ class Trainer:
         self.wall_time = 0.0
         self.cpu_time = 0.0  # CPU seconds of this run's processes, summed over resumes
         self.peak_rss_mb = 0.0  # the largest peak RSS of any of them
+        self.last_checkpoint: int | None = None  # round of the newest checkpoint written or loaded
         self._reported_rows = 0
         self._latest_row: dict[int, dict[str, Any]] = {}
 
     # ----- the loop -----
 
     def active_members(self) -> list[Member]:
-        return [m for m in self.members if m.total_step < self.cfg.steps]
+        return [m for m in self.members if m.total_step < self.cfg.steps and not m.stop_reason]
 
     def train_round(self) -> list[EpisodeResult]:
         """Collect one episode per active member, then learn."""
@@ -169,9 +171,21 @@ class Trainer:
             member.train_episodes += 1
             member.window_train.append(r)
             trained[r.member] = not r.budget_exhausted
-        learn(self.members, trained, self.top, self.low, self.cfg.top, self.cfg.low)
+        for member, level in learn(self.members, trained, self.top, self.low, self.cfg.top, self.cfg.low):
+            self.stop(member, f"non-finite {level}-level loss or parameters at env step {member.total_step}")
         self.round += 1
         return results
+
+    def stop(self, member: Member, reason: str) -> None:
+        """Stop one member for good; the others go on. Its network rows are cleared, so no
+        checkpoint holds its non-finite values, and its last good checkpoint is kept."""
+        member.stop_reason = f"member {member.index} (seed {member.cfg.seed}): {reason}"
+        member.last_good_checkpoint = self.last_checkpoint
+        for sac in (self.top, self.low):
+            sac.clear_members(np.array([member.index]))
+        kept = ("no checkpoint was written before" if self.run_dir is None or self.last_checkpoint is None
+                else f"its last good checkpoint is {runs.checkpoint_path(self.run_dir, self.last_checkpoint)}")
+        self.warn(f"{member.stop_reason}; it stopped ({kept}), the other members go on")
 
     def evaluate(self, members: list[Member], episodes: int | None = None) -> dict[int, list[EpisodeResult]]:
         """Deterministic episodes of the given members; nothing is stored or learned."""
@@ -214,7 +228,7 @@ class Trainer:
         while self.active_members():
             start, cpu_start = time.perf_counter(), time.process_time()
             self.train_round()
-            due = [m for m in self.members if not m.finished_eval and
+            due = [m for m in self.members if not m.finished_eval and not m.stop_reason and
                    (m.total_step >= self.cfg.steps or self.round % self.cfg.test_frequency == 0)]
             if due:
                 self.metrics += self._metric_rows(self.evaluate(due))
@@ -258,11 +272,19 @@ class Trainer:
             "final_success": [runs.final_success(self.metrics, m.index, self.cfg.steps) for m in self.members],
             "members": [dict(vars(m.cfg)) for m in self.members],
             "env_steps": [m.total_step for m in self.members],
+            "member_status": [self._status(m) for m in self.members],
             "wall_time_s": self.wall_time,
             "cpu_time_s": self.cpu_time,
             "peak_rss_mb": self.peak_rss_mb,
             "metric": "mean eval success over evaluations in the last 10% of training steps",
         }
+
+    def _status(self, member: Member) -> dict[str, Any]:
+        if not member.stop_reason:
+            return {"status": "finished" if member.total_step >= self.cfg.steps else "training"}
+        last = member.last_good_checkpoint
+        return {"status": "stopped", "message": member.stop_reason,
+                "last_good_checkpoint": None if last is None else runs.checkpoint_path(Path(), last).as_posix()}
 
     def finish(self) -> None:
         assert self.run_dir is not None
@@ -304,14 +326,17 @@ class Trainer:
             m.load_state_dict(ms)
 
     def save_checkpoint(self) -> None:
-        """Write subgoal records, metrics and the full state; keep the two newest checkpoints."""
+        """Write subgoal records, metrics and the full state; keep the two newest checkpoints and
+        the last good one of each stopped member."""
         assert self.run_dir is not None
         self._flush_subgoals()
         runs.write_metrics(self.run_dir, self.metrics, self.criterion.n_groups)
         buf = io.BytesIO()
         torch.save(self.state_dict(), buf)
-        runs.atomic_write_bytes(self.run_dir / "checkpoints" / f"round_{self.round:07d}.pt", buf.getvalue())
-        runs.prune_checkpoints(self.run_dir)
+        runs.atomic_write_bytes(runs.checkpoint_path(self.run_dir, self.round), buf.getvalue())
+        self.last_checkpoint = self.round
+        runs.prune_checkpoints(self.run_dir, also_keep=[m.last_good_checkpoint for m in self.members
+                                                        if m.stop_reason and m.last_good_checkpoint is not None])
 
     def load_latest_checkpoint(self, warn: Callable[[str], None] = print) -> bool:
         """Resume from the newest readable checkpoint; a corrupt one is reported and skipped."""
@@ -325,6 +350,7 @@ class Trainer:
                 warn(f"checkpoint {ref.path.name} is corrupt ({type(exc).__name__}); trying the previous one")
                 continue
             runs.drop_subgoal_parts_after(self.run_dir, self.round)
+            self.last_checkpoint = ref.round_index
             return True
         if refs:
             raise CheckpointError(f"checkpoints: no readable checkpoint in {self.run_dir / 'checkpoints'}")
@@ -347,14 +373,14 @@ def train(cfg: RunConfig, run_dir: Path, progress: ProgressHook | None = None,
     run_dir = Path(run_dir)
     if runs.is_done(run_dir):
         return None
-    run_dir.mkdir(parents=True, exist_ok=True)
+    runs.make_folder(run_dir)
     config_path = run_dir / "config.yaml"
     if config_path.exists():
         if read_run_config(run_dir) != cfg:
             raise ValueError(f"config: {run_dir} holds a run with another configuration; use a new --out")
     else:
         runs.write_config(run_dir, {**cfg.to_dict(), "versions": versions()})
-    trainer = Trainer(cfg, run_dir)
+    trainer = Trainer(cfg, run_dir, warn)
     trainer.load_latest_checkpoint(warn)
     trainer.run(progress)
     return trainer

@@ -149,12 +149,15 @@ def register(app: typer.Typer) -> None:
                     run_training(cfg, run_dir, progress, warn=console.print)
         except typer.Exit:
             raise
-        except (ConfigError, envs.UnknownEnvError, CheckpointError) as exc:
+        except (ConfigError, envs.UnknownEnvError, CheckpointError, runs.RunFolderError) as exc:
             fail(str(exc))
         except (ValueError, RuntimeError) as exc:  # e.g. a run folder of another config, no tensorboard
             fail(str(exc).splitlines()[0])
         summary = runs.read_summary(run_dir)
         console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
+        stopped = [s["message"] for s in summary.get("member_status", []) if s["status"] == "stopped"]
+        if stopped:
+            fail("; ".join(stopped) + f" (see {run_dir / 'summary.json'})")
 
     @app.command()
     def evaluate(

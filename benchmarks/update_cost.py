@@ -37,7 +37,8 @@ from throughput import machine_info  # noqa: E402  (benchmarks/throughput.py)
 
 
 def step_seconds(k: int, obs_dim: int, act_dim: int, level: LevelConfig, repeats: int = 5) -> float:
-    """Best-of-``repeats`` mean time of one batched step of k members on random data."""
+    """Best-of-``repeats`` mean time of one batched step of k members on random data, with the
+    non-finite check that follows every step in training."""
     g = torch.Generator().manual_seed(0)
     sac = BatchedSAC(k, obs_dim, act_dim, level, [torch.Generator().manual_seed(i) for i in range(k)])
     b = level.batch_size
@@ -54,6 +55,7 @@ def step_seconds(k: int, obs_dim: int, act_dim: int, level: LevelConfig, repeats
         start = time.perf_counter()
         for _ in range(n):
             sac._step(batch, *noise)
+            sac.nonfinite()  # training checks every step
         best = min(best, (time.perf_counter() - start) / n)
     return best
 

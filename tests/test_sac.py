@@ -153,6 +153,22 @@ def test_masked_member_sac_state_unchanged() -> None:
     assert changed[0] and changed[1] and changed[3] and changed[5]
 
 
+def test_nonfinite_names_the_members_with_a_nan_or_inf_and_clear_members_zeroes_only_theirs() -> None:
+    sac = BatchedSAC(3, OBS_DIM, ACT_DIM, level_cfg(alpha=(-2.0, 0.0, 3e-3)), gens(1, 2, 3))
+    sac.update(*stack_members([make_batch(1, s) for s in range(3)]), np.ones(3, bool))
+    assert sac.nonfinite().tolist() == []
+    with torch.no_grad():
+        sac.actor.flat[0, 3] = float("nan")
+    sac.critic_opt.v[5, 0] = float("inf")  # member 2's second critic: a gradient that overflowed
+    assert sac.nonfinite().tolist() == [0, 2]
+    member1 = [t.clone() for t in _member_state(sac, 1)]
+    sac.clear_members(np.array([0, 2]))
+    assert sac.nonfinite().tolist() == []
+    for k in (0, 2):
+        assert all(torch.count_nonzero(t) == 0 for t in _member_state(sac, k))
+    assert all(torch.equal(a, b) for a, b in zip(member1, _member_state(sac, 1)))
+
+
 # =====================================================================================
 # One SAC step against an independent reference
 # =====================================================================================
