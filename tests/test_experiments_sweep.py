@@ -1,5 +1,6 @@
 """Sweeps with the real trainer: SIGKILL and resume, failures and retry, the submitit backend,
-and ``asrd reproduce table1 --budget smoke`` end to end."""
+and ``asrd reproduce table1 --budget smoke`` end to end (the first and the last take about a
+minute on a free core and are marked slow)."""
 
 from __future__ import annotations
 
@@ -57,6 +58,7 @@ def _snapshot(proc: Path) -> dict[str, int]:
     return {f.name: f.stat().st_mtime_ns for f in proc.iterdir() if f.is_file() and not f.name.startswith(".")}
 
 
+@pytest.mark.slow
 def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> None:
     spec_path = tmp_path / "kill.yaml"
     spec_path.write_text(KILL_SPEC)
@@ -145,8 +147,8 @@ def test_submitit_local_backend(tmp_path: Path) -> None:
     assert list((out / "submitit").glob("*_log.out"))
 
 
+@pytest.mark.slow
 def test_reproduce_table1_smoke_end_to_end(tmp_path: Path) -> None:
-    t0 = time.time()
     cmd = ASRD + ["reproduce", "table1", "--budget", "smoke", "-j", "2"]
     result = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600,
                             env={**os.environ, "PYTHONPATH": str(ROOT)})
@@ -163,4 +165,3 @@ def test_reproduce_table1_smoke_end_to_end(tmp_path: Path) -> None:
     again = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300,
                            env={**os.environ, "PYTHONPATH": str(ROOT)})
     assert again.returncode == 0 and "64 done" in again.stderr and "0 to train" in again.stderr
-    assert time.time() - t0 < 300

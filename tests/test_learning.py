@@ -3,7 +3,7 @@
 For the seeds below the untrained deterministic hierarchy never reaches the goal (the ship does
 not wait for the bridge or stops short of the goal), so reaching it in evaluation is evidence of
 learning. The same run with learning switched off (a learning rate of 1e-12) must stay at zero,
-which shows the test fails when learning is broken. About half a minute on one core.
+which shows the test fails when learning is broken. About half a minute on a free core.
 """
 
 from __future__ import annotations
