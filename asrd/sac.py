@@ -16,7 +16,8 @@ critics of member k in rows 2k and 2k+1), and Adam runs on them row by row. Each
 its own batch mean and its gradient involves only its own rows, so members stay independent. A
 step for a subset of the members gathers their rows, steps them and writes them back: the others'
 parameters *and* optimiser state are never touched, and the step costs only what the active
-members need.
+members need. After each step, ``nonfinite`` names the members whose values are no longer finite
+(the learner stops them).
 """
 
 from __future__ import annotations
