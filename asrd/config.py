@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any, Sequence
@@ -129,12 +130,16 @@ def load_preset(env: str, algo: str) -> dict[str, Any]:
     return data
 
 
+_EXPONENT_NUMBER = re.compile(r"\s*[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+\s*")
+
+
 def parse_override(text: str) -> tuple[str, Any]:
-    """Parse ``key.sub=value``; the value is read as YAML (numbers, lists, null, true)."""
+    """Parse ``key.sub=value``; the value is read as YAML (numbers, lists, null, true), and a
+    number in exponent notation is a number even without YAML's dot and sign (``1e6``)."""
     if "=" not in text:
         raise ConfigError(f"--set: expected key=value, got '{text}'")
     key, raw = text.split("=", 1)
-    return key.strip(), yaml.safe_load(raw)
+    return key.strip(), float(raw) if _EXPONENT_NUMBER.fullmatch(raw) else yaml.safe_load(raw)
 
 
 def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
@@ -322,6 +327,9 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
     if budget is None:
         _check(data["algo"] == "hits" and dtm is not None, "top_budget",
                "a budget (null is allowed only for HiTS with an explicit delta_t_max)", budget)
+    low, top = _level(data["low"], "low"), _level(data["top"], "top")
+    _check(data["algo"] != "hits" or low.her_strategy != "episode", "low.her_strategy",
+           "'future' or 'final' for HiTS (timed HER has no 'episode')", low.her_strategy)
     raw_members = data.get("members") or [{"seed": data["seed"]}]
     _check(isinstance(raw_members, (list, tuple)), "members", "a list of member mappings", raw_members)
     members = tuple(member(m, i) for i, m in enumerate(raw_members))
@@ -338,7 +346,7 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         n_test_episodes=int(data["n_test_episodes"]), seed=int(data["seed"]), top_budget=budget,
         child_failure_penalty=float(data["child_failure_penalty"]), delta_t_aux_weight=float(data["delta_t_aux_weight"]),
         testing_fraction=float(data["testing_fraction"]), fully_random_fraction=float(data["fully_random_fraction"]),
-        low=_level(data["low"], "low"), top=_level(data["top"], "top"), members=members,
+        low=low, top=top, members=members,
         low_budget=low_budget, delta_t_max=None if dtm is None else float(dtm),
         deterministic_subgoal_tests=bool(data.get("deterministic_subgoal_tests", False)),
         srd_criterion=crit, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),

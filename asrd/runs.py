@@ -5,13 +5,15 @@ Layout of ``RUN/``:
 - ``metrics.csv``: one row per evaluation and member (columns ``METRIC_COLUMNS`` then ``eps_<j>``);
 - ``subgoals/part_<round>.npz``: every ended subgoal of training (member, env step, |Δ| vector,
   achieved flag, ε at the time), appended at each checkpoint;
-- ``checkpoints/round_<round>.pt``: full training state; the two newest are kept;
+- ``checkpoints/round_<round>.pt``: full training state; the two newest are kept, and the
+  last one written before a member stopped;
 - ``summary.json``: final success per member, the paper's metric (mean eval success over the
-  last 10 % of training steps);
+  last 10 % of training steps), and each member's status (``finished`` or ``stopped``, with why);
 - ``DONE``: written atomically when training finished.
 
 Every file is written atomically (write to a temporary file, then rename), so a killed run
-never leaves a half-written file behind.
+never leaves a half-written file behind, and a write that fails (disk full, no permission)
+raises ``RunFolderError`` naming the file, with the files written before intact.
 
 The readers check what they read and raise ``RunFolderError`` naming the file for one that is
 missing, truncated, garbled or of an unknown format. The format of the files is versioned as a
@@ -23,6 +25,7 @@ trained the run and are not checked.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -66,19 +69,40 @@ def shown(value: Any, limit: int = 60) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+def _write_failed(path: Path, err: OSError) -> RunFolderError:
+    return RunFolderError(path, f"could not write it ({err.strerror or err}); what was written before is intact")
+
+
+def make_folder(path: Path) -> None:
+    """Create a folder of a run (and its parents) if it is missing; ``RunFolderError`` if that fails."""
+    try:
+        Path(path).mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise _write_failed(Path(path), err) from err
+
+
 def atomic_write(path: Path, write: Callable[[BinaryIO], object]) -> None:
-    """``write(f)`` into a temporary file beside ``path``, then rename it to ``path``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    """``write(f)`` into a temporary file beside ``path``, synced, then renamed to ``path``.
+
+    A failed write (disk full, no permission) removes the temporary file, leaves any earlier
+    ``path`` as it was and raises ``RunFolderError`` naming it.
+    """
+    make_folder(path.parent)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as err:
+        raise _write_failed(path, err) from err
     try:
         with os.fdopen(fd, "wb") as f:
             write(f)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
+    except BaseException as err:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(err, OSError):
+            raise _write_failed(path, err) from err
         raise
 
 
@@ -382,9 +406,16 @@ def list_checkpoints(run_dir: Path) -> list[CheckpointRef]:
     return sorted(found, key=lambda c: -c.round_index)
 
 
-def prune_checkpoints(run_dir: Path, keep: int = 2) -> None:
+def checkpoint_path(run_dir: Path, round_index: int) -> Path:
+    return Path(run_dir) / "checkpoints" / f"round_{round_index:07d}.pt"
+
+
+def prune_checkpoints(run_dir: Path, keep: int = 2, also_keep: Iterable[int] = ()) -> None:
+    """Delete all but the ``keep`` newest checkpoints and those of the rounds ``also_keep``."""
+    kept = set(also_keep)
     for ref in list_checkpoints(run_dir)[keep:]:
-        ref.path.unlink(missing_ok=True)
+        if ref.round_index not in kept:
+            ref.path.unlink(missing_ok=True)
 
 
 def window_means(rows: list[dict[str, float]], member: int, lo: float, hi: float, key: str) -> float:

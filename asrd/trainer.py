@@ -30,12 +30,12 @@ import torch
 
 import envs
 from asrd import runs
-from asrd.allocator import retain_freed_memory
 from asrd.config import RunConfig, buffer_sizes, from_dict
-from asrd.hierarchy import TwoLevels, two_levels
+from asrd.levels import TwoLevels, two_levels
 from asrd.learner import learn
 from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
-from asrd.rollout import Collector, EpisodeResult, Member
+from asrd.member import Member
+from asrd.rollout import Collector, EpisodeResult
 from asrd.sac import BatchedSAC
 from asrd.srd import Criterion, SubgoalThreshold, make_criterion
 
@@ -44,6 +44,28 @@ ProgressHook = Callable[[dict[str, Any]], None]
 
 class CheckpointError(RuntimeError):
     """No usable checkpoint in a run folder."""
+
+
+CHECKPOINT_LAYOUT = 2
+_FIRST_LAYOUT_MEMBER_LISTS = ("window_train", "finished_eval", "last_eval_wall", "last_eval_steps")
+
+
+def upgraded_checkpoint(state: dict[str, Any]) -> dict[str, Any]:
+    """A checkpoint state in the current layout.
+
+    The first layout (no ``layout`` key) kept four per-member lists beside ``members``:
+    ``window_train``, ``finished_eval``, ``last_eval_wall`` and ``last_eval_steps``, item i
+    belonging to member i. They now live in each member's own state.
+    """
+    layout = state.get("layout", 1)
+    if layout == CHECKPOINT_LAYOUT:
+        return state
+    if layout != 1:
+        raise CheckpointError(f"checkpoint: unknown layout {layout!r} (this asrd writes layout {CHECKPOINT_LAYOUT})")
+    members = [{**ms, **{key: state[key][i] for key in _FIRST_LAYOUT_MEMBER_LISTS}}
+               for i, ms in enumerate(state["members"])]
+    rest = {k: v for k, v in state.items() if k not in _FIRST_LAYOUT_MEMBER_LISTS}
+    return {**rest, "layout": CHECKPOINT_LAYOUT, "members": members}
 
 
 def _git_commit() -> str:
@@ -82,13 +104,16 @@ def _seed_streams(seed: int) -> tuple[np.random.Generator, torch.Generator]:
 
 
 class Trainer:
-    """All state of one run: members, both levels' batched SAC, metrics and the run folder."""
+    """All state of one run: members, both levels' batched SAC, metrics and the run folder.
 
-    def __init__(self, cfg: RunConfig, run_dir: Path | None = None) -> None:
-        torch.set_num_threads(1)
-        retain_freed_memory()
+    The process-wide settings (one torch thread, the heap) are the entry point's to set
+    (``asrd.process.configure_training_process``).
+    """
+
+    def __init__(self, cfg: RunConfig, run_dir: Path | None = None, warn: Callable[[str], None] = print) -> None:
         self.cfg = cfg
         self.run_dir = None if run_dir is None else Path(run_dir)
+        self.warn = warn  # tells the user of a member that stopped
         self.view = envs.hierarchy_view(cfg.env, cfg.env_settings)
         self.criterion: Criterion = make_criterion(self.view, cfg.srd_criterion)
         env_cls = envs.env_class(cfg.env, cfg.env_settings)
@@ -117,20 +142,17 @@ class Trainer:
         self.collector = Collector(cfg, lv, self.criterion, self.top, self.low)
         self.round = 0
         self.metrics: list[dict[str, Any]] = []
-        self.window_train: list[list[EpisodeResult]] = [[] for _ in range(k)]
-        self.finished_eval = [False] * k
         self.wall_time = 0.0
         self.cpu_time = 0.0  # CPU seconds of this run's processes, summed over resumes
         self.peak_rss_mb = 0.0  # the largest peak RSS of any of them
-        self.last_eval_wall = [0.0] * k
-        self.last_eval_steps = [0] * k
+        self.last_checkpoint: int | None = None  # round of the newest checkpoint written or loaded
         self._reported_rows = 0
         self._latest_row: dict[int, dict[str, Any]] = {}
 
     # ----- the loop -----
 
     def active_members(self) -> list[Member]:
-        return [m for m in self.members if m.total_step < self.cfg.steps]
+        return [m for m in self.members if m.total_step < self.cfg.steps and not m.stop_reason]
 
     def train_round(self) -> list[EpisodeResult]:
         """Collect one episode per active member, then learn."""
@@ -140,11 +162,23 @@ class Trainer:
         for r in results:
             member = self.members[r.member]
             member.train_episodes += 1
-            self.window_train[r.member].append(r)
+            member.window_train.append(r)
             trained[r.member] = not r.budget_exhausted
-        learn(self.members, trained, self.top, self.low, self.cfg.top, self.cfg.low)
+        for member, level in learn(self.members, trained, self.top, self.low, self.cfg.top, self.cfg.low):
+            self.stop(member, f"non-finite {level}-level loss or parameters at env step {member.total_step}")
         self.round += 1
         return results
+
+    def stop(self, member: Member, reason: str) -> None:
+        """Stop one member for good; the others go on. Its network rows are cleared, so no
+        checkpoint holds its non-finite values, and its last good checkpoint is kept."""
+        member.stop_reason = f"member {member.index} (seed {member.cfg.seed}): {reason}"
+        member.last_good_checkpoint = self.last_checkpoint
+        for sac in (self.top, self.low):
+            sac.clear_members(np.array([member.index]))
+        kept = ("no checkpoint was written before" if self.run_dir is None or self.last_checkpoint is None
+                else f"its last good checkpoint is {runs.checkpoint_path(self.run_dir, self.last_checkpoint)}")
+        self.warn(f"{member.stop_reason}; it stopped ({kept}), the other members go on")
 
     def evaluate(self, members: list[Member], episodes: int | None = None) -> dict[int, list[EpisodeResult]]:
         """Deterministic episodes of the given members; nothing is stored or learned."""
@@ -158,9 +192,9 @@ class Trainer:
         rows = []
         for idx, results in evals.items():
             m = self.members[idx]
-            train = self.window_train[idx]
+            train = m.window_train
             dists = [d for r in train for d in r.subgoal_distances]
-            elapsed = max(self.wall_time - self.last_eval_wall[idx], 1e-9)
+            elapsed = max(self.wall_time - m.last_eval_wall, 1e-9)
             row = {
                 "member": idx, "round": self.round, "env_steps": m.total_step, "train_episodes": m.train_episodes,
                 "eval_success": float(np.mean([r.success for r in results])),
@@ -168,15 +202,15 @@ class Trainer:
                 "eval_return": float(np.mean([r.env_return for r in results])),
                 "n_subgoals": float(np.mean([r.n_subgoals for r in results])),
                 "mean_subgoal_distance": float(np.mean(dists)) if dists else float("nan"),
-                "steps_per_s": (m.total_step - self.last_eval_steps[idx]) / elapsed,
+                "steps_per_s": (m.total_step - m.last_eval_steps) / elapsed,
                 "wall_time_s": self.wall_time,
             }
             for j, eps in enumerate(m.srd.epsilon()):
                 row[f"eps_{j}"] = float(eps)
             rows.append(row)
-            self.window_train[idx] = []
-            self.last_eval_wall[idx] = self.wall_time
-            self.last_eval_steps[idx] = m.total_step
+            m.window_train = []
+            m.last_eval_wall = self.wall_time
+            m.last_eval_steps = m.total_step
         return rows
 
     def run(self, progress: ProgressHook | None = None, stop_after_rounds: int | None = None) -> None:
@@ -187,13 +221,13 @@ class Trainer:
         while self.active_members():
             start, cpu_start = time.perf_counter(), time.process_time()
             self.train_round()
-            due = [m for m in self.members if not self.finished_eval[m.index] and
+            due = [m for m in self.members if not m.finished_eval and not m.stop_reason and
                    (m.total_step >= self.cfg.steps or self.round % self.cfg.test_frequency == 0)]
             if due:
                 self.metrics += self._metric_rows(self.evaluate(due))
                 for m in due:
                     if m.total_step >= self.cfg.steps:
-                        self.finished_eval[m.index] = True
+                        m.finished_eval = True
             self.wall_time += time.perf_counter() - start
             self.cpu_time += time.process_time() - cpu_start
             self.peak_rss_mb = max(self.peak_rss_mb, peak_rss_mb())
@@ -231,11 +265,19 @@ class Trainer:
             "final_success": [runs.final_success(self.metrics, m.index, self.cfg.steps) for m in self.members],
             "members": [dict(vars(m.cfg)) for m in self.members],
             "env_steps": [m.total_step for m in self.members],
+            "member_status": [self._status(m) for m in self.members],
             "wall_time_s": self.wall_time,
             "cpu_time_s": self.cpu_time,
             "peak_rss_mb": self.peak_rss_mb,
             "metric": "mean eval success over evaluations in the last 10% of training steps",
         }
+
+    def _status(self, member: Member) -> dict[str, Any]:
+        if not member.stop_reason:
+            return {"status": "finished" if member.total_step >= self.cfg.steps else "training"}
+        last = member.last_good_checkpoint
+        return {"status": "stopped", "message": member.stop_reason,
+                "last_good_checkpoint": None if last is None else runs.checkpoint_path(Path(), last).as_posix()}
 
     def finish(self) -> None:
         assert self.run_dir is not None
@@ -261,48 +303,32 @@ class Trainer:
 
     def state_dict(self) -> dict[str, Any]:
         return {
-            "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
+            "layout": CHECKPOINT_LAYOUT, "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
             "cpu_time": self.cpu_time, "peak_rss_mb": self.peak_rss_mb,
             "top": self.top.state_dict(), "low": self.low.state_dict(),
-            "finished_eval": self.finished_eval, "last_eval_wall": self.last_eval_wall,
-            "last_eval_steps": self.last_eval_steps,
-            "window_train": self.window_train,
-            "members": [{
-                "rng": m.rng.bit_generator.state, "total_step": m.total_step, "last_learn_step": m.last_learn_step,
-                "train_episodes": m.train_episodes, "env_seeded": m.env_seeded, "eval_env_seeded": m.eval_env_seeded,
-                "env": m.env.get_state(), "eval_env": m.eval_env.get_state(), "srd": m.srd.state_dict(),
-                "replay_low": m.replay_low.state_dict(), "replay_top": m.replay_top.state_dict(),
-            } for m in self.members],
+            "members": [m.state_dict() for m in self.members],
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
+        state = upgraded_checkpoint(state)
         self.round, self.wall_time, self.metrics = state["round"], state["wall_time"], state["metrics"]
         self.cpu_time, self.peak_rss_mb = state.get("cpu_time", 0.0), state.get("peak_rss_mb", 0.0)
         self.top.load_state_dict(state["top"])
         self.low.load_state_dict(state["low"])
-        self.finished_eval = list(state["finished_eval"])
-        self.last_eval_wall = list(state["last_eval_wall"])
-        self.last_eval_steps = list(state["last_eval_steps"])
-        self.window_train = state["window_train"]
         for m, ms in zip(self.members, state["members"]):
-            m.rng.bit_generator.state = ms["rng"]
-            m.total_step, m.last_learn_step, m.train_episodes = ms["total_step"], ms["last_learn_step"], ms["train_episodes"]
-            m.env_seeded, m.eval_env_seeded = ms["env_seeded"], ms["eval_env_seeded"]
-            m.env.set_state(ms["env"])
-            m.eval_env.set_state(ms["eval_env"])
-            m.srd.load_state_dict(ms["srd"])
-            m.replay_low.load_state_dict(ms["replay_low"])
-            m.replay_top.load_state_dict(ms["replay_top"])
+            m.load_state_dict(ms)
 
     def save_checkpoint(self) -> None:
-        """Write subgoal records, metrics and the full state; keep the two newest checkpoints."""
+        """Write subgoal records, metrics and the full state; keep the two newest checkpoints and
+        the last good one of each stopped member."""
         assert self.run_dir is not None
         self._flush_subgoals()
         runs.write_metrics(self.run_dir, self.metrics, self.criterion.n_groups)
         # streamed to the file: the replay goes out of its own memory, with no copy in between
-        runs.atomic_write(self.run_dir / "checkpoints" / f"round_{self.round:07d}.pt",
-                          lambda f: torch.save(self.state_dict(), f))
-        runs.prune_checkpoints(self.run_dir)
+        runs.atomic_write(runs.checkpoint_path(self.run_dir, self.round), lambda f: torch.save(self.state_dict(), f))
+        self.last_checkpoint = self.round
+        runs.prune_checkpoints(self.run_dir, also_keep=[m.last_good_checkpoint for m in self.members
+                                                        if m.stop_reason and m.last_good_checkpoint is not None])
 
     def load_latest_checkpoint(self, warn: Callable[[str], None] = print) -> bool:
         """Resume from the newest readable checkpoint; a corrupt one is reported and skipped."""
@@ -316,6 +342,7 @@ class Trainer:
                 warn(f"checkpoint {ref.path.name} is corrupt ({type(exc).__name__}); trying the previous one")
                 continue
             runs.drop_subgoal_parts_after(self.run_dir, self.round)
+            self.last_checkpoint = ref.round_index
             return True
         if refs:
             raise CheckpointError(f"checkpoints: no readable checkpoint in {self.run_dir / 'checkpoints'}")
@@ -338,14 +365,14 @@ def train(cfg: RunConfig, run_dir: Path, progress: ProgressHook | None = None,
     run_dir = Path(run_dir)
     if runs.is_done(run_dir):
         return None
-    run_dir.mkdir(parents=True, exist_ok=True)
+    runs.make_folder(run_dir)
     config_path = run_dir / "config.yaml"
     if config_path.exists():
         if read_run_config(run_dir) != cfg:
             raise ValueError(f"config: {run_dir} holds a run with another configuration; use a new --out")
     else:
         runs.write_config(run_dir, {**cfg.to_dict(), "versions": versions()})
-    trainer = Trainer(cfg, run_dir)
+    trainer = Trainer(cfg, run_dir, warn)
     trainer.load_latest_checkpoint(warn)
     trainer.run(progress)
     return trainer

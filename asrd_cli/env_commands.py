@@ -11,7 +11,7 @@ from rich.table import Table
 
 import envs
 from asrd import config
-from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
+from asrd_cli.errors import check_output_file, check_output_folder, one_line_errors
 from envs import fidelity
 
 console = Console()

@@ -18,7 +18,7 @@ from rich.table import Table
 
 from asrd.experiments import aggregate, committed, cost, grid, memory, plots, reproduce as reproduce_mod, store, sweep as sweep_mod
 from asrd.experiments.budgets import MEMBER_AXES, replace
-from asrd.experiments.spec import load_spec
+from asrd.experiments.spec import cell_key, load_spec
 from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
 
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
@@ -105,7 +105,7 @@ def print_coverage(cov: committed.Coverage, jobs: int, speeds: cost.Speeds) -> N
     for (env, algo), pair_runs in by_pair.items():
         cells: dict[tuple, list[bool]] = {}
         for r in pair_runs:
-            cells.setdefault(grid.cell_of(plan.spec, r), []).append(r.run_id in done_ids)
+            cells.setdefault(cell_key(plan.spec, r.cell), []).append(r.run_id in done_ids)
         missing = [r for r in pair_runs if r.run_id not in done_ids]
         here, cluster = cost.estimate(grid.group(missing, plan.budget), jobs, speeds)
         t.add_row(env, algo, f"{sum(all(v) for v in cells.values())}/{len(cells)}",

@@ -14,6 +14,7 @@ from rich.table import Table
 import envs
 from asrd import runs
 from asrd.config import parse_override, resolve, validate_quantile
+from asrd.process import configure_training_process
 from asrd.trainer import load_trainer, read_run_config
 from asrd.trainer import train as run_training
 from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
@@ -150,6 +151,7 @@ def register(app: typer.Typer) -> None:
             for hook in hooks:
                 hook(info)
 
+        configure_training_process()
         if view is None:
             run_training(cfg, run_dir, progress, warn=console.print)
         else:
@@ -157,6 +159,9 @@ def register(app: typer.Typer) -> None:
                 run_training(cfg, run_dir, progress, warn=console.print)
         summary = runs.read_summary(run_dir)
         console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
+        stopped = [s["message"] for s in summary.get("member_status", []) if s["status"] == "stopped"]
+        if stopped:
+            fail("; ".join(stopped) + f" (see {run_dir / 'summary.json'})")
 
     @app.command()
     @one_line_errors
@@ -173,6 +178,7 @@ def register(app: typer.Typer) -> None:
         if gif is not None:
             check_output_file(gif, "--gif")
         runs.check_run_folder(run_dir)
+        configure_training_process()  # evaluation batches its members as training does: one thread
         trainer = load_trainer(run_dir)
         settings = trainer.cfg.env_settings
         if gif is not None and settings is not None and not envs.describe_external(trainer.cfg.env, settings).renders_rgb_array:

@@ -26,11 +26,10 @@ import argparse  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-import numpy as np  # noqa: E402
 import torch  # noqa: E402
 
-from asrd.allocator import retain_freed_memory  # noqa: E402
 from asrd.config import LevelConfig, resolve  # noqa: E402
+from asrd.process import configure_training_process  # noqa: E402
 from asrd.sac import BatchedSAC  # noqa: E402
 from asrd.trainer import Trainer  # noqa: E402
 from reference import ORIGINAL  # noqa: E402  (benchmarks/reference.py)
@@ -38,7 +37,8 @@ from throughput import machine_info  # noqa: E402  (benchmarks/throughput.py)
 
 
 def step_seconds(k: int, obs_dim: int, act_dim: int, level: LevelConfig, repeats: int = 5) -> float:
-    """Best-of-``repeats`` mean time of one batched step of k members on random data."""
+    """Best-of-``repeats`` mean time of one batched step of k members on random data, with the
+    non-finite check that follows every step in training."""
     g = torch.Generator().manual_seed(0)
     sac = BatchedSAC(k, obs_dim, act_dim, level, [torch.Generator().manual_seed(i) for i in range(k)])
     b = level.batch_size
@@ -55,6 +55,7 @@ def step_seconds(k: int, obs_dim: int, act_dim: int, level: LevelConfig, repeats
         start = time.perf_counter()
         for _ in range(n):
             sac._step(batch, *noise)
+            sac.nonfinite()  # training checks every step
         best = min(best, (time.perf_counter() - start) / n)
     return best
 
@@ -76,8 +77,7 @@ def main() -> None:
     parser.add_argument("--members", nargs="+", type=int, default=[1, 5, 25])
     parser.add_argument("--out", type=Path, default=Path("results/benchmarks/update_cost.md"))
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    retain_freed_memory()
+    configure_training_process()
     lines = ["# Cost of one batched SAC step, and the speed it allows", "",
              f"Rebuilt by `python benchmarks/update_cost.py --members {' '.join(map(str, args.members))}`. "
              "One process, one torch thread, original network and batch sizes. 'step' is one gradient "

@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from asrd.experiments import aggregate, claims as claims_mod, grid, report
-from asrd.experiments.spec import load_spec
+from asrd.experiments.spec import cell_key, load_spec
 from asrd_cli.main import app
 from test_experiments_aggregate import FINAL, synthetic  # noqa: F401  (the module fixture)
 
@@ -82,7 +82,7 @@ def test_every_claim_of_the_paper_names_exactly_one_cell_of_its_plan() -> None:
         for side in (claim.larger, claim.smaller):
             wanted += list(side.cells) if side else []
         for cell in wanted:
-            keys = {grid.cell_of(spec, r) for r in plan.runs if claims_mod._matches(r.cell, cell)}
+            keys = {cell_key(spec, r.cell) for r in plan.runs if claims_mod._matches(r.cell, cell)}
             assert len(keys) == 1, f"{claim.id}: {cell} matches {len(keys)} cells of {claim.artefact}/{claim.budget}"
     for t in cl.tables + tuple(cl.items):
         load_spec(ROOT / "paper" / f"{t.artefact}.yaml").budget(t.budget)

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
-import json
 import multiprocessing
 import os
 import signal
@@ -63,11 +62,10 @@ def run_process(proc_dir: str) -> Outcome:
         with store.locked(path / store.LOCK):
             if asrd_runs.is_done(path):  # e.g. a second job for a folder that another job finished
                 return {"status": "done", "seconds": 0.0}
-            import torch
-
             from asrd import trainer
+            from asrd.process import configure_training_process
 
-            torch.set_num_threads(1)
+            configure_training_process()
             manifest = store.read_manifest(path)
             cfg = process_config(manifest)
             with _redirect_output(path / store.LOG):

@@ -27,7 +27,7 @@ from asrd import runs as asrd_runs
 from asrd.experiments import grid
 from asrd.experiments.aggregate import MemberRef, plan_members
 from asrd.experiments.plots import phase_of, subgoal_distances
-from asrd.experiments.spec import SpecError
+from asrd.experiments.spec import SpecError, cell_key
 
 METRICS = ("final_success", "final_train_success", "subgoal_distance_mean", "subgoal_distance_std",
            "subgoal_distance_p90")
@@ -227,7 +227,7 @@ class CellValues:
 def cell_values(plan: grid.Plan, found: dict[str, MemberRef], want: dict[str, Any], metric: str,
                 phase: int | None) -> CellValues:
     """Seed -> metric of the finished runs of the plan's unique cell that matches ``want``."""
-    keys = {grid.cell_of(plan.spec, r) for r in plan.runs if _matches(r.cell, want)}
+    keys = {cell_key(plan.spec, r.cell) for r in plan.runs if _matches(r.cell, want)}
     out = CellValues(n_cells=len(keys))
     for r in plan.runs:
         if _matches(r.cell, want) and r.run_id in found:

@@ -22,7 +22,7 @@ from typing import Any
 from asrd import config as asrd_config
 from asrd.experiments import memory
 from asrd.experiments.budgets import MEMBER_AXES, Budget
-from asrd.experiments.spec import AXES, Spec, cell_key
+from asrd.experiments.spec import AXES, Spec
 
 ID_LENGTH = 12
 
@@ -211,10 +211,6 @@ def group(runs: list[Run] | tuple[Run, ...], budget: Budget) -> list[Process]:
             chunk = tuple(members[i:i + size])
             out.append(Process(env=chunk[0].env, algo=chunk[0].algo, overrides=chunk[0].overrides, runs=chunk))
     return out
-
-
-def cell_of(spec: Spec, run: Run) -> tuple[Any, ...]:
-    return cell_key(spec, run.cell)
 
 
 __all__ = ["AXES", "Plan", "Process", "Run", "expand", "group", "run_id", "budget_seeds"]

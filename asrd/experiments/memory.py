@@ -46,8 +46,8 @@ import numpy as np
 
 import envs
 from asrd import config as asrd_config
-from asrd.hierarchy import two_levels
 from asrd.allocator import TRIM_THRESHOLD_BYTES
+from asrd.levels import two_levels
 from asrd.replay import MIN_CHUNK, LowLevelReplay, transition_fields
 
 MB = 2**20

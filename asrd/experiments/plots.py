@@ -19,10 +19,9 @@ from scipy import stats  # noqa: E402
 
 from asrd.config import ALGOS  # noqa: E402
 from asrd.experiments.aggregate import CellResult, MemberRef  # noqa: E402
-from asrd.experiments.budgets import MEMBER_AXES  # noqa: E402
+from asrd.experiments.budgets import AXES  # noqa: E402
 from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
 
-AXES = ("env", "algo") + MEMBER_AXES
 CURVE_POINTS = 60
 X_AXES = {"env_steps": "training env steps (per agent)", "wall_time_s": "wall-clock seconds of training"}
 CURVE_RESAMPLES = 2000

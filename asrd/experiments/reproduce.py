@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
-from rich.console import Console
 
 from asrd.experiments import aggregate, grid, plots, store, tables
 from asrd.experiments.committed import Coverage, committed_sweeps
