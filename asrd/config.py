@@ -54,6 +54,7 @@ class MemberConfig:
 
     ``quantile`` None is the fixed-SRD baseline; a float is ASRD with one quantile order; a
     tuple gives one order per norm group (the per-dimension extension of the paper's §6).
+    ``srd_epsilon`` (fixed SRD only) is an explicit ε per norm group that replaces ε0 × multiplier.
     """
 
     seed: int
@@ -61,6 +62,7 @@ class MemberConfig:
     window: int = 1000
     srd_multiplier: float = 1.0
     goal_tolerance_scale: float = 1.0
+    srd_epsilon: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -220,9 +222,17 @@ def member(data: dict[str, Any], index: int = 0) -> MemberConfig:
     _check(_is_num(mult) and mult > 0, f"{prefix}.srd_multiplier", "a positive number", mult)
     scale = data.get("goal_tolerance_scale", 1.0)
     _check(_is_num(scale) and scale > 0, f"{prefix}.goal_tolerance_scale", "a positive number", scale)
+    quantile = validate_quantile(data.get("quantile"), f"{prefix}.quantile")
+    eps = data.get("srd_epsilon")
+    if eps is not None:
+        _check(isinstance(eps, (list, tuple)) and len(eps) > 0 and all(_is_num(e) and e > 0 for e in eps),
+               f"{prefix}.srd_epsilon", "null or a list of positive numbers (one per norm group)", eps)
+        _check(quantile is None, f"{prefix}.srd_epsilon",
+               "null with a quantile (an explicit ε is for fixed SRD, quantile null)", eps)
+        eps = tuple(float(e) for e in eps)
     return MemberConfig(
-        seed=int(data["seed"]), quantile=validate_quantile(data.get("quantile"), f"{prefix}.quantile"),
-        window=int(window), srd_multiplier=float(mult), goal_tolerance_scale=float(scale),
+        seed=int(data["seed"]), quantile=quantile, window=int(window), srd_multiplier=float(mult),
+        goal_tolerance_scale=float(scale), srd_epsilon=eps,
     )
 
 
@@ -268,6 +278,11 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         if isinstance(m.quantile, tuple):
             _check(len(m.quantile) == view.n_groups, f"members[{i}].quantile",
                    f"{view.n_groups} quantile orders (one per norm group of {env})", list(m.quantile))
+        n_eps = view.n_groups if crit == "grouped" else sum(len(g) for g in view.norm_groups)
+        if m.srd_epsilon is not None:
+            _check(len(m.srd_epsilon) == n_eps, f"members[{i}].srd_epsilon",
+                   f"{n_eps} positive numbers (one per norm group of {env} under srd_criterion {crit})",
+                   list(m.srd_epsilon))
     cfg = RunConfig(
         env=env, algo=data["algo"], steps=int(data["steps"]), test_frequency=int(data["test_frequency"]),
         n_test_episodes=int(data["n_test_episodes"]), seed=int(data["seed"]), top_budget=budget,

@@ -3,7 +3,7 @@
 A subgoal counts as reached iff, for every norm group G, ‖achieved[G] − subgoal[G]‖₂ < ε_G (strict).
 
 - Fixed SRD: ε = ε0 × multiplier for the whole run (the original HAC/HiTS behaviour with
-  multiplier 1).
+  multiplier 1), or an explicit ε per group (a member's ``srd_epsilon``).
 - Adaptive SRD (ASRD, paper §4, Algorithm 1, Eq. 2): after every ended higher-level action the
   distance vector between the subgoal and the state reached is pushed into a FIFO of size N
   (``window``). Once the FIFO holds N samples, ε_j is the quantile of order q_j of the j-th
@@ -21,11 +21,14 @@ Criterion (``grouped`` or ``box``):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
 from envs.hierarchy import HierarchyView
+
+if TYPE_CHECKING:
+    from asrd.config import MemberConfig
 
 
 @dataclass(frozen=True)
@@ -130,3 +133,10 @@ class SubgoalThreshold:
         self.samples = np.asarray(state["samples"], np.float64).copy()
         self.count = int(state["count"])
         self._epsilon = np.asarray(state["epsilon"], np.float64).copy()
+
+
+def member_threshold(criterion: Criterion, member: MemberConfig, floor: float) -> SubgoalThreshold:
+    """A member's threshold: its explicit fixed ε (``srd_epsilon``), else ε0 × multiplier, adaptive with a quantile."""
+    if member.srd_epsilon is not None:
+        return SubgoalThreshold(np.asarray(member.srd_epsilon, np.float64), 1.0, None, member.window, floor)
+    return SubgoalThreshold(criterion.epsilon0, member.srd_multiplier, member.quantile, member.window, floor)

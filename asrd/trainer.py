@@ -37,7 +37,7 @@ from asrd.learner import learn
 from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
 from asrd.rollout import Collector, EpisodeResult, Member
 from asrd.sac import BatchedSAC
-from asrd.srd import Criterion, SubgoalThreshold, make_criterion
+from asrd.srd import Criterion, make_criterion, member_threshold
 
 ProgressHook = Callable[[dict[str, Any]], None]
 
@@ -106,7 +106,7 @@ class Trainer:
                 index=i, cfg=mc, rng=rng,
                 env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
                 eval_env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
-                srd=SubgoalThreshold(self.criterion.epsilon0, mc.srd_multiplier, mc.quantile, mc.window, cfg.srd_floor),
+                srd=member_threshold(self.criterion, mc, cfg.srd_floor),
                 replay_low=LowLevelReplay(cap_low, len(self.view.low_obs_indices), lv.subgoal_dim, lv.low_act_dim,
                                           lv.delta_t_max if lv.timed else None),
                 replay_top=ReplayBuffer(cap_top, transition_fields(lv.top_obs_dim, lv.top_act_dim)),
@@ -119,6 +119,7 @@ class Trainer:
         self.metrics: list[dict[str, Any]] = []
         self.window_train: list[list[EpisodeResult]] = [[] for _ in range(k)]
         self.finished_eval = [False] * k
+        self.step_budget = [cfg.steps] * k  # env steps per member; ``stop_member`` lowers it
         self.wall_time = 0.0
         self.cpu_time = 0.0  # CPU seconds of this run's processes, summed over resumes
         self.peak_rss_mb = 0.0  # the largest peak RSS of any of them
@@ -130,7 +131,12 @@ class Trainer:
     # ----- the loop -----
 
     def active_members(self) -> list[Member]:
-        return [m for m in self.members if m.total_step < self.cfg.steps]
+        return [m for m in self.members if m.total_step < self.step_budget[m.index]]
+
+    def stop_member(self, index: int) -> None:
+        """End a member's training between rounds: no more env steps, gradient steps or evaluations."""
+        self.step_budget[index] = min(self.step_budget[index], self.members[index].total_step)
+        self.finished_eval[index] = True
 
     def train_round(self) -> list[EpisodeResult]:
         """Collect one episode per active member, then learn."""
@@ -264,7 +270,8 @@ class Trainer:
             "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
             "cpu_time": self.cpu_time, "peak_rss_mb": self.peak_rss_mb,
             "top": self.top.state_dict(), "low": self.low.state_dict(),
-            "finished_eval": self.finished_eval, "last_eval_wall": self.last_eval_wall,
+            "finished_eval": self.finished_eval, "step_budget": self.step_budget,
+            "last_eval_wall": self.last_eval_wall,
             "last_eval_steps": self.last_eval_steps,
             "window_train": self.window_train,
             "members": [{
@@ -281,6 +288,7 @@ class Trainer:
         self.top.load_state_dict(state["top"])
         self.low.load_state_dict(state["low"])
         self.finished_eval = list(state["finished_eval"])
+        self.step_budget = list(state.get("step_budget", self.step_budget))
         self.last_eval_wall = list(state["last_eval_wall"])
         self.last_eval_steps = list(state["last_eval_steps"])
         self.window_train = state["window_train"]

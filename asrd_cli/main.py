@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import typer
 
-from asrd_cli import env_commands, experiment_commands, train_commands
+from asrd_cli import env_commands, experiment_commands, study_commands, train_commands
 
 app = typer.Typer(
     help="HAC and HiTS with Adaptive Subgoal Required Distance: train, evaluate, sweep, reproduce, plot.",
@@ -14,6 +14,7 @@ app = typer.Typer(
 env_commands.register(app)
 train_commands.register(app)
 experiment_commands.register(app)
+study_commands.register(app)
 
 
 def main() -> None:

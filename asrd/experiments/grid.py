@@ -105,9 +105,18 @@ def member_dict(cell: dict[str, Any], seed: int) -> dict[str, Any]:
     """Normalised member fields of one run (``asrd.config.member`` does the normalisation)."""
     data = {"seed": seed, **{a: cell[a] for a in MEMBER_AXES}}
     m = asrd_config.member(data)
+    return member_fields(m)
+
+
+def member_fields(m: asrd_config.MemberConfig) -> dict[str, Any]:
+    """The member fields that a run id hashes: every field, but ``srd_epsilon`` only where it is set,
+    so that the ids of runs from before the field existed stay as they were."""
     out = dataclasses.asdict(m)
-    if isinstance(out["quantile"], tuple):
-        out["quantile"] = list(out["quantile"])
+    if out["srd_epsilon"] is None:
+        del out["srd_epsilon"]
+    for key in ("quantile", "srd_epsilon"):
+        if isinstance(out.get(key), tuple):
+            out[key] = list(out[key])
     return out
 
 

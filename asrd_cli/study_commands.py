@@ -1,0 +1,114 @@
+"""``asrd ablate final-eps`` and ``asrd tune-q``: questions beyond the paper's grid.
+
+Thin: parse, validate, call ``asrd.experiments.ablate`` and ``asrd.experiments.tune``. Bad input
+prints one line ``error: ...`` and exits with code 2 (``asrd_cli.errors``).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+
+from asrd import runs
+from asrd.config import parse_override
+from asrd.experiments import ablate, store, tune
+from asrd_cli.errors import check_output_folder, fail, one_line_errors
+from asrd_cli.train_commands import parse_seeds
+
+console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
+
+
+def _floats(text: str, option: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",")]
+    except ValueError:
+        fail(f"{option}: expected a comma list of numbers, got '{text}'")
+
+
+def default_ablation_out(source: Path) -> Path:
+    """``results/final-eps/<name>``: the source's path below ``results/`` without ``sweep``/``procs``, joined by '-'."""
+    parts = [p for p in source.resolve().parts if p not in ("sweep", "procs")]
+    below = parts[len(parts) - parts[::-1].index("results"):] if "results" in parts else parts[-1:]
+    return Path("results") / "final-eps" / "-".join(below or ["run"])
+
+
+def _is_ablation_folder(path: Path) -> bool:
+    return (path / ablate.SWEEP).is_dir() or (path / ablate.TABLE_MD).exists()
+
+
+def _is_tune_folder(path: Path) -> bool:
+    return runs.is_run_folder(path / tune.RUN) or (path / tune.FILES[0]).exists()
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``ablate`` sub-app and ``tune-q`` to the ``asrd`` app."""
+    ablate_app = typer.Typer(help="Controls of ASRD runs.", no_args_is_help=True)
+    app.add_typer(ablate_app, name="ablate")
+
+    @ablate_app.command("final-eps")
+    @one_line_errors
+    def final_eps(
+        run_dir: Path = typer.Argument(..., help="A run folder or a sweep folder with ASRD members."),
+        steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Env steps of each control "
+                                            "[default: its ASRD run's]."),
+        out: Optional[Path] = typer.Option(None, "--out", help="Controls (OUT/sweep) and the table "
+                                           "[default: results/final-eps/<source>]."),
+        jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes."),
+        dry_run: bool = typer.Option(False, "--dry-run", help="Print the controls and their cost; train nothing."),
+    ) -> None:
+        """For every ASRD member, train a fixed-SRD member at its final ε; tabulate ASRD, fixed at ε0, fixed at final ε."""
+        found, refs = ablate.sources_of(run_dir, steps)
+        out_dir = out or default_ablation_out(run_dir)
+        check_output_folder(out_dir, "--out", _is_ablation_folder, "final-eps folder")
+        sweep_dir = out_dir / ablate.SWEEP
+        if sweep_dir.exists():
+            check_output_folder(sweep_dir, "--out", store.is_sweep_folder, "sweep folder")
+        new, unfinished = ablate.missing_processes(found, sweep_dir)
+        to_train = sum(len(p.runs) for p in new) + sum(len(r.run_ids) for r in unfinished)
+        cost = sum(r.steps for p in new for r in p.runs)
+        console.print(f"{len(found)} ASRD members in {run_dir}; {to_train} controls to train in "
+                      f"{len(new) + len(unfinished)} processes ({cost:,} agent-env-steps in new processes) -> {sweep_dir}")
+        if dry_run:
+            for s in found:
+                console.print(f"  {s.control.run_id} {s.ref.env} {s.ref.algo} seed={s.ref.member['seed']} "
+                              f"q={s.ref.member['quantile']} ε={[f'{e:.4g}' for e in s.epsilon]}")
+            return
+        failures = ablate.train_controls(found, sweep_dir, jobs,
+                                         on_done=lambda d, o: console.print(f"{o['status']} {Path(d).name}"))
+        rows = ablate.compare(found, refs, ablate.finished_controls([sweep_dir]))
+        paths = ablate.write_table(rows, out_dir, f"Adaptive, or just tighter? {run_dir}")
+        console.print("wrote " + ", ".join(map(str, paths)))
+        for f in failures:
+            console.print(f"[red]failed[/] {f['process']}: {f.get('error')} (log: {f.get('log')})")
+        if failures:
+            raise typer.Exit(1)
+
+    @app.command("tune-q")
+    @one_line_errors
+    def tune_q(
+        env: str = typer.Option(..., help="drawbridge | platforms | pendulum | ur5reacher"),
+        algo: str = typer.Option(..., help="hac | hits"),
+        quantiles: str = typer.Option("0.05,0.1,0.25,0.5,0.75", help="Candidate quantile orders in (0, 1)."),
+        seeds: str = typer.Option("0-2", help="Seeds of every candidate, e.g. 0-2 or 0,3,7."),
+        rungs: str = typer.Option("0.4,0.7", help="Rungs: fractions of the steps, increasing in (0, 1)."),
+        steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Env steps per member [default: the original's]."),
+        out: Optional[Path] = typer.Option(None, "--out", help="Output folder [default: runs/tune-q-<env>-<algo>]."),
+        set_: list[str] = typer.Option([], "--set", help="Override any preset value: key=value."),
+    ) -> None:
+        """Choose ASRD's q by successive halving: every candidate × seed is a member of one process."""
+        plan = tune.TunePlan(env=env, algo=algo, quantiles=tune.check_quantiles(_floats(quantiles, "--quantiles")),
+                             seeds=tuple(parse_seeds(0, seeds)), rungs=tune.check_rungs(_floats(rungs, "--rungs")),
+                             steps=steps, overrides=dict(parse_override(s) for s in set_))
+        cfg = plan.config()
+        out_dir = out or Path("runs") / f"tune-q-{cfg.env}-{algo}"
+        check_output_folder(out_dir, "--out", _is_tune_folder, "tune-q folder")
+        if runs.is_run_folder(out_dir / tune.RUN):
+            runs.check_run_folder(out_dir / tune.RUN)
+        console.print(f"tune-q {cfg.env} {algo}: {len(plan.quantiles)} orders × {len(plan.seeds)} seeds, "
+                      f"{cfg.steps:,} steps, rungs {list(plan.rungs)} -> {out_dir}")
+        res = tune.tune(plan, out_dir)
+        console.print(tune.markdown(res))

@@ -1,0 +1,134 @@
+"""asrd tune-q: successive halving over quantile orders, stopping members, one-line errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from asrd.config import resolve
+from asrd.experiments import tune
+from asrd.trainer import Trainer, load_trainer
+from asrd_cli.main import app
+from test_trainer import assert_same, member_view
+
+TINY = {"steps": 3000, "test_frequency": 1, "n_test_episodes": 1, "checkpoint_every": 4,
+        "low.batch_size": 64, "top.batch_size": 32, "low.grad_steps_per_env_step": 0.05,
+        "top.grad_steps_per_env_step": 0.05, "low.learning_starts": 0, "top.learning_starts": 0}
+
+
+def test_survivors_keep_the_better_half_then_the_best_with_ties_broken_by_distance() -> None:
+    rung0 = {0: (0.2, 1.0), 1: (0.5, 2.0), 2: (0.5, 1.0), 3: (0.1, 0.1), 4: (float("nan"), 0.0)}
+    after0 = tune.survivors(range(5), rung0, last_rung=False)
+    assert after0 == [0, 1, 2]  # 2 beats 1 on distance; 3 and 4 (no evaluation yet) stop
+    rung1 = {0: (0.9, 5.0), 1: (0.9, 4.0), 2: (0.3, 0.0)}
+    assert tune.survivors(after0, rung1, last_rung=True) == [1]
+
+
+def _rows(member: int, steps: list[int], success: float, distance: float) -> list[dict[str, float]]:
+    return [{"member": member, "env_steps": s, "eval_success": success, "mean_subgoal_distance": distance}
+            for s in steps]
+
+
+def test_the_tuner_stops_the_members_of_the_rejected_candidates_at_each_rung() -> None:
+    plan = tune.TunePlan("drawbridge", "hac", quantiles=(0.1, 0.25, 0.5), seeds=(0, 1), rungs=(0.5, 0.75),
+                         steps=1000, overrides=TINY)
+    trainer = Trainer(plan.config())
+    tuner = tune.Tuner(plan, trainer)
+    assert tuner.rung_steps == [500, 750]
+    # hand-built evaluations: candidate 2 (members 4, 5) is best at rung 0.5, candidate 0 (members 0, 1) worst;
+    # at rung 0.75 candidate 1 beats candidate 2; rows past a rung's window do not count for it
+    succ = {0: [(0.0, 0.0), (0.0, 0.0)], 1: [(0.5, 0.4), (0.9, 0.9)], 2: [(0.6, 0.3), (0.6, 0.3)]}
+    for c, per_seed in succ.items():
+        for j, (at_500, at_750) in enumerate(per_seed):
+            m = 2 * c + j
+            trainer.metrics += _rows(m, [440, 460, 500], at_500, 1.0) + _rows(m, [700, 750], at_750, 1.0)
+            trainer.metrics += _rows(m, [760], 1.0, 0.0)
+    for m in trainer.members:
+        m.total_step = 499
+    tuner.apply_rungs()
+    assert tuner.rungs == [] and len(trainer.active_members()) == 6  # rung not reached by every member
+    for m in trainer.members:
+        m.total_step = 510
+    tuner.apply_rungs()
+    assert tuner.rungs[0].kept == [1, 2]
+    assert tuner.rungs[0].scores[0] == (0.0, 1.0)
+    assert [m.index for m in trainer.active_members()] == [2, 3, 4, 5]
+    trainer.members[2].total_step = 760
+    tuner.apply_rungs()
+    assert len(tuner.rungs) == 1  # members 3, 4, 5 have not reached 750 yet
+    for m in trainer.members[3:]:
+        m.total_step = 751
+    tuner.apply_rungs()
+    assert tuner.rungs[1].kept == [1]
+    assert tuner.rungs[1].scores[1] == pytest.approx((0.65, 1.0))
+    assert [m.index for m in trainer.active_members()] == [2, 3]
+    assert trainer.step_budget[:2] == [510, 510] and trainer.step_budget[4:] == [751, 751]
+
+
+def _opt_steps(trainer: Trainer, i: int) -> list[np.ndarray]:
+    return [sac_opt.step_count[rows].clone().numpy() for sac in (trainer.low, trainer.top)
+            for sac_opt, rows in ((sac.actor_opt, slice(i, i + 1)), (sac.critic_opt, slice(2 * i, 2 * i + 2)))]
+
+
+def test_a_stopped_member_takes_no_more_steps_and_the_others_are_unchanged_by_it() -> None:
+    both = Trainer(resolve("drawbridge", "hac", TINY, [{"seed": 3, "quantile": 0.3, "window": 5}, {"seed": 4}]))
+    both.run(stop_after_rounds=3)
+    both.stop_member(1)
+    steps, grads = both.members[1].total_step, _opt_steps(both, 1)
+    rows = len([r for r in both.metrics if r["member"] == 1])
+    assert grads[0].max() > 0, "member 1 must have learned before it stopped"
+    both.run()
+    assert both.members[1].total_step == steps
+    for before, after in zip(grads, _opt_steps(both, 1)):
+        np.testing.assert_array_equal(before, after)
+    assert len([r for r in both.metrics if r["member"] == 1]) == rows  # and no more evaluations
+    alone = Trainer(resolve("drawbridge", "hac", TINY, [{"seed": 3, "quantile": 0.3, "window": 5}]))
+    alone.run()
+    assert both.members[0].total_step == TINY["steps"]
+    assert_same(member_view(alone, 0), member_view(both, 0))
+
+
+def test_tune_q_chooses_one_order_and_its_members_equal_a_run_without_the_others(tmp_path: Path) -> None:
+    out = tmp_path / "tune"
+    result = CliRunner().invoke(app, ["tune-q", "--env", "drawbridge", "--algo", "hac", "--quantiles", "0.1,0.5",
+                                      "--seeds", "0", "--rungs", "0.5", "--out", str(out)]
+                                + [f"--set={k}={v}" for k, v in TINY.items()])
+    assert result.exit_code == 0, result.output
+    info = json.loads((out / "tune.json").read_text())
+    assert info["chosen_quantile"] in (0.1, 0.5)
+    assert info["agent_env_steps"] < info["full_grid_agent_env_steps"] == 2 * TINY["steps"]
+    assert set(info["rung_scores"][0]["scores"]) == {"0.1", "0.5"}
+    assert "chosen q" in (out / "tune.md").read_text()
+    chosen = [0.1, 0.5].index(info["chosen_quantile"])
+    resumed = tune.tune(tune.TunePlan("drawbridge", "hac", (0.1, 0.5), (0,), (0.5,), None, TINY), out)
+    assert resumed.chosen == chosen  # a finished tuning reads back the same decisions
+    tuned = load_trainer(out / "run")
+    alone = Trainer(resolve("drawbridge", "hac", TINY, [{"seed": 0, "quantile": info["chosen_quantile"]}]))
+    alone.run()
+    # a trainer loaded from a checkpoint holds its replay in buffers of another allocated size: compare
+    # the networks, optimiser moments, ASRD window and metrics
+    def learned(view: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return {k: v for k, v in view.items() if not k.startswith("replay_")}
+
+    assert_same(learned(member_view(alone, 0)), learned(member_view(tuned, chosen)))
+
+
+@pytest.mark.parametrize("option,value,message", [
+    ("--quantiles", "0,0.5", "--quantiles: expected a quantile order strictly between 0 and 1"),
+    ("--quantiles", "0.5,1.5", "--quantiles: expected a quantile order strictly between 0 and 1"),
+    ("--quantiles", "0.5", "--quantiles: expected at least two distinct quantile orders"),
+    ("--rungs", "0.7,0.4", "--rungs: expected fractions strictly increasing inside (0, 1)"),
+    ("--rungs", "0.5,1", "--rungs: expected fractions strictly increasing inside (0, 1)"),
+    ("--rungs", "a", "--rungs: expected a comma list of numbers"),
+])
+def test_bad_tune_options_get_one_line(tmp_path: Path, option: str, value: str, message: str) -> None:
+    result = CliRunner().invoke(app, ["tune-q", "--env", "drawbridge", "--algo", "hac", option, value,
+                                      "--out", str(tmp_path / "t")])
+    assert result.exit_code == 2
+    assert result.output.strip().startswith("error: " + message)
+    assert len(result.output.strip().splitlines()) == 1
+    assert not (tmp_path / "t").exists()
