@@ -1,0 +1,101 @@
+"""asrd ablate final-eps: the control's ε, its fixed threshold, the table, and one-line errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from asrd import runs
+from asrd.config import ConfigError, resolve
+from asrd.experiments import ablate
+from asrd.experiments.aggregate import discover
+from asrd.trainer import Trainer, train
+from asrd_cli.main import app
+
+SMALL = {"steps": 3000, "test_frequency": 1, "n_test_episodes": 1, "checkpoint_every": 4,
+         "low.batch_size": 64, "top.batch_size": 32, "low.grad_steps_per_env_step": 0.05,
+         "top.grad_steps_per_env_step": 0.05}
+
+
+def test_final_epsilon_is_the_median_over_the_last_tenth_of_the_steps() -> None:
+    rng = np.random.default_rng(0)
+    steps = np.sort(rng.integers(0, 1000, 400))
+    eps = rng.uniform(0.01, 0.5, (400, 2)).astype(np.float32)
+    record = {"env_step": steps, "epsilon": eps}
+    last = steps >= 900
+    expected = [float(np.median(eps[last, j])) for j in range(2)]
+    assert ablate.final_epsilon(record, 1000) == pytest.approx(expected, rel=0, abs=0)
+    assert ablate.final_epsilon({"env_step": steps[~last], "epsilon": eps[~last]}, 1000) is None
+
+
+@pytest.mark.parametrize("member,message", [
+    ({"seed": 0, "quantile": 0.1, "srd_epsilon": [0.1]}, "members[0].srd_epsilon: expected null with a quantile"),
+    ({"seed": 0, "srd_epsilon": [0.1, 0.2]}, "members[0].srd_epsilon: expected 3 positive numbers (one per norm group of drawbridge"),
+    ({"seed": 0, "srd_epsilon": [0.0]}, "members[0].srd_epsilon: expected null or a list of positive numbers"),
+    ({"seed": 0, "srd_epsilon": 0.1}, "members[0].srd_epsilon: expected null or a list of positive numbers"),
+])
+def test_bad_srd_epsilon_is_a_one_line_config_error(member: dict, message: str) -> None:
+    with pytest.raises(ConfigError) as err:
+        resolve("drawbridge", "hac", {}, [member])
+    assert str(err.value).startswith(message) and "\n" not in str(err.value)
+
+
+@pytest.fixture(scope="module")
+def source(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A finished run folder: an ASRD member (small window, so ε adapts) and its fixed-SRD baseline."""
+    run_dir = tmp_path_factory.mktemp("src") / "run"
+    train(resolve("drawbridge", "hac", SMALL, [{"seed": 1, "quantile": 0.3, "window": 5}, {"seed": 1}]), run_dir)
+    return run_dir
+
+
+def test_the_control_is_fixed_at_the_asrd_members_final_epsilon(source: Path) -> None:
+    found, refs = ablate.sources_of(source)
+    assert len(found) == 1 and len(refs) == 2
+    record = runs.read_subgoals(source)
+    mine = record["member"] == 0
+    last = mine & (record["env_step"] >= 0.9 * SMALL["steps"])
+    expected = [float(v) for v in np.median(record["epsilon"][last], axis=0)]
+    assert list(found[0].epsilon) == expected
+    eps0 = Trainer(resolve("drawbridge", "hac", SMALL, [{"seed": 1}])).criterion.epsilon0
+    assert not np.allclose(expected, eps0), "ASRD must have moved ε in this test"
+    control = found[0].control
+    assert control.member["srd_epsilon"] == expected and control.member["quantile"] is None
+    assert control.member["seed"] == 1 and control.overrides["steps"] == SMALL["steps"]
+    # trained, the control keeps exactly that ε for the whole run
+    trainer = Trainer(resolve("drawbridge", "hac", {**control.overrides, "steps": 1500}, [control.member]))
+    trainer.run()
+    assert trainer.members[0].srd.epsilon().tolist() == expected
+    assert {tuple(r[3]) for r in trainer.members[0].subgoal_log} == {tuple(expected)}
+
+
+def test_ablate_trains_the_controls_and_writes_the_table(source: Path, tmp_path: Path) -> None:
+    out = tmp_path / "ablation"
+    dry = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(out), "--dry-run"])
+    assert dry.exit_code == 0, dry.output
+    assert "1 controls to train" in dry.output and not out.exists()
+    result = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(out), "--steps", "1500"])
+    assert result.exit_code == 0, result.output
+    table = (out / ablate.TABLE_MD).read_text()
+    assert "fixed at ASRD's final ε" in table and "not run" not in table
+    lines = (out / ablate.TABLE_CSV).read_text().splitlines()
+    assert [ln.split(",")[7] for ln in lines[1:]] == ["asrd", "fixed_eps0", "fixed_final_eps"]
+    controls = discover([out / ablate.SWEEP])
+    assert len(controls) == 1 and controls[0].done and controls[0].steps == 1500
+    # run again: nothing left to train
+    again = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(out), "--steps", "1500",
+                                     "--dry-run"])
+    assert "0 controls to train" in again.output
+
+
+def test_ablate_refuses_an_unknown_folder_and_a_fixed_srd_run(tmp_path: Path) -> None:
+    fixed = tmp_path / "fixed"
+    runs.write_config(fixed, resolve("drawbridge", "hac", {"steps": 100}, [{"seed": 0}]).to_dict())
+    for path, message in ((tmp_path / "nowhere", "missing"), (fixed, "got only fixed-SRD members")):
+        result = CliRunner().invoke(app, ["ablate", "final-eps", str(path), "--out", str(tmp_path / "o")])
+        assert result.exit_code == 2
+        lines = result.output.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], result.output
+    assert not (tmp_path / "o").exists()
