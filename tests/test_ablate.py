@@ -10,8 +10,9 @@ from typer.testing import CliRunner
 
 from asrd import runs
 from asrd.config import ConfigError, resolve
-from asrd.experiments import ablate
+from asrd.experiments import ablate, grid, reproduce
 from asrd.experiments.aggregate import discover
+from asrd.experiments.spec import SpecError, load_spec
 from asrd.trainer import Trainer, train
 from asrd_cli.main import app
 
@@ -99,3 +100,33 @@ def test_ablate_refuses_an_unknown_folder_and_a_fixed_srd_run(tmp_path: Path) ->
         lines = result.output.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], result.output
     assert not (tmp_path / "o").exists()
+
+
+def test_a_spec_can_ask_for_the_final_eps_rows_beside_its_table(tmp_path: Path) -> None:
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "paper" / "table1.yaml").read_text().replace(
+        "  columns: srd_multiplier\n", "  columns: srd_multiplier\n  final_eps_control: true\n", 1)
+    (tmp_path / "table1.yaml").write_text(text)
+    spec = load_spec(tmp_path / "table1.yaml")
+    assert spec.render.final_eps_control
+    plan = grid.expand(spec, spec.budget("smoke"))
+    rendered = reproduce.render(plan, [root / "results" / "table1" / "smoke" / "sweep"], tmp_path / "out")
+    rows = ablate.spec_rows(rendered.results, [root / "results" / "table1" / "smoke" / "sweep"])
+    # every ASRD cell with a member whose subgoals reach its last 10 % of steps (500 steps: not all do)
+    asrd_cells = {(r.cell["env"], r.cell["algo"], r.cell["quantile"]) for r in rendered.results
+                  if r.cell["quantile"] is not None and any(
+                      ablate.final_epsilon(m.subgoals(), m.steps) is not None for m in r.members)}
+    assert asrd_cells and {(r.cell["env"], r.cell["algo"], r.cell["quantile"]) for r in rows} == asrd_cells
+    assert all(r.fixed is not None and r.control.n == 0 for r in rows)  # no control trained for the smoke runs
+    table = (tmp_path / "out" / "table.md").read_text()
+    assert "## Table 1: ASRD against a fixed SRD at its final ε" in table
+    assert (tmp_path / "out" / ablate.TABLE_CSV).exists()
+
+
+def test_final_eps_control_must_be_a_boolean(tmp_path: Path) -> None:
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "paper" / "table1.yaml").read_text().replace(
+        "  columns: srd_multiplier\n", "  columns: srd_multiplier\n  final_eps_control: 1\n", 1)
+    (tmp_path / "t.yaml").write_text(text)
+    with pytest.raises(SpecError, match="render.final_eps_control: expected true or false, got 1"):
+        load_spec(tmp_path / "t.yaml")

@@ -113,13 +113,18 @@ class Source:
     control: grid.Run
 
 
-def sources(refs: Iterable[MemberRef], steps: int | None = None) -> list[Source]:
-    """The finished ASRD members among ``refs`` with their controls (unfinished ones are left out)."""
+def sources(refs: Iterable[MemberRef], steps: int | None = None, strict: bool = True) -> list[Source]:
+    """The finished ASRD members among ``refs`` with their controls (unfinished ones are left out).
+
+    A member without subgoals in its last 10 % raises ``RunFolderError`` (``strict``) or is left out.
+    """
     out = []
     for ref in refs:
         if not (is_asrd(ref.member) and ref.done):
             continue
         eps = final_epsilon(ref.subgoals(), ref.steps)
+        if eps is None and not strict:
+            continue
         if eps is None:
             raise RunFolderError(ref.run_dir / "subgoals", f"member {ref.index}: expected subgoals that ended in "
                                  f"the last 10 % of its {ref.steps} steps, got none")
@@ -285,4 +290,4 @@ def write_table(rows: Sequence[Row], out_dir: Path, title: str) -> list[Path]:
 def spec_rows(results: Sequence[CellResult], sweep_dirs: Sequence[Path]) -> list[Row]:
     """The comparison for the ASRD cells of a rendered table, with controls found in ``sweep_dirs``."""
     refs = [m for r in results for m in r.members]
-    return compare(sources(refs), refs, finished_controls(sweep_dirs))
+    return compare(sources(refs, strict=False), refs, finished_controls(sweep_dirs))

@@ -15,7 +15,7 @@ from typing import Any, Sequence
 
 from rich.console import Console
 
-from asrd.experiments import aggregate, grid, plots, store, tables
+from asrd.experiments import ablate, aggregate, grid, plots, store, tables
 from asrd.experiments.committed import Coverage, committed_sweeps
 from asrd.experiments.spec import Spec, load_spec
 from asrd.experiments.sweep import SweepResult, run_sweep
@@ -66,6 +66,12 @@ def render(plan: grid.Plan, sweep_dirs: Path | Sequence[Path], out_dir: Path) ->
     r = spec.render
     if r.kind == "table":
         files += tables.write_tables(plan, results, out_dir)
+        if r.final_eps_control:  # the controls of ``asrd ablate final-eps``, beside the table
+            rows = ablate.spec_rows(results, sources)
+            title = f"{spec.paper_ref or spec.artefact}: ASRD against a fixed SRD at its final ε"
+            files += ablate.write_table(rows, out_dir, title)
+            with (out_dir / "table.md").open("a") as f:
+                f.write("\n#" + ablate.markdown(rows, title))
         files += plots.plot_table_cells(results, r.rows, r.columns or "", out_dir / "cells",
                                         f"{spec.paper_ref}: {spec.title}", budget_text, len(plan.seeds()))
     if refs:

@@ -18,6 +18,7 @@ Schema (every key is checked; unknown keys are errors, with a did-you-mean hint)
       kind: table                    # table | curves | histograms
       rows: [env, algo, quantile]    # table: axes of the rows ...
       columns: srd_multiplier        # ... and of the columns
+      final_eps_control: false       # table: also compare ASRD with a fixed SRD at its final ε (asrd ablate)
       # curves:      panels: algo, lines: [quantile, goal_tolerance_scale]
       # histograms:  panels: algo, compare: quantile, phases: 3
     reported:                        # table only: the paper's numbers, "mean ± std" in percent
@@ -49,7 +50,7 @@ TOP_KEYS = ("artefact", "title", "paper_ref", "seeds", "overrides", "blocks", "r
 REQUIRED_TOP = ("artefact", "title", "seeds", "blocks", "render")
 RENDER_KINDS = ("table", "curves", "histograms")
 RENDER_KEYS = {
-    "table": ("kind", "rows", "columns"),
+    "table": ("kind", "rows", "columns", "final_eps_control"),
     "curves": ("kind", "panels", "lines"),
     "histograms": ("kind", "panels", "compare", "phases"),
 }
@@ -96,6 +97,7 @@ class Render:
     lines: tuple[str, ...] = ()
     compare: str | None = None
     phases: int = 3
+    final_eps_control: bool = False
 
 
 @dataclass(frozen=True)
@@ -350,7 +352,9 @@ def _parse_render(c: _Checker, raw: Any) -> Render:
         rows = axis_list("rows")
         columns = axis("columns")
         c.check(columns not in rows, "render.columns", "an axis that is not also a row axis", columns)
-        return Render(kind=kind, rows=rows, columns=columns)
+        control = raw.get("final_eps_control", False)
+        c.check(isinstance(control, bool), "render.final_eps_control", "true or false", control)
+        return Render(kind=kind, rows=rows, columns=columns, final_eps_control=control)
     if kind == "curves":
         panels = axis("panels")
         lines = axis_list("lines")
