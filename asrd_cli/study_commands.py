@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 import typer
 from rich.console import Console
@@ -27,6 +27,16 @@ def _floats(text: str, option: str) -> list[float]:
         return [float(v) for v in text.split(",")]
     except ValueError:
         fail(f"{option}: expected a comma list of numbers, got '{text}'")
+
+
+def _where(text: str) -> tuple[str, list[Any]]:
+    """``AXIS=V1,V2`` -> (axis, values), numbers for the member axes."""
+    axis, _, raw = text.partition("=")
+    if axis not in ablate.CELL_AXES or not raw:
+        fail(f"--where: expected AXIS=V1,V2 with AXIS one of {', '.join(ablate.CELL_AXES)}, got '{text}'")
+    if axis in ("env", "algo"):
+        return axis, raw.split(",")
+    return axis, _floats(raw, "--where")
 
 
 def default_ablation_out(source: Path) -> Path:
@@ -59,9 +69,12 @@ def register(app: typer.Typer) -> None:
                                            "[default: results/final-eps/<source>]."),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes."),
         dry_run: bool = typer.Option(False, "--dry-run", help="Print the controls and their cost; train nothing."),
+        where: list[str] = typer.Option([], "--where", help="Only the ASRD members with AXIS in the values, e.g. "
+                                        "quantile=0.1,0.25 or algo=hac (repeatable; axes: env, algo, quantile, "
+                                        "srd_multiplier, window, goal_tolerance_scale)."),
     ) -> None:
         """For every ASRD member, train a fixed-SRD member at its final ε; tabulate ASRD, fixed at ε0, fixed at final ε."""
-        found, refs = ablate.sources_of(run_dir, steps)
+        found, refs = ablate.sources_of(run_dir, steps, dict(_where(w) for w in where))
         out_dir = out or default_ablation_out(run_dir)
         check_output_folder(out_dir, "--out", _is_ablation_folder, "final-eps folder")
         sweep_dir = out_dir / ablate.SWEEP
@@ -97,14 +110,20 @@ def register(app: typer.Typer) -> None:
         rungs: str = typer.Option("0.4,0.7", help="Rungs: fractions of the steps, increasing in (0, 1)."),
         steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Env steps per member [default: the original's]."),
         out: Optional[Path] = typer.Option(None, "--out", help="Output folder [default: runs/tune-q-<env>-<algo>]."),
+        window: int = typer.Option(1000, help="ASRD window N (ended subgoals)."),
+        srd_multiplier: float = typer.Option(1.0, help="Multiplier of the default SRD ε0."),
+        goal_tolerance_scale: float = typer.Option(1.0, help="Multiplier of the env's success tolerance."),
         set_: list[str] = typer.Option([], "--set", help="Override any preset value: key=value."),
     ) -> None:
         """Choose ASRD's q by successive halving: every candidate × seed is a member of one process."""
         plan = tune.TunePlan(env=env, algo=algo, quantiles=tune.check_quantiles(_floats(quantiles, "--quantiles")),
                              seeds=tuple(parse_seeds(0, seeds)), rungs=tune.check_rungs(_floats(rungs, "--rungs")),
-                             steps=steps, overrides=dict(parse_override(s) for s in set_))
+                             steps=steps, overrides=dict(parse_override(s) for s in set_),
+                             member_fields={"window": window, "srd_multiplier": srd_multiplier,
+                                            "goal_tolerance_scale": goal_tolerance_scale})
         cfg = plan.config()
-        out_dir = out or Path("runs") / f"tune-q-{cfg.env}-{algo}"
+        scale = "" if goal_tolerance_scale == 1 else f"-tol{goal_tolerance_scale:g}"
+        out_dir = out or Path("runs") / f"tune-q-{cfg.env}-{algo}{scale}"
         check_output_folder(out_dir, "--out", _is_tune_folder, "tune-q folder")
         if runs.is_run_folder(out_dir / tune.RUN):
             runs.check_run_folder(out_dir / tune.RUN)

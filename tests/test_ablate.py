@@ -77,6 +77,13 @@ def test_ablate_trains_the_controls_and_writes_the_table(source: Path, tmp_path:
     dry = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(out), "--dry-run"])
     assert dry.exit_code == 0, dry.output
     assert "1 controls to train" in dry.output and not out.exists()
+    only = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(out), "--dry-run",
+                                    "--where", "quantile=0.3", "--where", "algo=hac"])
+    assert "1 controls to train" in only.output
+    none = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(out), "--where", "quantile=0.5"])
+    assert none.exit_code == 2 and none.output.startswith("error: ") and "with {'quantile': [0.5]}" in none.output
+    bad = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--where", "q=0.5"])
+    assert bad.exit_code == 2 and bad.output.startswith("error: --where: expected AXIS=V1,V2")
     result = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(out), "--steps", "1500"])
     assert result.exit_code == 0, result.output
     table = (out / ablate.TABLE_MD).read_text()

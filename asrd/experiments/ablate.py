@@ -132,15 +132,22 @@ def sources(refs: Iterable[MemberRef], steps: int | None = None, strict: bool = 
     return out
 
 
-def sources_of(path: Path, steps: int | None = None) -> tuple[list[Source], list[MemberRef]]:
-    """The ASRD sources of a run or sweep folder, and all its members (for the fixed-SRD baselines)."""
+def sources_of(path: Path, steps: int | None = None,
+               where: dict[str, Sequence[Any]] | None = None) -> tuple[list[Source], list[MemberRef]]:
+    """The ASRD sources of a run or sweep folder, and all its members (for the fixed-SRD baselines).
+
+    ``where`` keeps the ASRD members whose cell has, for each given axis, one of the given values.
+    """
     refs = discover([Path(path)])
     if not any(is_asrd(r.member) for r in refs):
         raise RunFolderError(path, "expected a run or sweep folder with ASRD members, got only fixed-SRD "
                                    "members (quantile null)")
-    found = sources(refs, steps)
+    wanted = [r for r in refs if not is_asrd(r.member) or all(
+        cell_of(r)[axis] in values for axis, values in (where or {}).items())]
+    found = sources(wanted, steps)
     if not found:
-        raise RunFolderError(path, "expected a finished ASRD member, got none that is DONE yet")
+        raise RunFolderError(path, "expected a finished ASRD member" + (f" with {where}" if where else "")
+                             + ", got none that is DONE yet")
     return found, refs
 
 

@@ -60,7 +60,8 @@ def check_rungs(values: Sequence[float], option: str = "--rungs") -> tuple[float
 
 @dataclass(frozen=True)
 class TunePlan:
-    """What to tune: env, algorithm, candidate orders, seeds, rung fractions, steps and overrides."""
+    """What to tune: env, algorithm, candidate orders, seeds, rung fractions, steps, overrides and the
+    member fields every candidate shares."""
 
     env: str
     algo: str
@@ -69,12 +70,13 @@ class TunePlan:
     rungs: tuple[float, ...] = (0.4, 0.7)
     steps: int | None = None
     overrides: dict[str, Any] = field(default_factory=dict)
+    member_fields: dict[str, Any] = field(default_factory=dict)  # window, srd_multiplier, goal_tolerance_scale
 
     def config(self) -> asrd_config.RunConfig:
         overrides = dict(self.overrides)
         if self.steps is not None:
             overrides["steps"] = self.steps
-        members = [{"seed": s, "quantile": q} for q in self.quantiles for s in self.seeds]
+        members = [{**self.member_fields, "seed": s, "quantile": q} for q in self.quantiles for s in self.seeds]
         return asrd_config.resolve(self.env, self.algo, overrides, members)
 
     def members_of(self, candidate: int) -> list[int]:
