@@ -208,10 +208,6 @@ class Row:
     final_epsilon: tuple[float, ...]  # the mean over seeds of the ASRD members' final ε
     p: float  # one-sided permutation p that ASRD's mean exceeds the control's
 
-    @property
-    def controls_missing(self) -> int:
-        return self.asrd.n - self.control.n
-
 
 def _percent(refs: Sequence[MemberRef]) -> Stats:
     return summarise([100.0 * r.final_success() for r in refs], [int(r.member["seed"]) for r in refs])
