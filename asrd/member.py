@@ -30,6 +30,8 @@ class Member:
     member was evaluated at the end of its budget. ``subgoal_log`` collects the ended subgoals
     until the next checkpoint writes them out.
 
+    ``step_budget`` is the member's env-step budget: the run's ``steps``, unless its training was
+    ended early (``Trainer.end_budget``, e.g. by successive halving), which keeps its whole state.
     ``stop_reason`` is set when the member stopped before its budget (its networks turned
     non-finite); it then takes no further part, its network rows are cleared, and
     ``last_good_checkpoint`` is the round of the newest checkpoint written before (None if none).
@@ -43,6 +45,7 @@ class Member:
     srd: SubgoalThreshold
     replay_low: LowLevelReplay
     replay_top: ReplayBuffer
+    step_budget: int
     total_step: int = 0
     last_learn_step: int | None = None
     train_episodes: int = 0
@@ -76,6 +79,7 @@ class Member:
             "env": self.env.get_state(), "eval_env": self.eval_env.get_state(), "srd": self.srd.state_dict(),
             "replay_low": self.replay_low.state_dict(), "replay_top": self.replay_top.state_dict(),
             "window_train": list(self.window_train), "finished_eval": self.finished_eval,
+            "step_budget": self.step_budget,
             "last_eval_wall": self.last_eval_wall, "last_eval_steps": self.last_eval_steps,
         }
 
@@ -95,4 +99,5 @@ class Member:
         self.replay_top.load_state_dict(state["replay_top"])
         self.window_train = list(state["window_train"])
         self.finished_eval = bool(state["finished_eval"])
+        self.step_budget = int(state.get("step_budget", self.step_budget))  # not in checkpoints before it existed
         self.last_eval_wall, self.last_eval_steps = state["last_eval_wall"], state["last_eval_steps"]

@@ -37,7 +37,7 @@ from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
 from asrd.member import Member
 from asrd.rollout import Collector, EpisodeResult
 from asrd.sac import BatchedSAC
-from asrd.srd import Criterion, SubgoalThreshold, make_criterion
+from asrd.srd import Criterion, make_criterion, member_threshold
 
 ProgressHook = Callable[[dict[str, Any]], None]
 
@@ -131,10 +131,11 @@ class Trainer:
                 index=i, cfg=mc, rng=rng,
                 env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
                 eval_env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
-                srd=SubgoalThreshold(self.criterion.epsilon0, mc.srd_multiplier, mc.quantile, mc.window, cfg.srd_floor),
+                srd=member_threshold(self.criterion, mc, cfg.srd_floor),
                 replay_low=LowLevelReplay(cap_low, len(self.view.low_obs_indices), lv.subgoal_dim, lv.low_act_dim,
                                           lv.delta_t_max if lv.timed else None),
                 replay_top=ReplayBuffer(cap_top, transition_fields(lv.top_obs_dim, lv.top_act_dim)),
+                step_budget=cfg.steps,
             ))
         k = cfg.n_members
         self.top = BatchedSAC(k, lv.top_obs_dim, lv.top_act_dim, cfg.top, gens)
@@ -152,7 +153,14 @@ class Trainer:
     # ----- the loop -----
 
     def active_members(self) -> list[Member]:
-        return [m for m in self.members if m.total_step < self.cfg.steps and not m.stop_reason]
+        return [m for m in self.members if m.total_step < m.step_budget and not m.stop_reason]
+
+    def end_budget(self, index: int) -> None:
+        """End a member's training between rounds at the env steps it has taken: it takes no more env
+        steps, gradient steps or evaluations, and keeps its whole state (successive halving's stop)."""
+        member = self.members[index]
+        member.step_budget = min(member.step_budget, member.total_step)
+        member.finished_eval = True
 
     def train_round(self) -> list[EpisodeResult]:
         """Collect one episode per active member, then learn."""
@@ -165,11 +173,11 @@ class Trainer:
             member.window_train.append(r)
             trained[r.member] = not r.budget_exhausted
         for member, level in learn(self.members, trained, self.top, self.low, self.cfg.top, self.cfg.low):
-            self.stop(member, f"non-finite {level}-level loss or parameters at env step {member.total_step}")
+            self.stop_failed(member, f"non-finite {level}-level loss or parameters at env step {member.total_step}")
         self.round += 1
         return results
 
-    def stop(self, member: Member, reason: str) -> None:
+    def stop_failed(self, member: Member, reason: str) -> None:
         """Stop one member for good; the others go on. Its network rows are cleared, so no
         checkpoint holds its non-finite values, and its last good checkpoint is kept."""
         member.stop_reason = f"member {member.index} (seed {member.cfg.seed}): {reason}"
@@ -222,11 +230,11 @@ class Trainer:
             start, cpu_start = time.perf_counter(), time.process_time()
             self.train_round()
             due = [m for m in self.members if not m.finished_eval and not m.stop_reason and
-                   (m.total_step >= self.cfg.steps or self.round % self.cfg.test_frequency == 0)]
+                   (m.total_step >= m.step_budget or self.round % self.cfg.test_frequency == 0)]
             if due:
                 self.metrics += self._metric_rows(self.evaluate(due))
                 for m in due:
-                    if m.total_step >= self.cfg.steps:
+                    if m.total_step >= m.step_budget:
                         m.finished_eval = True
             self.wall_time += time.perf_counter() - start
             self.cpu_time += time.process_time() - cpu_start
@@ -274,7 +282,10 @@ class Trainer:
 
     def _status(self, member: Member) -> dict[str, Any]:
         if not member.stop_reason:
-            return {"status": "finished" if member.total_step >= self.cfg.steps else "training"}
+            if member.total_step < member.step_budget:
+                return {"status": "training"}
+            ended = {} if member.step_budget == self.cfg.steps else {"ended_early_at": member.step_budget}
+            return {"status": "finished", **ended}
         last = member.last_good_checkpoint
         return {"status": "stopped", "message": member.stop_reason,
                 "last_good_checkpoint": None if last is None else runs.checkpoint_path(Path(), last).as_posix()}
