@@ -278,6 +278,8 @@ _PART_ERRORS = (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zli
 
 def _read_part(path: Path) -> dict[str, np.ndarray]:
     """One subgoal part, checked: the five arrays, one length, ``delta`` and ``epsilon`` two-dimensional."""
+    if path.exists() and not zipfile.is_zipfile(path):  # np.load would read it as some other format
+        raise RunFolderError(path, "truncated or garbled: not an npz archive")
     try:
         data = np.load(path, allow_pickle=False)
         if not isinstance(data, np.lib.npyio.NpzFile):

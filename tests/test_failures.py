@@ -147,6 +147,7 @@ RUN_CORRUPTIONS: dict[str, tuple[Callable[[Path], Path], str]] = {
                         "final_success: expected a list"),
     "part-truncated": (lambda d: _truncate(_first_part(d)), "truncated or garbled"),
     "part-garbled": (lambda d: _overwrite_middle(_first_part(d)), "truncated or garbled"),
+    "part-not-npz": (lambda d: _first_part(d).write_text("text\n") and _first_part(d), "not an npz archive"),
 }
 
 
