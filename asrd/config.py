@@ -23,6 +23,7 @@ import yaml
 
 import envs
 from envs.external import EnvSettings, GoalEnvError, GoalEnvInfo
+from asrd.validation import is_int, is_num
 
 ALGOS = ("hac", "hits")
 HER_STRATEGIES = ("future", "episode", "final")
@@ -169,14 +170,6 @@ def _check(cond: bool, fieldname: str, expected: str, value: Any) -> None:
         raise ConfigError(f"{fieldname}: expected {expected}, got {value!r}")
 
 
-def _is_num(x: Any) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
-
-
-def _is_int(x: Any) -> bool:
-    return isinstance(x, int) and not isinstance(x, bool)
-
-
 def _level(data: Any, prefix: str) -> LevelConfig:
     _check(isinstance(data, dict), prefix, "a mapping of level hyperparameters", data)
     names = {f.name for f in dataclasses.fields(LevelConfig)}
@@ -186,29 +179,29 @@ def _level(data: Any, prefix: str) -> LevelConfig:
         _check(name in data, f"{prefix}.{name}", "a value (missing key)", None)
     alpha = data["alpha"]
     if isinstance(alpha, (list, tuple)):
-        _check(len(alpha) == 3 and all(_is_num(a) for a in alpha), f"{prefix}.alpha",
+        _check(len(alpha) == 3 and all(is_num(a) for a in alpha), f"{prefix}.alpha",
                "a number or [target_entropy, initial_log_alpha, alpha_lr]", alpha)
         alpha = tuple(float(a) for a in alpha)
     else:
-        _check(_is_num(alpha) and alpha >= 0, f"{prefix}.alpha", "a non-negative number", alpha)
+        _check(is_num(alpha) and alpha >= 0, f"{prefix}.alpha", "a non-negative number", alpha)
         alpha = float(alpha)
-    _check(_is_num(data["gamma"]) and 0 <= data["gamma"] <= 1, f"{prefix}.gamma", "a number in [0, 1]", data["gamma"])
-    _check(_is_num(data["tau"]) and 0 < data["tau"] <= 1, f"{prefix}.tau", "a number in (0, 1]", data["tau"])
-    _check(_is_num(data["lr"]) and data["lr"] > 0, f"{prefix}.lr", "a positive number", data["lr"])
+    _check(is_num(data["gamma"]) and 0 <= data["gamma"] <= 1, f"{prefix}.gamma", "a number in [0, 1]", data["gamma"])
+    _check(is_num(data["tau"]) and 0 < data["tau"] <= 1, f"{prefix}.tau", "a number in (0, 1]", data["tau"])
+    _check(is_num(data["lr"]) and data["lr"] > 0, f"{prefix}.lr", "a positive number", data["lr"])
     hidden = data["hidden"]
-    _check(isinstance(hidden, (list, tuple)) and len(hidden) > 0 and all(_is_int(h) and h > 0 for h in hidden),
+    _check(isinstance(hidden, (list, tuple)) and len(hidden) > 0 and all(is_int(h) and h > 0 for h in hidden),
            f"{prefix}.hidden", "a non-empty list of positive integers", hidden)
-    _check(_is_int(data["batch_size"]) and data["batch_size"] > 0, f"{prefix}.batch_size", "a positive integer", data["batch_size"])
+    _check(is_int(data["batch_size"]) and data["batch_size"] > 0, f"{prefix}.batch_size", "a positive integer", data["batch_size"])
     g = data["grad_steps_per_env_step"]
-    _check(_is_num(g) and g >= 0, f"{prefix}.grad_steps_per_env_step", "a non-negative number", g)
-    _check(_is_int(data["learning_starts"]) and data["learning_starts"] >= 0, f"{prefix}.learning_starts",
+    _check(is_num(g) and g >= 0, f"{prefix}.grad_steps_per_env_step", "a non-negative number", g)
+    _check(is_int(data["learning_starts"]) and data["learning_starts"] >= 0, f"{prefix}.learning_starts",
            "a non-negative integer", data["learning_starts"])
     _check(data["her_strategy"] in HER_STRATEGIES, f"{prefix}.her_strategy", f"one of {HER_STRATEGIES}", data["her_strategy"])
-    _check(_is_int(data["n_hindsight_goals"]) and data["n_hindsight_goals"] >= 0, f"{prefix}.n_hindsight_goals",
+    _check(is_int(data["n_hindsight_goals"]) and data["n_hindsight_goals"] >= 0, f"{prefix}.n_hindsight_goals",
            "a non-negative integer", data["n_hindsight_goals"])
     _check(isinstance(data["force_negative"], bool), f"{prefix}.force_negative", "true or false", data["force_negative"])
     buf = data.get("buffer_size")
-    _check(buf is None or (_is_int(buf) and buf > 0), f"{prefix}.buffer_size", "null or a positive integer", buf)
+    _check(buf is None or (is_int(buf) and buf > 0), f"{prefix}.buffer_size", "null or a positive integer", buf)
     return LevelConfig(
         gamma=float(data["gamma"]), alpha=alpha, tau=float(data["tau"]), lr=float(data["lr"]),
         hidden=tuple(hidden), batch_size=int(data["batch_size"]), grad_steps_per_env_step=float(g),
@@ -225,7 +218,7 @@ def validate_quantile(q: Any, fieldname: str = "quantile") -> float | tuple[floa
     if isinstance(q, (list, tuple)):
         _check(len(q) > 0, fieldname, "a non-empty list of quantile orders in (0, 1)", q)
         return tuple(validate_quantile(v, fieldname) for v in q)  # type: ignore[misc]
-    _check(_is_num(q) and 0 < q < 1, fieldname, "a quantile order strictly between 0 and 1", q)
+    _check(is_num(q) and 0 < q < 1, fieldname, "a quantile order strictly between 0 and 1", q)
     return float(q)
 
 
@@ -235,17 +228,17 @@ def member(data: dict[str, Any], index: int = 0) -> MemberConfig:
     names = {f.name for f in dataclasses.fields(MemberConfig)}
     for key in data:
         _check(key in names, f"{prefix}.{key}", f"one of {sorted(names)}", key)
-    _check("seed" in data and _is_int(data["seed"]) and data["seed"] >= 0, f"{prefix}.seed", "a non-negative integer", data.get("seed"))
+    _check("seed" in data and is_int(data["seed"]) and data["seed"] >= 0, f"{prefix}.seed", "a non-negative integer", data.get("seed"))
     window = data.get("window", 1000)
-    _check(_is_int(window) and window > 0, f"{prefix}.window", "a positive integer", window)
+    _check(is_int(window) and window > 0, f"{prefix}.window", "a positive integer", window)
     mult = data.get("srd_multiplier", 1.0)
-    _check(_is_num(mult) and mult > 0, f"{prefix}.srd_multiplier", "a positive number", mult)
+    _check(is_num(mult) and mult > 0, f"{prefix}.srd_multiplier", "a positive number", mult)
     scale = data.get("goal_tolerance_scale", 1.0)
-    _check(_is_num(scale) and scale > 0, f"{prefix}.goal_tolerance_scale", "a positive number", scale)
+    _check(is_num(scale) and scale > 0, f"{prefix}.goal_tolerance_scale", "a positive number", scale)
     quantile = validate_quantile(data.get("quantile"), f"{prefix}.quantile")
     eps = data.get("srd_epsilon")
     if eps is not None:
-        _check(isinstance(eps, (list, tuple)) and len(eps) > 0 and all(_is_num(e) and e > 0 for e in eps),
+        _check(isinstance(eps, (list, tuple)) and len(eps) > 0 and all(is_num(e) and e > 0 for e in eps),
                f"{prefix}.srd_epsilon", "null or a list of positive numbers (one per norm group)", eps)
         _check(quantile is None, f"{prefix}.srd_epsilon",
                "null with a quantile (an explicit ε is for fixed SRD, quantile null)", eps)
@@ -257,9 +250,9 @@ def member(data: dict[str, Any], index: int = 0) -> MemberConfig:
 
 
 def _numbers(value: Any, fieldname: str, positive: bool = False) -> tuple[float, ...] | None:
-    values = [value] if _is_num(value) else value
+    values = [value] if is_num(value) else value
     _check(value is None or (isinstance(values, list) and len(values) > 0 and
-                             all(_is_num(v) and (v > 0 or not positive) for v in values)),
+                             all(is_num(v) and (v > 0 or not positive) for v in values)),
            fieldname, f"null, a {'positive ' if positive else ''}number or a list of them", value)
     return None if value is None else tuple(float(v) for v in values)
 
@@ -275,7 +268,7 @@ def env_settings(data: Any) -> EnvSettings:
     _check(isinstance(kwargs, dict) and all(isinstance(k, str) for k in kwargs), "env_settings.kwargs",
            "a mapping of constructor arguments", kwargs)
     length = data.get("episode_length")
-    _check(length is None or (_is_int(length) and length > 0), "env_settings.episode_length",
+    _check(length is None or (is_int(length) and length > 0), "env_settings.episode_length",
            "null or a positive integer", length)
     return EnvSettings(
         kwargs=dict(kwargs), subgoal_low=_numbers(data.get("subgoal_low"), "env_settings.subgoal_low"),
@@ -315,24 +308,24 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
     _check(data["algo"] in ALGOS, "algo", f"one of {ALGOS}", data["algo"])
     for key in ("steps", "test_frequency", "n_test_episodes", "checkpoint_every"):
         if key in data:
-            _check(_is_int(data[key]) and data[key] > 0, key, "a positive integer", data[key])
+            _check(is_int(data[key]) and data[key] > 0, key, "a positive integer", data[key])
     budget = data["top_budget"]
-    _check(budget is None or (_is_int(budget) and budget > 0), "top_budget", "null or a positive integer", budget)
+    _check(budget is None or (is_int(budget) and budget > 0), "top_budget", "null or a positive integer", budget)
     for key in ("testing_fraction", "fully_random_fraction"):
-        _check(_is_num(data[key]) and 0 <= data[key] <= 1, key, "a number in [0, 1]", data[key])
-    _check(_is_num(data["child_failure_penalty"]), "child_failure_penalty", "a number", data["child_failure_penalty"])
-    _check(_is_num(data["delta_t_aux_weight"]) and data["delta_t_aux_weight"] >= 0, "delta_t_aux_weight",
+        _check(is_num(data[key]) and 0 <= data[key] <= 1, key, "a number in [0, 1]", data[key])
+    _check(is_num(data["child_failure_penalty"]), "child_failure_penalty", "a number", data["child_failure_penalty"])
+    _check(is_num(data["delta_t_aux_weight"]) and data["delta_t_aux_weight"] >= 0, "delta_t_aux_weight",
            "a non-negative number", data["delta_t_aux_weight"])
     crit = data.get("srd_criterion", "grouped")
     _check(crit in SRD_CRITERIA, "srd_criterion", f"one of {SRD_CRITERIA}", crit)
     floor = data.get("srd_floor", 1e-6)
-    _check(_is_num(floor) and floor > 0, "srd_floor", "a positive number", floor)
+    _check(is_num(floor) and floor > 0, "srd_floor", "a positive number", floor)
     low_budget = data.get("low_budget")
-    _check(low_budget is None or (_is_int(low_budget) and low_budget > 0), "low_budget", "null or a positive integer", low_budget)
+    _check(low_budget is None or (is_int(low_budget) and low_budget > 0), "low_budget", "null or a positive integer", low_budget)
     dtm = data.get("delta_t_max")
-    _check(dtm is None or (_is_num(dtm) and dtm > 0), "delta_t_max", "null or a positive number", dtm)
+    _check(dtm is None or (is_num(dtm) and dtm > 0), "delta_t_max", "null or a positive number", dtm)
     cap_steps = data.get("capacity_steps")
-    _check(cap_steps is None or (_is_int(cap_steps) and cap_steps > 0), "capacity_steps",
+    _check(cap_steps is None or (is_int(cap_steps) and cap_steps > 0), "capacity_steps",
            "null or a positive integer", cap_steps)
     if budget is None:
         _check(data["algo"] == "hits" and dtm is not None, "top_budget",

@@ -17,7 +17,9 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
+
+from asrd.validation import is_int, is_num, suggest
 
 MEMBER_AXES = ("quantile", "srd_multiplier", "window", "goal_tolerance_scale")
 AXES = ("env", "algo") + MEMBER_AXES  # the grid axes of every spec
@@ -99,15 +101,7 @@ class BudgetError(ValueError):
         super().__init__(f"{fieldname}: expected {expected}, got {got!r}")
 
 
-def _is_int(x: Any) -> bool:
-    return isinstance(x, int) and not isinstance(x, bool)
-
-
-def _is_num(x: Any) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
-
-
-def parse_budget(name: str, data: Any, prefix: str, suggest: Callable[[str, list[str]], str]) -> Budget:
+def parse_budget(name: str, data: Any, prefix: str) -> Budget:
     """Validate one budget mapping; errors name ``prefix.<field>``."""
     if not isinstance(data, dict):
         raise BudgetError(prefix, "a mapping of budget fields", data)
@@ -118,13 +112,13 @@ def parse_budget(name: str, data: Any, prefix: str, suggest: Callable[[str, list
     if not isinstance(desc, str):
         raise BudgetError(f"{prefix}.description", "a string", desc)
     steps = data.get("steps")
-    if steps is not None and not (_is_int(steps) and steps > 0):
+    if steps is not None and not (is_int(steps) and steps > 0):
         raise BudgetError(f"{prefix}.steps", "null or a positive integer", steps)
     scale = data.get("steps_scale", 1.0)
-    if not (_is_num(scale) and scale > 0):
+    if not (is_num(scale) and scale > 0):
         raise BudgetError(f"{prefix}.steps_scale", "a positive number", scale)
     seeds = data.get("seeds")
-    if seeds is not None and not (_is_int(seeds) and seeds > 0):
+    if seeds is not None and not (is_int(seeds) and seeds > 0):
         raise BudgetError(f"{prefix}.seeds", "null or a positive integer (keep the first n seeds)", seeds)
     restrict = data.get("restrict") or {}
     if not isinstance(restrict, dict):
@@ -140,7 +134,7 @@ def parse_budget(name: str, data: Any, prefix: str, suggest: Callable[[str, list
     if not isinstance(overrides, dict) or not all(isinstance(k, str) for k in overrides):
         raise BudgetError(f"{prefix}.overrides", "a mapping of dotted config keys to values", overrides)
     mpp = data.get("members_per_process", 10)
-    if not (_is_int(mpp) and mpp > 0):
+    if not (is_int(mpp) and mpp > 0):
         raise BudgetError(f"{prefix}.members_per_process", "a positive integer", mpp)
     return Budget(name=name, description=desc, steps=steps, steps_scale=float(scale), seeds=seeds,
                   restrict=parsed, overrides=dict(overrides), members_per_process=mpp)

@@ -30,9 +30,7 @@ Errors are ``SpecError``; their text is one line ``<file>: <field>: expected ...
 
 from __future__ import annotations
 
-import difflib
 import itertools
-import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -44,6 +42,7 @@ import envs
 from asrd import config as asrd_config
 from asrd.experiments import budgets as budgets_mod
 from asrd.experiments.budgets import AXES, Budget, BudgetError
+from asrd.validation import is_int, is_num, suggest
 
 TOP_KEYS = ("artefact", "title", "paper_ref", "seeds", "overrides", "blocks", "render", "reported", "budgets", "notes")
 REQUIRED_TOP = ("artefact", "title", "seeds", "blocks", "render")
@@ -69,11 +68,6 @@ class SpecError(ValueError):
 def _short(text: str, limit: int = 120) -> str:
     text = " ".join(str(text).split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
-
-
-def suggest(word: str, options: list[str]) -> str:
-    close = difflib.get_close_matches(word, options, n=1, cutoff=0.6)
-    return f" (did you mean '{close[0]}'?)" if close else ""
 
 
 @dataclass(frozen=True)
@@ -152,19 +146,12 @@ class Spec:
         if name not in self.budget_data:
             raise SpecError(self.path, "budget", f"one of {', '.join(self.budget_data)}{suggest(name, list(self.budget_data))}", name)
         try:
-            return budgets_mod.parse_budget(name, self.budget_data[name], f"budgets.{name}", suggest)
+            return budgets_mod.parse_budget(name, self.budget_data[name], f"budgets.{name}")
         except BudgetError as err:
             raise SpecError(self.path, err.field, err.expected, err.got) from None
 
 
 # ----------------------------------------------------------------------------- validation helpers
-
-def _is_int(x: Any) -> bool:
-    return isinstance(x, int) and not isinstance(x, bool)
-
-
-def _is_num(x: Any) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
 class _Checker:
@@ -199,14 +186,14 @@ class _Checker:
         if axis == "quantile":
             if value is None:
                 return None
-            self.check(_is_num(value) and 0 < value < 1, fieldname,
+            self.check(is_num(value) and 0 < value < 1, fieldname,
                        "null (fixed SRD) or a quantile order strictly between 0 and 1", value)
             return float(value)
         if axis == "window":
-            self.check(_is_int(value) and value > 0, fieldname, "a positive integer", value)
+            self.check(is_int(value) and value > 0, fieldname, "a positive integer", value)
             return int(value)
         # srd_multiplier, goal_tolerance_scale
-        self.check(_is_num(value) and value > 0, fieldname, "a positive number", value)
+        self.check(is_num(value) and value > 0, fieldname, "a positive number", value)
         return float(value)
 
 
@@ -245,7 +232,7 @@ def parse_spec(data: Any, path: Path) -> Spec:
     seeds = data["seeds"]
     c.check(isinstance(seeds, list) and len(seeds) > 0, "seeds", "a non-empty list of non-negative integers", seeds)
     for i, s in enumerate(seeds):
-        c.check(_is_int(s) and s >= 0, f"seeds[{i}]", "a non-negative integer", s)
+        c.check(is_int(s) and s >= 0, f"seeds[{i}]", "a non-negative integer", s)
     c.check(len(set(seeds)) == len(seeds), "seeds", "distinct seeds", seeds)
 
     overrides = data.get("overrides") or {}
@@ -363,7 +350,7 @@ def _parse_render(c: _Checker, raw: Any) -> Render:
     compare = axis("compare")
     c.check(compare != panels, "render.compare", "an axis other than the panel axis", compare)
     phases = raw.get("phases", 3)
-    c.check(_is_int(phases) and phases > 0, "render.phases", "a positive integer", phases)
+    c.check(is_int(phases) and phases > 0, "render.phases", "a positive integer", phases)
     return Render(kind=kind, panels=panels, compare=compare, phases=phases)
 
 

@@ -1,0 +1,25 @@
+"""The value tests and the "did you mean" hint shared by the validators of run configs
+(``asrd.config``), experiment specs (``asrd.experiments.spec``) and budgets
+(``asrd.experiments.budgets``). Each validator raises its own error type naming the field."""
+
+from __future__ import annotations
+
+import difflib
+import math
+from typing import Any
+
+
+def is_int(x: Any) -> bool:
+    """An integer, and not a bool (YAML's ``true`` is no count)."""
+    return isinstance(x, int) and not isinstance(x, bool)
+
+
+def is_num(x: Any) -> bool:
+    """A finite int or float, and not a bool."""
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def suggest(word: str, options: list[str]) -> str:
+    """`` (did you mean 'x'?)`` for the closest option to a mistyped word, else the empty string."""
+    close = difflib.get_close_matches(word, options, n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
