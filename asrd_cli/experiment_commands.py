@@ -261,7 +261,8 @@ def register(app: typer.Typer) -> None:
         panels: Optional[str] = typer.Option(None, "--panels", help="Axes that split the panels, comma separated, "
                                              "or 'none' for one panel [default: env and algo where they vary]."),
     ) -> None:
-        """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant."""
+        """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant; Figure 4
+        rendered from the committed runs carries the paper's final success of each reported cell, dashed."""
         if x not in plots.X_AXES:
             fail(f"--x: expected one of {', '.join(plots.X_AXES)}, got '{x}'")
         panel_axes = None if panels is None else [] if panels == "none" else panels.split(",")

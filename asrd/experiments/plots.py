@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 import warnings
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Iterable, Mapping, Sequence
 
 import matplotlib
 
@@ -20,7 +20,10 @@ from scipy import stats  # noqa: E402
 from asrd.config import ALGOS  # noqa: E402
 from asrd.experiments.aggregate import CellResult, MemberRef  # noqa: E402
 from asrd.experiments.budgets import AXES  # noqa: E402
+from asrd.experiments.references import CellValues  # noqa: E402
+from asrd.experiments.spec import Reported  # noqa: E402
 from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
+from asrd.runs import FINAL_FRACTION  # noqa: E402
 
 CURVE_POINTS = 60
 X_AXES = {"env_steps": "training env steps (per agent)", "wall_time_s": "wall-clock seconds of training"}
@@ -120,11 +123,23 @@ def _band(y: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     return low, high
 
 
-def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success rate vs env steps",
-                budget_text: str = "", panels: Sequence[str] | None = None,
-                lines: Sequence[str] | None = None, x: str = "env_steps") -> list[Path]:
+def paper_reference(refs: Sequence[MemberRef], references: Mapping[CellValues, Reported]) -> Reported | None:
+    """The paper's final success of the one cell all ``refs`` belong to; None if they span several cells
+    or the paper reports none for theirs."""
+    cells = {tuple(axis_value(r, a) for a in AXES) for r in refs}
+    return references.get(cells.pop()) if len(cells) == 1 else None
+
+
+def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env steps", budget_text: str = "",
+                  panels: Sequence[str] | None = None, lines: Sequence[str] | None = None, x: str = "env_steps",
+                  references: Mapping[CellValues, Reported] | None = None) -> plt.Figure:
     """Eval success (%) vs env steps (or another ``X_AXES`` column): mean over seeds and a 95 % bootstrap
-    CI band, one line per variant."""
+    CI band, one line per variant.
+
+    With ``references`` (``asrd.experiments.references.paper_finals``), a line whose cell has the
+    paper's final success gets it as a dashed horizontal line in its colour over the last 10 % of its
+    x range: the window the paper's metric averages when x is env steps.
+    """
     if not refs:
         raise ValueError("no runs to plot")
     vary = varying_axes(refs)
@@ -135,6 +150,7 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
     ncols = min(n, 4)
     nrows = math.ceil(n / ncols)
     fig, axs = plt.subplots(nrows, ncols, figsize=(5.2 * ncols, 3.8 * nrows), squeeze=False)
+    drawn_paper = False
     for ax, (pkey, prefs) in zip(axs.flat, by_panel.items()):
         for lkey, lrefs in _group(prefs, line_axes).items():
             series = []
@@ -160,6 +176,11 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
                 ax.fill_between(xs, band[0], band[1], color=line.get_color(), alpha=0.2, linewidth=0)
             elif band is not None:
                 ax.errorbar(xs, mean, yerr=[mean - band[0], band[1] - mean], color=line.get_color(), capsize=3)
+            paper = paper_reference(lrefs, references or {})
+            if paper is not None:
+                ax.plot([(1 - FINAL_FRACTION) * xs[-1], xs[-1]], [paper.mean] * 2, linestyle="--",
+                        color=line.get_color(), label=f"paper ({paper.source}): {paper.text()}")
+                drawn_paper = True
         ax.set_title(_panel_title(panel_axes, pkey))
         ax.set_xlabel(X_AXES[x])
         ax.set_ylabel("eval success rate (%)")
@@ -168,10 +189,19 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
         ax.legend(fontsize=7, loc="best")
     for ax in list(axs.flat)[n:]:
         ax.set_visible(False)
+    paper_text = "; dashed = the paper's final success (last 10% of steps)" if drawn_paper else ""
     fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; "
-                       "line = mean over seeds, band = 95% bootstrap CI", 110 * ncols // 2 + 40), fontsize=9)
+                       f"line = mean over seeds, band = 95% bootstrap CI{paper_text}", 110 * ncols // 2 + 40),
+                 fontsize=9)
     fig.tight_layout()
-    return _save(fig, out_base)
+    return fig
+
+
+def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success rate vs env steps",
+                budget_text: str = "", panels: Sequence[str] | None = None, lines: Sequence[str] | None = None,
+                x: str = "env_steps", references: Mapping[CellValues, Reported] | None = None) -> list[Path]:
+    """``curves_figure`` saved as ``out_base``.png and .pdf."""
+    return _save(curves_figure(refs, title, budget_text, panels, lines, x, references), out_base)
 
 
 def subgoal_distances(ref: MemberRef) -> tuple[np.ndarray, np.ndarray]:

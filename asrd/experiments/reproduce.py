@@ -3,6 +3,7 @@
 Tables (``render.kind: table``) give ``table.md``, ``table.tex``, ``cells.csv``, ``seeds.csv`` and a
 plot of the cells (``cells.png``/``.pdf``) plus the learning curves behind them (``curves.*``).
 Curve figures give ``curves.*``; histogram figures give ``histograms.*`` (and ``curves.*``).
+Learning curves carry the paper's final success of every cell a paper spec reports, as a dashed line.
 Every output states the budget; ``budget.txt`` repeats it with the run counts.
 """
 
@@ -14,9 +15,9 @@ from pathlib import Path
 from typing import Any, Sequence
 
 
-from asrd.experiments import ablate, aggregate, grid, plots, store, tables
+from asrd.experiments import ablate, aggregate, grid, plots, references, store, tables
 from asrd.experiments.committed import Coverage, committed_sweeps
-from asrd.experiments.spec import Spec, load_spec
+from asrd.experiments.spec import Reported, Spec, load_spec
 from asrd.experiments.sweep import SweepResult, run_sweep
 
 ARTEFACTS = ("table1", "table2", "figure4", "figure5")
@@ -44,6 +45,11 @@ def results_folder(results_dir: Path, spec: Spec, budget: str) -> Path:
 def is_results_folder(path: Path) -> bool:
     """A folder ``render`` or ``reproduce`` wrote into (it holds ``budget.txt`` or an archived ``sweep/``)."""
     return (Path(path) / "budget.txt").exists() or (Path(path) / "sweep").is_dir()
+
+
+def paper_references(spec: Spec) -> dict[references.CellValues, Reported]:
+    """The paper's final success of every cell of ``spec`` that it or a paper spec (``paper/``) reports."""
+    return references.paper_finals(spec, [load_artefact(a) for a in ARTEFACTS])
 
 
 @dataclass
@@ -74,11 +80,13 @@ def render(plan: grid.Plan, sweep_dirs: Path | Sequence[Path], out_dir: Path) ->
         files += plots.plot_table_cells(results, r.rows, r.columns or "", out_dir / "cells",
                                         f"{spec.paper_ref}: {spec.title}", budget_text, len(plan.seeds()))
     if refs:
+        finals = paper_references(spec)
         if r.kind == "curves":
             files += plots.plot_curves(refs, out_dir / "curves", f"{spec.paper_ref}: {spec.title}", budget_text,
-                                       panels=[r.panels] if r.panels else None, lines=r.lines)
+                                       panels=[r.panels] if r.panels else None, lines=r.lines, references=finals)
         else:
-            files += plots.plot_curves(refs, out_dir / "curves", f"{spec.paper_ref}: learning curves", budget_text)
+            files += plots.plot_curves(refs, out_dir / "curves", f"{spec.paper_ref}: learning curves", budget_text,
+                                       references=finals)
         if r.kind == "histograms":
             files += plots.plot_histograms(refs, out_dir / "histograms", f"{spec.paper_ref}: {spec.title}",
                                            budget_text, panels=r.panels, compare=r.compare or "quantile",

@@ -101,10 +101,12 @@ class Render:
 
 @dataclass(frozen=True)
 class Reported:
-    """The paper's number of one cell: mean and std of the final success rate in percent."""
+    """The paper's number of one cell: mean and std of the final success rate in percent, and where the
+    paper prints it (the spec's ``paper_ref``, e.g. "Table 1"; equal numbers are equal wherever printed)."""
 
     mean: float
     std: float
+    source: str = field(default="", compare=False)
 
     def text(self) -> str:
         return f"{self.mean:.1f} ± {self.std:.1f}"
@@ -425,5 +427,5 @@ def _parse_reported(c: _Checker, spec: Spec, raw: Any) -> dict[tuple[Any, ...], 
             c.check(0 <= mean <= 100, f"{prefix}.values[{j}]", "a mean success rate in [0, 100] percent", v)
             key = row + (columns[j],)
             c.check(key not in out, prefix, "each row reported once", {a: entry[a] for a in rows_axes})
-            out[key] = Reported(mean, std)
+            out[key] = Reported(mean, std, spec.paper_ref or spec.artefact)
     return out
