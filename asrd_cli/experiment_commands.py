@@ -132,9 +132,11 @@ def _check_results_folder(path: Path, option: str) -> None:
     check_output_folder(path, option, reproduce_mod.is_results_folder, "results folder")
 
 
-def _check_figure_file(out: Path) -> None:
-    """``--out`` of a figure: it and the PNG and PDF written in its place can be written as files."""
-    for path in (out, out.with_suffix(".png"), out.with_suffix(".pdf")):
+def _check_figure_file(out: Path, with_stats: bool) -> None:
+    """``--out`` of a figure: it and the PNG and PDF written in its place (and, ``with_stats``, the
+    statistics table of a histogram figure) can be written as files."""
+    stats = plots.stats_files(out.with_suffix("")) if with_stats else ()
+    for path in (out, out.with_suffix(".png"), out.with_suffix(".pdf"), *stats):
         check_output_file(path, "--out")
 
 
@@ -280,16 +282,17 @@ def register(app: typer.Typer) -> None:
     @one_line_errors
     def plot_histograms_cmd(
         paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders [default: Figure 5 from the committed results]."),
-        out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf is written next to it [default: histograms.png, or beside the committed runs]."),
+        out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf and the statistics table <name>_stats.md/.csv are written next to it [default: histograms.png, or beside the committed runs]."),
         compare: str = typer.Option("quantile", "--compare", help="Member axis to overlay (baseline vs ASRD)."),
         phases: int = typer.Option(3, "--phases", min=1, help="Equal training phases (by env steps)."),
         title: str = typer.Option("Distance to the subgoal at the end of HL actions", "--title"),
         budget_text: str = typer.Option("", "--budget-text"),
     ) -> None:
-        """Normalised histograms of subgoal distance per training phase, baseline vs ASRD."""
+        """Normalised histograms of subgoal distance per training phase, baseline vs ASRD, and their mean,
+        std and 90th percentile per phase (also in <out>_stats.md and .csv)."""
         if compare not in MEMBER_AXES:
             fail(f"--compare: expected one of {', '.join(MEMBER_AXES)}, got '{compare}'")
-        found = _runs_to_plot(paths, out, "figure5", "histograms.png")
+        found = _runs_to_plot(paths, out, "figure5", "histograms.png", with_stats=True)
         if found is None:
             return
         refs, out = found
@@ -321,15 +324,15 @@ def register(app: typer.Typer) -> None:
             out_console.print(f"wrote {f}")
 
 
-def _runs_to_plot(paths: Optional[list[Path]], out: Optional[Path], artefact: str,
-                  default_file: str) -> tuple[list[aggregate.MemberRef], Path] | None:
+def _runs_to_plot(paths: Optional[list[Path]], out: Optional[Path], artefact: str, default_file: str,
+                  with_stats: bool = False) -> tuple[list[aggregate.MemberRef], Path] | None:
     """The runs under ``paths`` and the output file; with no paths, ``artefact`` is rendered from
     the committed runs instead and None is returned."""
     if not paths:
         _render_committed(artefact, out)
         return None
     out = out or Path(default_file)
-    _check_figure_file(out)
+    _check_figure_file(out, with_stats)
     refs = aggregate.discover(paths)
     if not refs:
         fail(f"{paths[0]}: runs: expected at least one run, got none")

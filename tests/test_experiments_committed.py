@@ -101,5 +101,6 @@ def test_plot_histograms_without_paths_renders_the_most_complete_committed_budge
     finally:
         os.chdir(cwd)
     assert result.exit_code == 0, result.output
-    assert (results_dir / "figure5" / "smoke" / "histograms.png").stat().st_size > 0
-    assert "histograms.png" in result.output
+    for name in ("histograms.png", "histograms_stats.md", "histograms_stats.csv"):
+        assert (results_dir / "figure5" / "smoke" / name).stat().st_size > 0
+        assert name in result.output

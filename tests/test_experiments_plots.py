@@ -1,16 +1,88 @@
-"""Figure numbers: the paper's final success drawn on learning curves."""
+"""Figure numbers: the subgoal-distance statistics of the histogram panels and the table beside
+them, and the paper's final success drawn on learning curves."""
 
 from __future__ import annotations
 
+import csv
+import math
 from pathlib import Path
 
 import matplotlib.pyplot as plt
+import numpy as np
 import pytest
 import yaml
+from typer.testing import CliRunner
 
 from asrd.experiments import aggregate, grid, plots, references, reproduce
-from asrd.experiments.spec import Reported, parse_spec
-from test_experiments_aggregate import synthetic  # noqa: F401  (the module fixture)
+from asrd.experiments.spec import Reported, load_spec, parse_spec
+from asrd_cli.main import app
+from test_experiments_aggregate import SPEC, synthetic  # noqa: F401  (the module fixture)
+
+# The synthetic runs as a histogram figure: same cells and budget, so the same run ids.
+HISTOGRAM_SPEC = SPEC.split("render:")[0] + """render: {kind: histograms, panels: algo, compare: quantile}
+budgets:
+  tiny: {steps: 1000, members_per_process: 1}
+"""
+
+
+def test_phase_distance_stats_by_hand() -> None:
+    # 900 steps in 3 phases: [0, 300), [300, 600), [600, 900]
+    fixed = [(plots.phase_of(np.array([0, 299, 300, 899]), 900, 3), np.array([1.0, 3.0, 10.0, 100.0])),
+             (plots.phase_of(np.array([100, 450]), 900, 3), np.array([2.0, 20.0]))]
+    asrd = [(plots.phase_of(np.array([600, 700, 800, 850, 899]), 900, 3), np.array([0.0, 1.0, 2.0, 3.0, 4.0]))]
+    got = plots.phase_distance_stats({None: fixed, 0.5: asrd}, 3)
+    early, middle, late = got[None]
+    # early pools both seeds: 1, 3, 2; the 90th percentile interpolates between 2 and 3
+    assert (early.n, early.mean, early.std, early.p90) == pytest.approx((3, 2.0, math.sqrt(2 / 3), 2.8))
+    assert (middle.n, middle.mean, middle.std, middle.p90) == pytest.approx((2, 15.0, 5.0, 19.0))
+    assert (late.n, late.mean, late.std, late.p90) == pytest.approx((1, 100.0, 0.0, 100.0))
+    none_early, none_middle, late = got[0.5]
+    assert none_early.n == none_middle.n == 0 and math.isnan(none_early.mean) and math.isnan(none_middle.p90)
+    assert (late.n, late.mean, late.std, late.p90) == pytest.approx((5, 2.0, math.sqrt(2), 3.6))
+
+
+def _distances_by_phase() -> tuple[np.ndarray, np.ndarray]:
+    """Phase and distance of one synthetic member's ended subgoals (``write_synthetic_run``)."""
+    delta = np.random.default_rng(0).random((30, 3)).astype(np.float32).astype(float)
+    steps = np.linspace(0, 999, 30).astype(np.int64)
+    return steps * 3 // 1000, np.linalg.norm(delta, axis=1)
+
+
+def test_render_writes_the_statistics_beside_the_histograms(synthetic: tuple[grid.Plan, Path],  # noqa: F811
+                                                            tmp_path: Path) -> None:
+    _, sweep = synthetic
+    spec_path = tmp_path / "hist.yaml"
+    spec_path.write_text(HISTOGRAM_SPEC)
+    spec = load_spec(spec_path)
+    rendered = reproduce.render(grid.expand(spec, spec.budget("tiny")), sweep, tmp_path / "out")
+    md, table = tmp_path / "out" / "histograms_stats.md", tmp_path / "out" / "histograms_stats.csv"
+    assert md in rendered.files and table in rendered.files
+    rows = list(csv.DictReader(table.open()))
+    assert [(r["quantile"], r["phase"]) for r in rows] == [
+        (q, ph) for q in ("", "0.1") for ph in ("early", "middle", "late")]
+    phase, dist = _distances_by_phase()
+    finished = {"": 5, "0.1": 3}  # seeds of each variant that finished
+    for r, ph in zip(rows, [0, 1, 2] * 2):
+        d = np.tile(dist[phase == ph], finished[r["quantile"]])
+        assert r["algo"] == "hac" and int(r["n"]) == d.size
+        assert [float(r[k]) for k in ("mean", "std", "p90")] == pytest.approx([d.mean(), d.std(), np.quantile(d, 0.9)])
+    early = dist[phase == 0]
+    assert f"| HAC | HAC (fixed SRD) | early | {5 * early.size} | {early.mean():.4g} |" in md.read_text()
+
+
+def test_plot_histograms_writes_the_statistics_beside_out(synthetic: tuple[grid.Plan, Path],  # noqa: F811
+                                                          tmp_path: Path) -> None:
+    _, sweep = synthetic
+    result = CliRunner().invoke(app, ["plot", "histograms", str(sweep), "--out", str(tmp_path / "h.png")])
+    assert result.exit_code == 0, result.output
+    for name in ("h.png", "h.pdf", "h_stats.md", "h_stats.csv"):
+        assert (tmp_path / name).stat().st_size > 0 and f"wrote {tmp_path / name}" in result.output
+    rows = list(csv.DictReader((tmp_path / "h_stats.csv").open()))
+    assert sum(int(r["n"]) for r in rows) == 10 * 30  # every ended subgoal of every member, finished or not
+    (tmp_path / "taken_stats.md").mkdir()
+    result = CliRunner().invoke(app, ["plot", "histograms", str(sweep), "--out", str(tmp_path / "taken.png")])
+    assert result.exit_code == 2 and "--out" in result.output and "taken_stats.md is a folder" in result.output
+    assert not (tmp_path / "taken.png").exists()
 
 
 def _dashed(fig: plt.Figure) -> list:

@@ -5,8 +5,11 @@ number of seeds.
 
 from __future__ import annotations
 
+import csv
+import io
 import math
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
 
@@ -218,10 +221,83 @@ def phase_of(env_step: np.ndarray, total_steps: int, phases: int) -> np.ndarray:
     return np.clip((env_step * phases // max(total_steps, 1)).astype(int), 0, phases - 1)
 
 
+@dataclass(frozen=True)
+class DistanceStats:
+    """Number, mean, population std and 90th percentile of a sample of subgoal distances (NaN if empty)."""
+
+    n: int
+    mean: float
+    std: float
+    p90: float
+
+
+def _phase_sample(seeds: Sequence[tuple[np.ndarray, np.ndarray]], phase: int) -> np.ndarray:
+    """The distances of one phase, pooled over seeds (each an array of phase indices and one of distances)."""
+    return np.concatenate([dist[p == phase] for p, dist in seeds] or [np.zeros(0)])
+
+
+def phase_distance_stats(samples: Mapping[Any, Sequence[tuple[np.ndarray, np.ndarray]]],
+                         phases: int) -> dict[Any, list[DistanceStats]]:
+    """Per variant and training phase: n, mean, population std and 90th percentile (linear
+    interpolation) of the distance to the subgoal at the end of each high-level action.
+
+    ``samples[variant]`` holds, per seed, the phase index (``phase_of``) and the distance
+    (``subgoal_distances``) of each of its ended subgoals. A phase's statistics pool the ended
+    subgoals of that phase over the variant's seeds: the samples its histogram shows.
+    """
+    return {variant: [_distance_stats(_phase_sample(seeds, phase)) for phase in range(phases)]
+            for variant, seeds in samples.items()}
+
+
+def _distance_stats(d: np.ndarray) -> DistanceStats:
+    if d.size == 0:
+        return DistanceStats(0, math.nan, math.nan, math.nan)
+    return DistanceStats(d.size, float(d.mean()), float(d.std()), float(np.quantile(d, 0.9)))
+
+
+def stats_files(out_base: Path) -> tuple[Path, Path]:
+    """The statistics table ``plot_histograms`` writes beside its figure: ``<out_base>_stats.md`` and ``.csv``."""
+    return out_base.with_name(out_base.name + "_stats.md"), out_base.with_name(out_base.name + "_stats.csv")
+
+
+StatsRow = tuple[tuple[Any, ...], str, str, DistanceStats]  # axis values, variant label, phase name, statistics
+
+
+def _write_stats(rows: Sequence[StatsRow], axes: Sequence[str], out_base: Path, title: str,
+                 budget_text: str) -> list[Path]:
+    """The rows of ``plot_histograms``'s statistics as Markdown (for REPORT.md) and CSV (every axis value)."""
+    md_path, csv_path = stats_files(out_base)
+    panel_axes = axes[:-1]
+    lines = [f"# {title}: mean, std and 90th percentile per training phase", "",
+             *([f"{budget_text}.", ""] if budget_text else []),
+             "Distance to the subgoal at the end of each high-level action (l2 norm of achieved - subgoal), pooled "
+             "over the ended subgoals of every seed in the phase (the samples of the histogram); n = number of "
+             "ended subgoals, std = population std, p90 = 90th percentile.", "",
+             "| " + " | ".join([AXIS_TITLES.get(a, a) for a in panel_axes] + ["variant", "phase", "n", "mean", "std",
+                                                                            "p90"]) + " |",
+             "|" + "---|" * (len(panel_axes) + 6)]
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(list(axes) + ["variant", "phase", "n", "mean", "std", "p90"])
+    for values, variant, phase, st in rows:
+        numbers = [f"{v:.4g}" if st.n else "—" for v in (st.mean, st.std, st.p90)]
+        lines.append("| " + " | ".join([show(a, v) for a, v in zip(panel_axes, values)] + [variant, phase, str(st.n)]
+                                       + numbers) + " |")
+        w.writerow(list(values) + [variant, phase, st.n, st.mean, st.std, st.p90])
+    md_path.parent.mkdir(parents=True, exist_ok=True)
+    md_path.write_text("\n".join(lines) + "\n")
+    csv_path.write_text(buf.getvalue())
+    return [md_path, csv_path]
+
+
 def plot_histograms(refs: Sequence[MemberRef], out_base: Path, title: str = "Distance to the subgoal",
                     budget_text: str = "", panels: str | None = None, compare: str = "quantile",
                     phases: int = 3) -> list[Path]:
-    """Normalised histograms of the subgoal distance, one row per training phase (Figure 5 style)."""
+    """Normalised histograms of the subgoal distance, one row per training phase (Figure 5 style).
+
+    Each legend gives the variant's mean, std and 90th percentile in that phase
+    (``phase_distance_stats``); the same numbers are written beside the figure (``stats_files``).
+    """
     if not refs:
         raise ValueError("no runs to plot")
     if panels is None:
@@ -233,24 +309,28 @@ def plot_histograms(refs: Sequence[MemberRef], out_base: Path, title: str = "Dis
     ncols = len(by_panel)
     fig, axs = plt.subplots(phases, ncols, figsize=(5.0 * ncols, 2.6 * phases), squeeze=False)
     names = ["early", "middle", "late"] if phases == 3 else [f"phase {i + 1}" for i in range(phases)]
+    rows: list[StatsRow] = []
     for col, (pkey, prefs) in enumerate(by_panel.items()):
         pooled: dict[Any, list[tuple[np.ndarray, np.ndarray]]] = {}
         for r in prefs:
             steps, dist = subgoal_distances(r)
             pooled.setdefault(axis_value(r, compare), []).append((phase_of(steps, r.steps, phases), dist))
+        stats_by_variant = phase_distance_stats(pooled, phases)
         every = np.concatenate([d for v in pooled.values() for _, d in v] or [np.zeros(0)])
         hi = float(np.quantile(every, 0.99)) if every.size else 1.0
         bins = np.linspace(0.0, hi if hi > 0 else 1.0, 40)
         algo = pkey[panel_axes.index("algo")] if "algo" in panel_axes else None
+        rows += [(pkey + (value,), variant_label(compare, value, algo), names[ph], st)
+                 for value, per_phase in stats_by_variant.items() for ph, st in enumerate(per_phase)]
         for ph in range(phases):
             ax = axs[ph][col]
             for value, items in pooled.items():
-                d = np.concatenate([dist[p == ph] for p, dist in items] or [np.zeros(0)])
-                n_seeds = len(items)
-                label = f"{variant_label(compare, value, algo)} (n={n_seeds}, {d.size} subgoals)"
+                d = _phase_sample(items, ph)
+                st = stats_by_variant[value][ph]
+                label = f"{variant_label(compare, value, algo)} (n={len(items)}, {d.size} subgoals)"
                 if d.size:
                     ax.hist(np.clip(d, 0, bins[-1]), bins=bins, density=True, histtype="stepfilled", alpha=0.45,
-                            label=label)
+                            label=f"{label}\nmean {st.mean:.3g}, std {st.std:.3g}, p90 {st.p90:.3g}")
                 else:
                     ax.plot([], [], label=label + " - none")
             ax.set_title(f"{_panel_title(panel_axes, pkey)}: {names[ph]} third of training", fontsize=9)
@@ -261,7 +341,7 @@ def plot_histograms(refs: Sequence[MemberRef], out_base: Path, title: str = "Dis
     fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{len(refs)} runs, "
                        f"{_seed_text(refs)}; phases split by training env steps", 60 * ncols + 20), fontsize=9)
     fig.tight_layout()
-    return _save(fig, out_base)
+    return _save(fig, out_base) + _write_stats(rows, panel_axes + [compare], out_base, title, budget_text)
 
 
 def plot_table_cells(results: Sequence[CellResult], rows_axes: Sequence[str], column: str, out_base: Path,

@@ -2,8 +2,9 @@
 
 Tables (``render.kind: table``) give ``table.md``, ``table.tex``, ``cells.csv``, ``seeds.csv`` and a
 plot of the cells (``cells.png``/``.pdf``) plus the learning curves behind them (``curves.*``).
-Curve figures give ``curves.*``; histogram figures give ``histograms.*`` (and ``curves.*``).
-Learning curves carry the paper's final success of every cell a paper spec reports, as a dashed line.
+Curve figures give ``curves.*``; histogram figures give ``histograms.*``, the statistics of their
+panels (``histograms_stats.md``/``.csv``) and ``curves.*``. Learning curves carry the paper's final
+success of every cell a paper spec reports, as a dashed line.
 Every output states the budget; ``budget.txt`` repeats it with the run counts.
 """
 
