@@ -5,10 +5,13 @@ number of seeds.
 
 from __future__ import annotations
 
+import csv
+import io
 import math
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any, Iterable, Mapping, Sequence
 
 import matplotlib
 
@@ -20,7 +23,10 @@ from scipy import stats  # noqa: E402
 from asrd.config import ALGOS  # noqa: E402
 from asrd.experiments.aggregate import CellResult, MemberRef  # noqa: E402
 from asrd.experiments.budgets import AXES  # noqa: E402
+from asrd.experiments.references import CellValues  # noqa: E402
+from asrd.experiments.spec import Reported  # noqa: E402
 from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
+from asrd.runs import FINAL_FRACTION  # noqa: E402
 
 CURVE_POINTS = 60
 X_AXES = {"env_steps": "training env steps (per agent)", "wall_time_s": "wall-clock seconds of training"}
@@ -120,11 +126,23 @@ def _band(y: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     return low, high
 
 
-def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success rate vs env steps",
-                budget_text: str = "", panels: Sequence[str] | None = None,
-                lines: Sequence[str] | None = None, x: str = "env_steps") -> list[Path]:
+def paper_reference(refs: Sequence[MemberRef], references: Mapping[CellValues, Reported]) -> Reported | None:
+    """The paper's final success of the one cell all ``refs`` belong to; None if they span several cells
+    or the paper reports none for theirs."""
+    cells = {tuple(axis_value(r, a) for a in AXES) for r in refs}
+    return references.get(cells.pop()) if len(cells) == 1 else None
+
+
+def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env steps", budget_text: str = "",
+                  panels: Sequence[str] | None = None, lines: Sequence[str] | None = None, x: str = "env_steps",
+                  references: Mapping[CellValues, Reported] | None = None) -> plt.Figure:
     """Eval success (%) vs env steps (or another ``X_AXES`` column): mean over seeds and a 95 % bootstrap
-    CI band, one line per variant."""
+    CI band, one line per variant.
+
+    With ``references`` (``asrd.experiments.references.paper_finals``), a line whose cell has the
+    paper's final success gets it as a dashed horizontal line in its colour over the last 10 % of its
+    x range: the window the paper's metric averages when x is env steps.
+    """
     if not refs:
         raise ValueError("no runs to plot")
     vary = varying_axes(refs)
@@ -135,6 +153,7 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
     ncols = min(n, 4)
     nrows = math.ceil(n / ncols)
     fig, axs = plt.subplots(nrows, ncols, figsize=(5.2 * ncols, 3.8 * nrows), squeeze=False)
+    drawn_paper = False
     for ax, (pkey, prefs) in zip(axs.flat, by_panel.items()):
         for lkey, lrefs in _group(prefs, line_axes).items():
             series = []
@@ -160,6 +179,11 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
                 ax.fill_between(xs, band[0], band[1], color=line.get_color(), alpha=0.2, linewidth=0)
             elif band is not None:
                 ax.errorbar(xs, mean, yerr=[mean - band[0], band[1] - mean], color=line.get_color(), capsize=3)
+            paper = paper_reference(lrefs, references or {})
+            if paper is not None:
+                ax.plot([(1 - FINAL_FRACTION) * xs[-1], xs[-1]], [paper.mean] * 2, linestyle="--",
+                        color=line.get_color(), label=f"paper ({paper.source}): {paper.text()}")
+                drawn_paper = True
         ax.set_title(_panel_title(panel_axes, pkey))
         ax.set_xlabel(X_AXES[x])
         ax.set_ylabel("eval success rate (%)")
@@ -168,10 +192,19 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
         ax.legend(fontsize=7, loc="best")
     for ax in list(axs.flat)[n:]:
         ax.set_visible(False)
+    paper_text = "; dashed = the paper's final success (last 10% of steps)" if drawn_paper else ""
     fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; "
-                       "line = mean over seeds, band = 95% bootstrap CI", 110 * ncols // 2 + 40), fontsize=9)
+                       f"line = mean over seeds, band = 95% bootstrap CI{paper_text}", 110 * ncols // 2 + 40),
+                 fontsize=9)
     fig.tight_layout()
-    return _save(fig, out_base)
+    return fig
+
+
+def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success rate vs env steps",
+                budget_text: str = "", panels: Sequence[str] | None = None, lines: Sequence[str] | None = None,
+                x: str = "env_steps", references: Mapping[CellValues, Reported] | None = None) -> list[Path]:
+    """``curves_figure`` saved as ``out_base``.png and .pdf."""
+    return _save(curves_figure(refs, title, budget_text, panels, lines, x, references), out_base)
 
 
 def subgoal_distances(ref: MemberRef) -> tuple[np.ndarray, np.ndarray]:
@@ -188,10 +221,83 @@ def phase_of(env_step: np.ndarray, total_steps: int, phases: int) -> np.ndarray:
     return np.clip((env_step * phases // max(total_steps, 1)).astype(int), 0, phases - 1)
 
 
+@dataclass(frozen=True)
+class DistanceStats:
+    """Number, mean, population std and 90th percentile of a sample of subgoal distances (NaN if empty)."""
+
+    n: int
+    mean: float
+    std: float
+    p90: float
+
+
+def _phase_sample(seeds: Sequence[tuple[np.ndarray, np.ndarray]], phase: int) -> np.ndarray:
+    """The distances of one phase, pooled over seeds (each an array of phase indices and one of distances)."""
+    return np.concatenate([dist[p == phase] for p, dist in seeds] or [np.zeros(0)])
+
+
+def phase_distance_stats(samples: Mapping[Any, Sequence[tuple[np.ndarray, np.ndarray]]],
+                         phases: int) -> dict[Any, list[DistanceStats]]:
+    """Per variant and training phase: n, mean, population std and 90th percentile (linear
+    interpolation) of the distance to the subgoal at the end of each high-level action.
+
+    ``samples[variant]`` holds, per seed, the phase index (``phase_of``) and the distance
+    (``subgoal_distances``) of each of its ended subgoals. A phase's statistics pool the ended
+    subgoals of that phase over the variant's seeds: the samples its histogram shows.
+    """
+    return {variant: [_distance_stats(_phase_sample(seeds, phase)) for phase in range(phases)]
+            for variant, seeds in samples.items()}
+
+
+def _distance_stats(d: np.ndarray) -> DistanceStats:
+    if d.size == 0:
+        return DistanceStats(0, math.nan, math.nan, math.nan)
+    return DistanceStats(d.size, float(d.mean()), float(d.std()), float(np.quantile(d, 0.9)))
+
+
+def stats_files(out_base: Path) -> tuple[Path, Path]:
+    """The statistics table ``plot_histograms`` writes beside its figure: ``<out_base>_stats.md`` and ``.csv``."""
+    return out_base.with_name(out_base.name + "_stats.md"), out_base.with_name(out_base.name + "_stats.csv")
+
+
+StatsRow = tuple[tuple[Any, ...], str, str, DistanceStats]  # axis values, variant label, phase name, statistics
+
+
+def _write_stats(rows: Sequence[StatsRow], axes: Sequence[str], out_base: Path, title: str,
+                 budget_text: str) -> list[Path]:
+    """The rows of ``plot_histograms``'s statistics as Markdown (for REPORT.md) and CSV (every axis value)."""
+    md_path, csv_path = stats_files(out_base)
+    panel_axes = axes[:-1]
+    lines = [f"# {title}: mean, std and 90th percentile per training phase", "",
+             *([f"{budget_text}.", ""] if budget_text else []),
+             "Distance to the subgoal at the end of each high-level action (l2 norm of achieved - subgoal), pooled "
+             "over the ended subgoals of every seed in the phase (the samples of the histogram); n = number of "
+             "ended subgoals, std = population std, p90 = 90th percentile.", "",
+             "| " + " | ".join([AXIS_TITLES.get(a, a) for a in panel_axes] + ["variant", "phase", "n", "mean", "std",
+                                                                            "p90"]) + " |",
+             "|" + "---|" * (len(panel_axes) + 6)]
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(list(axes) + ["variant", "phase", "n", "mean", "std", "p90"])
+    for values, variant, phase, st in rows:
+        numbers = [f"{v:.4g}" if st.n else "—" for v in (st.mean, st.std, st.p90)]
+        lines.append("| " + " | ".join([show(a, v) for a, v in zip(panel_axes, values)] + [variant, phase, str(st.n)]
+                                       + numbers) + " |")
+        w.writerow(list(values) + [variant, phase, st.n, st.mean, st.std, st.p90])
+    md_path.parent.mkdir(parents=True, exist_ok=True)
+    md_path.write_text("\n".join(lines) + "\n")
+    csv_path.write_text(buf.getvalue())
+    return [md_path, csv_path]
+
+
 def plot_histograms(refs: Sequence[MemberRef], out_base: Path, title: str = "Distance to the subgoal",
                     budget_text: str = "", panels: str | None = None, compare: str = "quantile",
                     phases: int = 3) -> list[Path]:
-    """Normalised histograms of the subgoal distance, one row per training phase (Figure 5 style)."""
+    """Normalised histograms of the subgoal distance, one row per training phase (Figure 5 style).
+
+    Each legend gives the variant's mean, std and 90th percentile in that phase
+    (``phase_distance_stats``); the same numbers are written beside the figure (``stats_files``).
+    """
     if not refs:
         raise ValueError("no runs to plot")
     if panels is None:
@@ -203,24 +309,28 @@ def plot_histograms(refs: Sequence[MemberRef], out_base: Path, title: str = "Dis
     ncols = len(by_panel)
     fig, axs = plt.subplots(phases, ncols, figsize=(5.0 * ncols, 2.6 * phases), squeeze=False)
     names = ["early", "middle", "late"] if phases == 3 else [f"phase {i + 1}" for i in range(phases)]
+    rows: list[StatsRow] = []
     for col, (pkey, prefs) in enumerate(by_panel.items()):
         pooled: dict[Any, list[tuple[np.ndarray, np.ndarray]]] = {}
         for r in prefs:
             steps, dist = subgoal_distances(r)
             pooled.setdefault(axis_value(r, compare), []).append((phase_of(steps, r.steps, phases), dist))
+        stats_by_variant = phase_distance_stats(pooled, phases)
         every = np.concatenate([d for v in pooled.values() for _, d in v] or [np.zeros(0)])
         hi = float(np.quantile(every, 0.99)) if every.size else 1.0
         bins = np.linspace(0.0, hi if hi > 0 else 1.0, 40)
         algo = pkey[panel_axes.index("algo")] if "algo" in panel_axes else None
+        rows += [(pkey + (value,), variant_label(compare, value, algo), names[ph], st)
+                 for value, per_phase in stats_by_variant.items() for ph, st in enumerate(per_phase)]
         for ph in range(phases):
             ax = axs[ph][col]
             for value, items in pooled.items():
-                d = np.concatenate([dist[p == ph] for p, dist in items] or [np.zeros(0)])
-                n_seeds = len(items)
-                label = f"{variant_label(compare, value, algo)} (n={n_seeds}, {d.size} subgoals)"
+                d = _phase_sample(items, ph)
+                st = stats_by_variant[value][ph]
+                label = f"{variant_label(compare, value, algo)} (n={len(items)}, {d.size} subgoals)"
                 if d.size:
                     ax.hist(np.clip(d, 0, bins[-1]), bins=bins, density=True, histtype="stepfilled", alpha=0.45,
-                            label=label)
+                            label=f"{label}\nmean {st.mean:.3g}, std {st.std:.3g}, p90 {st.p90:.3g}")
                 else:
                     ax.plot([], [], label=label + " - none")
             ax.set_title(f"{_panel_title(panel_axes, pkey)}: {names[ph]} third of training", fontsize=9)
@@ -231,7 +341,7 @@ def plot_histograms(refs: Sequence[MemberRef], out_base: Path, title: str = "Dis
     fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{len(refs)} runs, "
                        f"{_seed_text(refs)}; phases split by training env steps", 60 * ncols + 20), fontsize=9)
     fig.tight_layout()
-    return _save(fig, out_base)
+    return _save(fig, out_base) + _write_stats(rows, panel_axes + [compare], out_base, title, budget_text)
 
 
 def plot_table_cells(results: Sequence[CellResult], rows_axes: Sequence[str], column: str, out_base: Path,
