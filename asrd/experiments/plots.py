@@ -1,6 +1,7 @@
-"""Figures: learning curves (Figure 4 style), subgoal-distance histograms (Figure 5 style) and a
-plot of a table's cells. Each figure is saved as PNG and PDF; every title states the budget and the
-number of seeds.
+"""Figures: learning curves (Figure 4 style, with the paper's final success where it is reported),
+subgoal-distance histograms (Figure 5 style, with a table of their statistics) and a plot of a
+table's cells. Each figure is saved as PNG and PDF; every title states the budget and the number of
+seeds.
 """
 
 from __future__ import annotations
