@@ -29,7 +29,6 @@ import cProfile  # noqa: E402
 import json  # noqa: E402
 import platform  # noqa: E402
 import pstats  # noqa: E402
-import resource  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
@@ -64,7 +63,7 @@ def _category_times(stats: pstats.Stats) -> dict[str, float]:
 def measure(env: str, algo: str, k: int, window_rounds: int, max_ls: int) -> dict:
     from asrd.config import resolve
     from asrd.process import configure_training_process
-    from asrd.trainer import Trainer
+    from asrd.trainer import Trainer, peak_rss_mb
 
     configure_training_process()
     probe = resolve(env, algo)
@@ -100,7 +99,7 @@ def measure(env: str, algo: str, k: int, window_rounds: int, max_ls: int) -> dic
     total = stats.total_tt  # type: ignore[attr-defined]
     shares = {c: t / total for c, t in cats.items()}
     shares["other"] = max(0.0, 1.0 - sum(shares.values()))
-    rss_gb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024**2
+    rss_gb = peak_rss_mb() / 1024
     return {"env": env, "algo": algo, "members": k, "aggregate_steps_per_s": steps / elapsed,
             "per_member_steps_per_s": steps / elapsed / k, "window_s": elapsed, "window_steps": steps,
             "warmup_s": warmup_s, "shares": shares, "peak_rss_gb": rss_gb}

@@ -58,6 +58,16 @@ def test_growing_buffers_hold_no_more_than_the_estimate() -> None:
     assert abs(rows["low"][0] - 1.1 * 3000 * (cfg.low.n_hindsight_goals + 1)) <= 1  # HiTS low: s (k + 1) + 10 %
 
 
+def test_peak_rss_of_a_process_leaves_out_its_parents_memory() -> None:
+    """A trainer started by a large process (a test run, a sweep driver) reports its own peak only."""
+    held = bytearray(600 * memory.MB)
+    held[::4096] = b"\x01" * len(held[::4096])  # resident, not only reserved
+    child = subprocess.run([sys.executable, "-c", "from asrd.trainer import peak_rss_mb; print(peak_rss_mb())"],
+                           cwd=ROOT, check=True, capture_output=True, text=True, timeout=120)
+    assert float(child.stdout) < 500, f"the child reports {child.stdout.strip()} MB with its parent holding 600 MB"
+    del held
+
+
 def test_estimate_bounds_the_peak_rss_of_a_real_process(tmp_path: Path) -> None:
     out = tmp_path / "run"
     cmd = ASRD + ["train", "--env", "drawbridge", "--algo", "hac", "--seeds", "0-1", "--steps", "1000",

@@ -497,7 +497,7 @@ def test_skipped_learn_call_is_not_made_up() -> None:
     low = level_cfg(batch_size=50)
     top = level_cfg(batch_size=50)
     member = Member(index=0, cfg=None, rng=np.random.default_rng(0), env=None, eval_env=None,  # type: ignore[arg-type]
-                    srd=SubgoalThreshold(np.array([0.1])), replay_low=replay_with(5), replay_top=replay_with(5))
+                    srd=SubgoalThreshold(np.array([0.1])), replay_low=replay_with(5), replay_top=replay_with(5), step_budget=1000)
     member.total_step = 300
     assert burst_sizes(member, top, low) == (0, 0)  # nothing to learn: buffers < batch
     assert member.last_learn_step == 300
