@@ -377,9 +377,10 @@ def test_good_output_paths_still_work(trained_run: Path, tmp_path: Path) -> None
 
 def test_run_folders_record_their_format_and_old_folders_read_as_format_1(trained_run: Path) -> None:
     assert runs.read_config(trained_run)["versions"]["run_folder_format"] == runs.RUN_FOLDER_FORMAT == 1
-    old = [p.parent for p in (ROOT / "results").rglob("config.yaml")]
-    assert old and all("run_folder_format" not in runs.read_config(d)["versions"] for d in old)
-    for run_dir in old:  # every run folder this project has kept reads back as format 1
+    kept = [p.parent for p in (ROOT / "results").rglob("config.yaml")]
+    formats = [runs.read_config(d)["versions"].get("run_folder_format") for d in kept]
+    assert None in formats and set(formats) <= {None, 1}  # folders from before the field, and of format 1
+    for run_dir in kept:  # every run folder this project has kept reads back as format 1
         runs.check_run_folder(run_dir)
 
 
