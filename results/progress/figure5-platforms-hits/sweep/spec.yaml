@@ -1,0 +1,40 @@
+# Figure 5 of the paper (§5.4, H2): normalised histograms of the distance to the subgoal at the end
+# of every high-level action (l2 norm of achieved - subgoal) on Platforms, in three equal training
+# phases, HAC vs HAC+ASRD (left) and HiTS vs HiTS+ASRD (right).
+# The paper does not state the ASRD quantile order of this figure; we use q = 0.5, the order behind
+# both Platforms rows of Table 2 (and HiTS's best on Platforms, §5.3). SRD multiplier 1, window 1000.
+artefact: figure5
+title: "Platforms: distance to the subgoal at the end of high-level actions, by training phase"
+paper_ref: "Figure 5"
+seeds: [0, 1, 2, 3, 4]
+blocks:
+  - env: platforms
+    algo: [hac, hits]
+    quantile: [null, 0.5]
+    srd_multiplier: 1
+    window: 1000
+render:
+  kind: histograms
+  panels: algo
+  compare: quantile
+  phases: 3
+budgets:
+  # The Platforms runs at the paper's step counts; the same runs (same ids) are Table 1's
+  # platforms-m1 cells. HiTS is trained first, then HAC, each algorithm's 6 members in one process.
+  paper-3seeds:
+    description: "paper steps; first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    members_per_process: 6
+  hits-3seeds:
+    description: "paper steps; HiTS only, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {algo: [hits]}
+    members_per_process: 6
+  hac-3seeds:
+    description: "paper steps; HAC only, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {algo: [hac]}
+    members_per_process: 6
