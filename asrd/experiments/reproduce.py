@@ -17,6 +17,7 @@ from typing import Any, Sequence
 
 
 from asrd.experiments import ablate, aggregate, grid, plots, references, store, tables
+from asrd.experiments import sweep as sweep_mod
 from asrd.experiments.committed import Coverage, committed_sweeps
 from asrd.experiments.spec import Reported, Spec, load_spec
 from asrd.experiments.sweep import SweepResult, run_sweep
@@ -113,9 +114,8 @@ def archive_sweep(plan: grid.Plan, sweep_dir: Path, archive_dir: Path) -> list[P
     wanted = {r.run_id for r in plan.runs}
     procs = sorted({loc.proc.path for rid, loc in store.scan(sweep_dir).items() if rid in wanted and loc.proc.done})
     store.procs_dir(archive_dir).mkdir(parents=True, exist_ok=True)
-    for name in ("spec.yaml", "sweep.json"):
-        if (sweep_dir / name).exists():
-            shutil.copyfile(sweep_dir / name, archive_dir / name)
+    # the plan's own spec and budget: a shared sweep folder's files name whichever sweep wrote last
+    sweep_mod.save_spec_copy(plan, archive_dir, sweep_mod.read_sweep_info(archive_dir))
     copied = []
     for proc in procs:
         target = store.procs_dir(archive_dir) / proc.name
