@@ -90,14 +90,18 @@ def _hours(h: float | None) -> str:
     return "unknown" if h is None else f"{h:.1f} h" if h >= 0.1 else f"{h * 60:.0f} min"
 
 
-def print_coverage(cov: committed.Coverage, jobs: int, speeds: cost.Speeds) -> None:
-    """Which runs of a plan the results hold, per env and algorithm, and what the missing ones cost."""
+def print_coverage(cov: committed.Coverage, jobs: int, benchmark: cost.Speeds, measured: cost.Speeds) -> None:
+    """Which runs of a plan the results hold, per env and algorithm, and what the missing ones cost.
+
+    Costs use ``measured`` (whole committed runs) where an env and algorithm have it, else the benchmark.
+    """
+    speeds = cost.combined(benchmark, measured)
     plan = cov.plan
     out_console.print(f"[bold]{plan.spec.artefact}[/]: {plan.budget.describe()}")
     done_ids = {r.run_id for r in cov.done}
     t = Table(title="runs the results hold, and what the missing ones cost")
     for col in ("env", "algo", "cells complete", "runs done", "missing agent-env-steps",
-                f"time here (-j {jobs})", "time on a cluster"):
+                f"time here (-j {jobs})", "time on a cluster", "speed from"):
         t.add_column(col)
     by_pair: dict[tuple[str, str], list[grid.Run]] = {}
     for r in plan.runs:
@@ -110,13 +114,15 @@ def print_coverage(cov: committed.Coverage, jobs: int, speeds: cost.Speeds) -> N
         here, cluster = cost.estimate(grid.group(missing, plan.budget), jobs, speeds)
         t.add_row(env, algo, f"{sum(all(v) for v in cells.values())}/{len(cells)}",
                   f"{len(pair_runs) - len(missing)}/{len(pair_runs)}", f"{sum(r.steps for r in missing):,}",
-                  _hours(here), _hours(cluster))
+                  _hours(here), _hours(cluster),
+                  "committed runs" if (env, algo) in measured else "benchmark" if (env, algo) in benchmark else "—")
     out_console.print(t)
     here, cluster = cost.estimate(cov.missing_processes, jobs, speeds)
     out_console.print(f"{len(cov.done)} of {len(plan.runs)} runs done; {len(cov.missing)} missing "
                       f"({cov.missing_agent_env_steps:,} agent-env-steps): about {_hours(here)} here on {jobs} "
                       f"core(s), {_hours(cluster)} on a cluster with one core per process "
-                      "(from results/benchmarks/throughput.md)")
+                      "(from the CPU time of committed runs of the same env and algorithm, else from "
+                      "results/benchmarks/throughput.md)")
 
 
 def _check_backend(backend: str) -> None:
@@ -211,7 +217,8 @@ def register(app: typer.Typer) -> None:
             sweep_mod.read_sweep_info(local)  # a garbled sweep.json stops here, before anything is written
         sources = reproduce_mod.result_sources(results_dir, local)
         cov = committed.coverage(plan, sources)
-        print_coverage(cov, jobs, cost.measured_speeds(results_dir / "benchmarks" / "throughput.md"))
+        print_coverage(cov, jobs, cost.measured_speeds(results_dir / "benchmarks" / "throughput.md"),
+                       cost.run_speeds(sources))
         trained_in = local if store.procs_dir(local).is_dir() else None
         result = None
         if cov.missing:

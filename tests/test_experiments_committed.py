@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -71,6 +72,32 @@ def test_measured_speeds_and_estimates() -> None:
     assert cost.process_seconds(proc, {}) is None
     assert cost.schedule_seconds([5, 4, 3, 3, 3], 2) == 10  # longest first: {5, 3}, {4, 3, 3}
     assert cost.schedule_seconds([5, 4, 3, 3, 3], 1) == 18
+
+
+def test_speeds_of_committed_runs_pool_steps_and_cpu_time_and_replace_the_benchmark(tmp_path: Path) -> None:
+    plan = smoke_plan()
+    from asrd.experiments.budgets import replace
+
+    runs = [r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"]
+    procs = grid.group(runs, replace(plan.budget, members_per_process=2))[:3]
+    written = []
+    for proc, (cpu_s, done) in zip(procs, [(100.0, True), (300.0, True), (50.0, False)]):
+        rec = store.write_manifest(tmp_path, proc, "smoke")
+        summary = {"env": "drawbridge", "algo": "hac", "members": [r.member for r in proc.runs],
+                   "env_steps": [1000] * len(proc.runs), "cpu_time_s": cpu_s}
+        (rec.path / "summary.json").write_text(json.dumps(summary))
+        if done:
+            (rec.path / "DONE").write_text("")
+        written.append(rec)
+    assert all(len(p.runs) == 2 for p in procs)
+    speeds = cost.run_speeds([tmp_path])
+    # the two finished processes pool 4000 steps over 400 CPU seconds; the unfinished one is left out
+    assert speeds == {("drawbridge", "hac"): {2: pytest.approx(4000 / 400)}}
+    benchmark = cost.measured_speeds(THROUGHPUT)
+    both = cost.combined(benchmark, speeds)
+    assert both[("drawbridge", "hac")] == speeds[("drawbridge", "hac")]
+    assert both[("drawbridge", "hits")] == benchmark[("drawbridge", "hits")]
+    assert cost.process_seconds(procs[0], both) == pytest.approx(2 * 500 / 10.0)
 
 
 def test_reproduce_shows_the_plan_trains_nothing_without_consent_and_renders(results_dir: Path, tmp_path: Path) -> None:

@@ -1,21 +1,28 @@
 """Wall-time estimates of trainer processes from the training speeds measured on this machine.
 
-The speeds are the aggregate agent-env-steps per second of one trainer process with K members
-and one torch thread, per env and algorithm, as ``benchmarks/throughput.py`` measures them into
-``results/benchmarks/throughput.md``. A process of K members and S steps each is estimated at
-K·S / speed(K), with speed(K) taken at the measured K nearest on a log scale. The benchmark
-window starts once learning runs, so the estimates hold for a whole run only as far as speed is
-steady over training; they leave out evaluation episodes.
+A speed is the aggregate agent-env-steps per second of one trainer process with K members and
+one torch thread, per env and algorithm. Two sources give it:
+
+- finished processes of committed sweeps (``run_speeds``): whole runs, from their recorded CPU
+  time, so evaluation episodes, checkpoints and the learning cost of full buffers are in it;
+- ``benchmarks/throughput.py``'s table ``results/benchmarks/throughput.md``
+  (``measured_speeds``): a short window once learning runs, without evaluations or checkpoints.
+  For Drawbridge HAC it is 5.5x faster than whole runs at the paper's budget.
+
+``combined`` takes the committed runs' speeds where an env and algorithm have them and the
+benchmark's otherwise. A process of K members and S steps each is estimated at K·S / speed(K),
+with speed(K) taken at the measured K nearest on a log scale.
 """
 
 from __future__ import annotations
 
 import heapq
+import json
 import math
 from pathlib import Path
-from typing import Sequence
+from typing import Iterable, Sequence
 
-from asrd.experiments import grid
+from asrd.experiments import grid, store
 
 THROUGHPUT = Path("results") / "benchmarks" / "throughput.md"
 Speeds = dict[tuple[str, str], dict[int, float]]
@@ -45,6 +52,38 @@ def measured_speeds(path: Path = THROUGHPUT) -> Speeds:
         except ValueError:
             continue
     return out
+
+
+def run_speeds(sweep_dirs: Iterable[Path]) -> Speeds:
+    """(env, algo) -> {K: agent-env-steps per CPU second} of the finished processes of these sweeps.
+
+    Processes of one env, algorithm and K pool their steps and CPU seconds. A process whose
+    summary lacks its CPU time (older runs) is left out: its wall time may include waiting for a
+    core.
+    """
+    pooled: dict[tuple[str, str], dict[int, list[float]]] = {}
+    for sweep_dir in sweep_dirs:
+        for rec in store.processes(Path(sweep_dir)):
+            if not rec.done:
+                continue
+            try:
+                summary = json.loads((rec.path / "summary.json").read_text())
+                cpu_s = float(summary.get("cpu_time_s") or 0.0)
+                steps = float(sum(summary["env_steps"]))
+                k = len(summary["members"])
+            except (OSError, ValueError, KeyError, TypeError):
+                continue
+            if cpu_s <= 0 or k == 0:
+                continue
+            slot = pooled.setdefault((str(summary["env"]), str(summary["algo"])), {}).setdefault(k, [0.0, 0.0])
+            slot[0] += steps
+            slot[1] += cpu_s
+    return {pair: {k: steps / seconds for k, (steps, seconds) in by_k.items()} for pair, by_k in pooled.items()}
+
+
+def combined(benchmark: Speeds, runs: Speeds) -> Speeds:
+    """The committed runs' speeds for every env and algorithm that has them, the benchmark's for the rest."""
+    return {**benchmark, **runs}
 
 
 def process_seconds(process: grid.Process, speeds: Speeds) -> float | None:
