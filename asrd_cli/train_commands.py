@@ -202,17 +202,25 @@ def register(app: typer.Typer) -> None:
         from_step: Optional[int] = typer.Option(None, help="Window start (env steps); default: the last 10%."),
         to_step: Optional[int] = typer.Option(None, help="Window end (env steps); default: the run's steps."),
         out: Optional[Path] = typer.Option(None, help="Also write the table as Markdown here."),
+        phases: Optional[int] = typer.Option(
+            None, min=1, max=100, help="Instead: per member, N equal training phases (eval and train success, "
+                                       "subgoals reached, steps per subgoal, ε, distance to the subgoal)."),
     ) -> None:
         """Per member: mean eval and train success over a window of env steps (default: the paper's last 10%)."""
         if out is not None:
             check_output_file(out, "--out")
+        if phases is not None and (from_step is not None or to_step is not None):
+            fail("--phases: the phases span the whole run; leave out --from-step and --to-step")
         lines = ["| run | member | seed | quantile | window (env steps) | evaluations | mean eval success | mean train success |",
-                 "|---|---|---|---|---|---|---|---|"]
+                 "|---|---|---|---|---|---|---|---|"] if phases is None else []
         for run_dir in run_dirs:
             if not runs.is_run_folder(run_dir):
                 fail(f"run_dirs: {run_dir} is not a run folder (no config.yaml)")
             runs.check_run_folder(run_dir)
             config = runs.read_config(run_dir)
+            if phases is not None:
+                lines += _phase_tables(run_dir, config, phases)
+                continue
             rows = runs.read_metrics(run_dir)
             hi = to_step if to_step is not None else config["steps"]
             lo = from_step if from_step is not None else (1 - runs.FINAL_FRACTION) * config["steps"]
@@ -226,4 +234,18 @@ def register(app: typer.Typer) -> None:
         typer.echo(text)
         if out is not None:
             out.parent.mkdir(parents=True, exist_ok=True)
-            out.write_text(text)
+            runs.atomic_write_text(out, text)
+
+
+def _phase_tables(run_dir: Path, config: dict[str, Any], phases: int) -> list[str]:
+    """One Markdown table per member of a run folder: its training in ``phases`` equal phases."""
+    from asrd.experiments import diagnose
+    from asrd.experiments.aggregate import MemberRef
+
+    lines = []
+    for i, member in enumerate(config["members"]):
+        ref = MemberRef(run_dir, i, config["env"], config["algo"], int(config["steps"]), member)
+        lines += [f"{run_dir.name}, member {i} (seed {member['seed']}, quantile {member['quantile']}, "
+                  f"SRD multiplier {member.get('srd_multiplier', 1.0)}):", ""]
+        lines += diagnose.PHASE_TABLE_HEADER + diagnose.phase_table(diagnose.member_phases(ref, phases)) + [""]
+    return lines

@@ -72,3 +72,28 @@ def test_summarize_averages_a_window_of_evaluations(tmp_path: Path) -> None:
     assert cells[5] == "3" and cells[6] == "0.667" and cells[7] == "0.667"
     default = CliRunner().invoke(app, ["summarize", str(tmp_path)])  # the paper's last 10%: 900 and 1000
     assert "| 2 | 1.000 | 0.750 |" in default.output
+
+
+def test_summarize_by_phases_reads_the_metrics_and_the_subgoal_record(tmp_path: Path) -> None:
+    import numpy as np
+
+    from asrd import runs
+
+    cfg = resolve("drawbridge", "hac", {"steps": 1000}, [{"seed": 3, "quantile": 0.1}])
+    runs.write_config(tmp_path, cfg.to_dict())
+    rows = [{"member": 0, "round": i, "env_steps": s, "train_episodes": i, "eval_success": e, "train_success": t,
+             "eval_return": -1.0, "n_subgoals": 5.0, "mean_subgoal_distance": 0.1, "steps_per_s": 1.0,
+             "wall_time_s": 1.0, "eps_0": 0.1, "eps_1": 0.05, "eps_2": 0.2}
+            for i, (s, e, t) in enumerate([(400, 1.0, 0.5), (1000, 0.0, 0.25)])]
+    runs.write_metrics(tmp_path, rows, 3)
+    runs.write_subgoal_part(tmp_path, 1, {
+        "member": np.zeros(4, np.int16), "env_step": np.array([100, 200, 700, 800], np.int64),
+        "achieved": np.array([True, False, False, False]), "delta": np.zeros((4, 3), np.float32),
+        "epsilon": np.full((4, 3), 0.05, np.float32)})
+    result = CliRunner().invoke(app, ["summarize", str(tmp_path), "--phases", "2"])
+    assert result.exit_code == 0, result.output
+    assert "member 0 (seed 3, quantile 0.1" in result.output
+    assert "| 0–500 | 100.0 (1) | 50.0 | 50.0 | 250.0 | 5.00 | 0.050, 0.050, 0.050 | 0.000 |" in result.output
+    assert "| 500–1,000 | 0.0 (1) | 25.0 | 0.0 | 250.0 |" in result.output
+    both = CliRunner().invoke(app, ["summarize", str(tmp_path), "--phases", "2", "--from-step", "10"])
+    assert both.exit_code != 0 and "--phases" in both.output and "Traceback" not in both.output

@@ -104,3 +104,26 @@ def test_granularity_check() -> None:
     assert report.achievable(2.0, 0.0, [50] * 5) is True
     assert report.achievable(0.4, 0.8, [50] * 5) is True  # one seed at 2 %, four at 0
     assert report.achievable(50.0, 30.0, [50] * 5) is None  # a wide std decides nothing
+
+
+def test_cells_outside_the_ci_are_read_phase_by_phase_beside_their_fixed_srd_cell(synthetic) -> None:  # noqa: F811
+    import dataclasses
+
+    from asrd.experiments.spec import Reported
+
+    plan, sweep = synthetic
+    results = aggregate.aggregate(plan, sweep)
+    block = report.TableBlock("synthetic", "tiny", plan, results)
+    assert report.outside_section([block], 1.0)[-2] == "No cell with committed runs has the paper's mean outside our CI."
+    # the ASRD cell (seeds 0-2 finished: 20, 50, 80 %) against a paper mean far outside its CI
+    moved = [dataclasses.replace(r, reported=Reported(99.0, 1.0)) if r.cell["quantile"] == 0.1 else r for r in results]
+    lines = report.outside_section([report.TableBlock("synthetic", "tiny", plan, moved)], 1.0)
+    headings = [ln for ln in lines if ln.startswith("### ")]
+    assert len(headings) == 1 and "q = 0.1" in headings[0] and "paper 99.0 ± 1.0, ours 50.0 ± 24.5" in headings[0]
+    seed_rows = [ln for ln in lines if ln.startswith("| seed ")]
+    assert [ln.split("|")[1].strip() for ln in seed_rows] == ["seed 0", "seed 1", "seed 2"]
+    # the paper's window (last 10 %: steps 900 and 1000) reproduces each seed's final success
+    assert [float(ln.split("|")[3]) for ln in seed_rows] == [20.0, 50.0, 80.0]
+    # the ASRD cell's phases, then its fixed-SRD counterpart's (5 seeds), five phases each
+    assert "q = 0.1 (3 seeds):" in "\n".join(lines) and "fixed SRD (5 seeds):" in "\n".join(lines)
+    assert sum(ln.startswith("| 0–200 |") for ln in lines) == 2

@@ -17,7 +17,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from asrd.experiments import aggregate, claims as claims_mod, committed, grid, store
+from asrd.experiments import aggregate, claims as claims_mod, committed, diagnose, grid, store
 from asrd.experiments.aggregate import CellResult, MemberRef
 from asrd.experiments.spec import Spec
 from asrd.experiments.tables import show
@@ -255,8 +255,69 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
         n_run = sum(r.verdict != "not run" for r in rs)
         lines += ["", f"**{h}: {verdict}.** {sum(r.verdict == 'reproduced' for r in rs)} of the {n_run} claims "
                   f"with results are reproduced ({len(rs) - n_run} not run yet).", ""]
+    lines += outside_section(blocks, cl.cell_slack)
     lines += compute_section(cl, plan_of, sources)
     return "\n".join(lines) + "\n"
+
+
+def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
+    """For every cell whose paper mean lies outside our CI: its training phase by phase.
+
+    Beside an ASRD cell stands its fixed-SRD counterpart (the same cell with a constant
+    threshold), so the level whose behaviour differs can be seen.
+    """
+    lines = ["## Cells outside our CI, phase by phase", "",
+             f"Every cell whose paper mean lies outside our 95 % CI, read over {diagnose.PHASES} equal phases of "
+             "training (mean over seeds). Evaluation success is the deterministic policy's, training-episode "
+             "success the stochastic one's; a subgoal is reached when the lower level ends its high-level action "
+             "within ε of it in every goal dimension; ε and the distance to the subgoal are taken at the end of "
+             "every high-level action of the training episodes. The last column of the window table is the "
+             "paper's metric; the others move its window, to show how much the verdict owes to where the "
+             "window starts.", ""]
+    n_cells = 0
+    shown_before: dict[frozenset[tuple[Path, int]], str] = {}
+    for block in blocks:
+        by_key = {tuple(sorted(r.cell.items())): r for r in block.results}
+        for res in block.results:
+            if inside(res, slack) != "**no**":
+                continue
+            n_cells += 1
+            label = cell_label(block.plan.spec, res.cell)
+            heading = (f"{label} ({block.artefact}, budget `{block.budget}`): paper {res.reported.text()}, "
+                       f"ours {res.stats.text()}")
+            runs_of_cell = frozenset((m.run_dir, m.index) for m in res.members)
+            if runs_of_cell in shown_before:
+                lines += [f"### {heading}", "", f"The same runs as {shown_before[runs_of_cell]}, above.", ""]
+                continue
+            shown_before[runs_of_cell] = f"{label} ({block.artefact})"
+            lines += [f"### {heading}", ""]
+            counts = [window_counts(m)[0] for m in res.members]
+            evaluations = [len([r for r in m.metrics() if r["env_steps"] >= (1 - 0.1) * m.steps]) for m in res.members]
+            note = (f"{min(evaluations)}-{max(evaluations)} evaluations ({min(counts)}-{max(counts)} episodes) per "
+                    "seed in the last 10 % of training steps.")
+            if diagnose.all_or_nothing(res.members):
+                note += (" Every evaluation of these seeds succeeded in all of its episodes or in none (the env "
+                         "has no randomness, so the deterministic policies play one episode n times): a seed's "
+                         f"final success moves in steps of 1/{max(evaluations)} to 1/{min(evaluations)}.")
+            window = {m.member["seed"]: [diagnose.final_success_over(m, f) for f in diagnose.FINAL_FRACTIONS]
+                      for m in res.members}
+            lines += [note, "",
+                      "| eval success % over the last … of steps | " + " | ".join(
+                          f"{100 * f:g} %" for f in diagnose.FINAL_FRACTIONS) + " |",
+                      "|---|" + "---|" * len(diagnose.FINAL_FRACTIONS)]
+            lines += [f"| seed {seed} | " + " | ".join(_fmt(v) for v in values) + " |" for seed, values in sorted(window.items())]
+            lines += ["| mean over seeds | " + " | ".join(_fmt(float(np.mean(col))) for col in zip(*window.values())) + " |", ""]
+            compared = [(label, res)]
+            if res.cell.get("quantile") is not None:
+                fixed = by_key.get(tuple(sorted({**res.cell, "quantile": None}.items())))
+                if fixed is not None and fixed.members:
+                    compared.append((cell_label(block.plan.spec, fixed.cell), fixed))
+            for name, r in compared:
+                lines += [f"{name} ({len(r.members)} seeds):", ""] + diagnose.PHASE_TABLE_HEADER
+                lines += diagnose.phase_table(diagnose.cell_phases(r.members)) + [""]
+    if n_cells == 0:
+        lines += ["No cell with committed runs has the paper's mean outside our CI.", ""]
+    return lines
 
 
 def metric_section(blocks: Sequence[TableBlock]) -> list[str]:

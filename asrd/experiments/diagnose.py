@@ -1,0 +1,135 @@
+"""Training phase by training phase: what a member's two levels did, to find why a cell differs.
+
+A cell whose final success differs from the paper's is read phase by phase (equal spans of env
+steps): how often the deterministic policy succeeded in evaluation and the stochastic one in
+training, how often the lower level reached its subgoal, how long a subgoal lasted, how many
+subgoals an evaluation episode used, and the lower level's threshold ε per goal dimension. All of
+it comes from a run folder's ``metrics.csv`` (one row per evaluation) and its subgoal record (one
+row per ended high-level action of a training episode).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from asrd.experiments.aggregate import MemberRef
+from asrd.experiments.plots import phase_of
+
+PHASES = 5
+FINAL_FRACTIONS = (0.05, 0.1, 0.2, 0.3)
+
+
+@dataclass(frozen=True)
+class PhaseStats:
+    """One training phase of one member (or the mean over the members of a cell). Rates in %."""
+
+    lo: float                    # first env step of the phase
+    hi: float                    # end of the phase (env steps)
+    evaluations: int             # evaluation rows in the phase
+    eval_success: float          # mean eval success of those rows
+    train_success: float         # mean training-episode success over those rows
+    subgoals_reached: float      # ended high-level actions whose subgoal the lower level reached
+    steps_per_subgoal: float     # env steps of the phase per ended high-level action
+    subgoals_per_eval_episode: float
+    epsilon: tuple[float, ...]   # mean ε per goal dimension at the ended high-level actions
+    distance: float              # mean l2 distance achieved − subgoal at the ended high-level actions
+
+
+def _mean(values: Sequence[float] | np.ndarray) -> float:
+    arr = np.asarray([v for v in values if not math.isnan(v)], dtype=float)
+    return float(arr.mean()) if arr.size else math.nan
+
+
+def member_phases(ref: MemberRef, phases: int = PHASES) -> list[PhaseStats]:
+    """``phases`` equal spans of the member's training steps, each summarised as a ``PhaseStats``."""
+    rows = ref.metrics()
+    row_steps = np.array([r["env_steps"] for r in rows], dtype=float)
+    row_phase = phase_of(row_steps, ref.steps, phases)
+    sub = ref.subgoals()
+    sub_steps = np.asarray(sub["env_step"], dtype=float)
+    sub_phase = phase_of(sub_steps, ref.steps, phases)
+    delta, eps = (np.asarray(sub[key], dtype=float) for key in ("delta", "epsilon"))
+    if len(sub_steps) == 0:
+        delta = eps = np.zeros((0, 0))
+    reached = np.asarray(sub["achieved"], dtype=float)
+    out = []
+    for k in range(phases):
+        in_rows = [r for r, p in zip(rows, row_phase) if p == k]
+        mask = sub_phase == k
+        n_sub = int(mask.sum())
+        lo, hi = k * ref.steps / phases, (k + 1) * ref.steps / phases
+        out.append(PhaseStats(
+            lo=lo, hi=hi, evaluations=len(in_rows),
+            eval_success=100.0 * _mean([r["eval_success"] for r in in_rows]),
+            train_success=100.0 * _mean([r["train_success"] for r in in_rows]),
+            subgoals_reached=100.0 * float(reached[mask].mean()) if n_sub else math.nan,
+            steps_per_subgoal=(hi - lo) / n_sub if n_sub else math.nan,
+            subgoals_per_eval_episode=_mean([r["n_subgoals"] for r in in_rows]),
+            epsilon=tuple(float(e) for e in eps[mask].mean(axis=0)) if n_sub else (),
+            distance=float(np.linalg.norm(delta[mask], axis=1).mean()) if n_sub else math.nan,
+        ))
+    return out
+
+
+def cell_phases(members: Sequence[MemberRef], phases: int = PHASES) -> list[PhaseStats]:
+    """The mean over members of each phase's statistics (members of one cell share their step count)."""
+    per_member = [member_phases(m, phases) for m in members]
+    out = []
+    for k in range(phases):
+        ps = [pm[k] for pm in per_member]
+        dims = max((len(p.epsilon) for p in ps), default=0)
+        eps = tuple(_mean([p.epsilon[d] for p in ps if len(p.epsilon) == dims]) for d in range(dims))
+        out.append(PhaseStats(
+            lo=ps[0].lo, hi=ps[0].hi, evaluations=int(sum(p.evaluations for p in ps)),
+            eval_success=_mean([p.eval_success for p in ps]), train_success=_mean([p.train_success for p in ps]),
+            subgoals_reached=_mean([p.subgoals_reached for p in ps]),
+            steps_per_subgoal=_mean([p.steps_per_subgoal for p in ps]),
+            subgoals_per_eval_episode=_mean([p.subgoals_per_eval_episode for p in ps]),
+            epsilon=eps, distance=_mean([p.distance for p in ps])))
+    return out
+
+
+def final_success_over(ref: MemberRef, fraction: float) -> float:
+    """Mean eval success (%) over the evaluations in the last ``fraction`` of the member's steps."""
+    lo = (1.0 - fraction) * ref.steps
+    return 100.0 * _mean([r["eval_success"] for r in ref.metrics() if r["env_steps"] >= lo])
+
+
+def all_or_nothing(members: Sequence[MemberRef]) -> bool:
+    """Whether every evaluation of these members succeeded in all of its episodes or in none.
+
+    True for an env without randomness (Drawbridge): its deterministic policies play the same
+    episode n times, so a seed's final success has the granularity of its evaluations, not of
+    its episodes.
+    """
+    values = [r["eval_success"] for m in members for r in m.metrics() if not math.isnan(r["eval_success"])]
+    return bool(values) and all(v in (0.0, 1.0) for v in values)
+
+
+def _f(x: float, digits: int = 1) -> str:
+    return "—" if math.isnan(x) else f"{x:.{digits}f}"
+
+
+def _steps(x: float) -> str:
+    return f"{x / 1000:,.0f}k" if x >= 10_000 else f"{x:,.0f}"
+
+
+def phase_table(stats: Sequence[PhaseStats]) -> list[str]:
+    """Markdown rows of ``phase_table_header`` for the phases of one member or cell."""
+    lines = []
+    for p in stats:
+        eps = ", ".join(f"{e:.3f}" for e in p.epsilon) or "—"
+        lines.append(f"| {_steps(p.lo)}–{_steps(p.hi)} | {_f(p.eval_success)} ({p.evaluations}) | "
+                     f"{_f(p.train_success)} | {_f(p.subgoals_reached)} | {_f(p.steps_per_subgoal)} | "
+                     f"{_f(p.subgoals_per_eval_episode, 2)} | {eps} | {_f(p.distance, 3)} |")
+    return lines
+
+
+PHASE_TABLE_HEADER = [
+    "| env steps | eval success % (evaluations) | training-episode success % | subgoals reached % | "
+    "env steps per subgoal | subgoals per eval episode | ε per goal dim | distance to subgoal |",
+    "|---|---|---|---|---|---|---|---|"]

@@ -1,0 +1,86 @@
+"""Phase-by-phase statistics of a member on a hand-built run folder, checked by hand."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from asrd import runs
+from asrd.experiments import diagnose
+from asrd.experiments.aggregate import MemberRef
+
+# member 0: (env_steps, eval_success, train_success, n_subgoals); member 1 evaluates at 0.5 once
+ROWS = {0: [(250, 1.0, 0.5, 2.0), (500, 0.0, 0.25, 4.0), (750, 1.0, 1.0, 3.0), (1000, 1.0, 0.75, 5.0)],
+        1: [(250, 0.5, 0.0, 1.0), (500, 0.0, 0.0, 1.0), (750, 0.0, 0.0, 1.0), (1000, 0.0, 0.0, 1.0)]}
+# ended high-level actions of member 0: env step, reached, achieved - subgoal, epsilon
+SUBGOALS = [(100, True, (3, 4, 0), (0.1, 0.2, 0.3)), (200, False, (0, 0, 0), (0.1, 0.2, 0.3)),
+            (300, False, (1, 0, 0), (0.1, 0.2, 0.3)), (600, True, (0, 6, 8), (0.3, 0.2, 0.1)),
+            (900, True, (0, 0, -2), (0.3, 0.2, 0.1))]
+
+
+@pytest.fixture()
+def run_dir(tmp_path: Path) -> Path:
+    rows = [{"member": m, "round": i + 1, "env_steps": s, "train_episodes": i + 1, "eval_success": ev,
+             "train_success": tr, "eval_return": 0.0, "n_subgoals": ns, "mean_subgoal_distance": 0.0,
+             "steps_per_s": 1.0, "wall_time_s": 1.0, "eps_0": 0.1, "eps_1": 0.2, "eps_2": 0.3}
+            for m, member_rows in ROWS.items() for i, (s, ev, tr, ns) in enumerate(member_rows)]
+    runs.write_metrics(tmp_path, rows, 3)
+    runs.write_subgoal_part(tmp_path, 1, {
+        "member": np.zeros(len(SUBGOALS), np.int16),
+        "env_step": np.array([s[0] for s in SUBGOALS], np.int64),
+        "achieved": np.array([s[1] for s in SUBGOALS], bool),
+        "delta": np.array([s[2] for s in SUBGOALS], np.float32),
+        "epsilon": np.array([s[3] for s in SUBGOALS], np.float32)})
+    return tmp_path
+
+
+def ref(run_dir: Path, index: int) -> MemberRef:
+    return MemberRef(run_dir, index, "drawbridge", "hac", 1000, {"seed": index})
+
+
+def test_two_phases_by_hand(run_dir: Path) -> None:
+    first, second = diagnose.member_phases(ref(run_dir, 0), phases=2)
+    assert (first.lo, first.hi, second.lo, second.hi) == (0, 500, 500, 1000)
+    # the evaluation at step 500 opens the second phase; the one at the last step closes it
+    assert first.evaluations == 1 and second.evaluations == 3
+    assert first.eval_success == pytest.approx(100.0) and second.eval_success == pytest.approx(200 / 3)
+    assert first.train_success == pytest.approx(50.0) and second.train_success == pytest.approx(200 / 3)
+    assert first.subgoals_per_eval_episode == pytest.approx(2.0) and second.subgoals_per_eval_episode == pytest.approx(4.0)
+    assert first.subgoals_reached == pytest.approx(100 / 3) and second.subgoals_reached == pytest.approx(100.0)
+    assert first.steps_per_subgoal == pytest.approx(500 / 3) and second.steps_per_subgoal == pytest.approx(250.0)
+    assert first.epsilon == pytest.approx((0.1, 0.2, 0.3)) and second.epsilon == pytest.approx((0.3, 0.2, 0.1))
+    assert first.distance == pytest.approx((5 + 0 + 1) / 3) and second.distance == pytest.approx((10 + 2) / 2)
+
+
+def test_a_member_without_subgoal_records_has_no_subgoal_statistics(run_dir: Path) -> None:
+    first, _ = diagnose.member_phases(ref(run_dir, 1), phases=2)
+    assert first.eval_success == pytest.approx(50.0)
+    assert math.isnan(first.subgoals_reached) and math.isnan(first.distance) and first.epsilon == ()
+
+
+def test_cell_phases_average_the_members(run_dir: Path) -> None:
+    both = diagnose.cell_phases([ref(run_dir, 0), ref(run_dir, 1)], phases=2)
+    assert both[0].eval_success == pytest.approx((100 + 50) / 2)
+    assert both[1].eval_success == pytest.approx((200 / 3 + 0) / 2)
+    assert both[0].evaluations == 2 and both[1].evaluations == 6
+    # subgoal statistics: only member 0 has records, and the mean skips the member without
+    assert both[0].subgoals_reached == pytest.approx(100 / 3)
+    assert both[0].epsilon == pytest.approx((0.1, 0.2, 0.3))
+
+
+def test_final_success_over_moving_windows_and_all_or_nothing(run_dir: Path) -> None:
+    m0 = ref(run_dir, 0)
+    assert diagnose.final_success_over(m0, 0.3) == pytest.approx(100.0)  # steps 750 and 1000
+    assert diagnose.final_success_over(m0, 0.6) == pytest.approx(200 / 3)  # 500, 750 and 1000
+    assert diagnose.all_or_nothing([m0])
+    assert not diagnose.all_or_nothing([m0, ref(run_dir, 1)])  # member 1 once succeeded in half its episodes
+
+
+def test_the_phase_table_has_one_row_per_phase_and_the_header_s_columns(run_dir: Path) -> None:
+    lines = diagnose.phase_table(diagnose.member_phases(ref(run_dir, 0), phases=2))
+    n_columns = diagnose.PHASE_TABLE_HEADER[0].count("|")
+    assert len(lines) == 2 and all(line.count("|") == n_columns for line in lines)
+    assert lines[0].startswith("| 0–500 | 100.0 (1) | 50.0 | 33.3 | 166.7 | 2.00 | 0.100, 0.200, 0.300 | 2.000 |")
