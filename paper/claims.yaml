@@ -25,6 +25,7 @@ metric_reading: eval   # verdicts use evaluation success; REPORT.md gives traini
 # The campaign's items: the compute section of REPORT.md sums CPU time over their runs.
 items:
   - {label: "1. Table 1, Drawbridge HAC, whole block", artefact: table1, budget: drawbridge-hac}
+  - {label: "1b. Table 1, Drawbridge HAC, multiplier 1, seeds 0-9 (seeds 0-4 are item 1's runs)", artefact: table1, budget: drawbridge-hac-m1-10seeds}
   - {label: "2. Figure 4, UR5Reacher", artefact: figure4, budget: paper}
   - {label: "3. Table 1, Pendulum, multiplier 1", artefact: table1, budget: pendulum-m1}
   - {label: "4. Table 2, Drawbridge HAC windows", artefact: table2, budget: drawbridge-hac}
@@ -34,6 +35,7 @@ items:
 tables:
   - {hypothesis: H0, artefact: figure4, budget: paper}
   - {hypothesis: H1, artefact: table1, budget: drawbridge-hac}
+  - {hypothesis: H1, artefact: table1, budget: drawbridge-hac-m1-10seeds}
   - {hypothesis: H1, artefact: table1, budget: drawbridge-hits-m1}
   - {hypothesis: H1, artefact: table1, budget: pendulum-m1}
   - {hypothesis: H1, artefact: table1, budget: platforms-m1}

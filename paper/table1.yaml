@@ -75,6 +75,15 @@ budgets:
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hac]}
     members_per_process: 25
+  # More seeds for the cells of the headline claim whose 5-seed CI misses the paper's mean (fixed
+  # SRD, q = 0.1 and q = 0.25 at multiplier 1): seeds 0-4 are item 1's runs (same run ids), so
+  # only seeds 5-9 train. Not a paper budget: the verdicts stay on the paper's 5 seeds.
+  drawbridge-hac-m1-10seeds:
+    description: "paper steps; Drawbridge HAC, SRD multiplier 1, fixed SRD and q = 0.1, 0.25, seeds 0-9"
+    steps_scale: 1.0
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    restrict: {env: [drawbridge], algo: [hac], srd_multiplier: [1], quantile: [null, 0.1, 0.25]}
+    members_per_process: 8
   pendulum-m1:
     description: "paper steps; Pendulum HAC and HiTS, SRD multiplier 1 only, 5 seeds"
     steps_scale: 1.0

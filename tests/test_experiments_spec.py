@@ -134,6 +134,9 @@ MALFORMED: list[tuple[str, Callable[[dict[str, Any]], None], str, str]] = [
     ("override grid key", _set("overrides", {"env": "pendulum"}), "overrides.env", "a training hyperparameter"),
     ("budget field typo", _set("budgets", {"smoke": {"stpes": 10}}), "budgets.smoke.stpes", "did you mean 'steps'"),
     ("budget negative steps", _set("budgets", {"mine": {"steps": -5}}), "budgets.mine.steps", "a positive integer"),
+    ("budget seeds list with a duplicate", _set("budgets", {"mine": {"seeds": [5, 5]}}), "budgets.mine.seeds",
+     "a list of distinct non-negative integers"),
+    ("budget seeds zero", _set("budgets", {"mine": {"seeds": 0}}), "budgets.mine.seeds", "or a list of seeds"),
     ("budget restricts to unknown value", _set("budgets", {"smoke": {"restrict": {"srd_multiplier": [3]}}}),
      "budgets.smoke.restrict.srd_multiplier[0]", "one of the spec's values"),
     ("not a mapping", lambda d: (d.clear(), d.update({"__list__": True})), "spec", "a mapping"),
@@ -205,3 +208,15 @@ def test_budget_can_restrict_env_and_algo() -> None:
     assert cells == {("drawbridge", "hac", q, 1.0) for q in (None, 0.1, 0.25, 0.5)}
     assert sorted({r.member["seed"] for r in plan.runs}) == [0, 1, 2]
     assert all(r.steps == 500_000 for r in plan.runs)
+
+
+def test_a_budget_can_name_its_own_seeds_and_shares_run_ids_with_the_spec_s() -> None:
+    spec = load_spec(paper_dir() / "table1.yaml")
+    more = grid.expand(spec, spec.budget("drawbridge-hac-m1-10seeds"))
+    assert sorted({r.member["seed"] for r in more.runs}) == list(range(10))
+    assert {r.member["quantile"] for r in more.runs} == {None, 0.1, 0.25} and len(more.runs) == 30
+    assert "seeds 0-9" in spec.budget("drawbridge-hac-m1-10seeds").describe()
+    block = {r.run_id for r in grid.expand(spec, spec.budget("drawbridge-hac")).runs}
+    shared = {r.run_id for r in more.runs if r.member["seed"] < 5}
+    assert len(shared) == 15 and shared <= block  # seeds 0-4 are the whole block's runs, not new ones
+    assert not ({r.run_id for r in more.runs} - shared) & block

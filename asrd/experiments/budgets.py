@@ -31,7 +31,9 @@ class Budget:
     """How much compute one sweep spends.
 
     ``steps`` (absolute env steps per run) wins over ``steps_scale`` (fraction of the preset's
-    steps); ``seeds`` None keeps the spec's seeds, an int keeps the first n of them;
+    steps); ``seeds`` None keeps the spec's seeds, an int keeps the first n of them, a list names
+    the seeds (more than the paper ran, to narrow a wide CI: a run's id does not depend on its
+    budget, so the spec's seeds that other budgets trained are found, not trained again);
     ``restrict`` maps a grid axis (env, algo or a member axis) to the values kept; ``overrides`` are dotted config keys
     applied to every run; ``members_per_process`` bounds the members of one trainer process, and
     ``max_mem_per_process`` (bytes, from ``asrd sweep --max-mem-per-process``) bounds them further
@@ -42,7 +44,7 @@ class Budget:
     description: str = ""
     steps: int | None = None
     steps_scale: float = 1.0
-    seeds: int | None = None
+    seeds: int | tuple[int, ...] | None = None
     restrict: dict[str, tuple[Any, ...]] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
     members_per_process: int = 10
@@ -63,7 +65,9 @@ class Budget:
             parts.append(f"{self.steps_scale:g} x the original env steps per run")
         else:
             parts.append("the original env steps per run")
-        if self.seeds is not None:
+        if isinstance(self.seeds, tuple):
+            parts.append(f"seeds {_seed_range(self.seeds)}")
+        elif self.seeds is not None:
             parts.append(f"only the first {self.seeds} seed(s)")
         for axis, values in self.restrict.items():
             parts.append(f"{axis} restricted to {', '.join(_fmt(v) for v in values)}")
@@ -74,6 +78,13 @@ class Budget:
     @property
     def is_restricted(self) -> bool:
         return self.seeds is not None or bool(self.restrict)
+
+
+def _seed_range(seeds: tuple[int, ...]) -> str:
+    """"0-9" for consecutive seeds, else the list."""
+    if len(seeds) > 2 and list(seeds) == list(range(seeds[0], seeds[0] + len(seeds))):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ", ".join(map(str, seeds))
 
 
 def _fmt(v: Any) -> str:
@@ -118,8 +129,13 @@ def parse_budget(name: str, data: Any, prefix: str) -> Budget:
     if not (is_num(scale) and scale > 0):
         raise BudgetError(f"{prefix}.steps_scale", "a positive number", scale)
     seeds = data.get("seeds")
-    if seeds is not None and not (is_int(seeds) and seeds > 0):
-        raise BudgetError(f"{prefix}.seeds", "null or a positive integer (keep the first n seeds)", seeds)
+    if isinstance(seeds, list):
+        if not seeds or not all(is_int(x) and x >= 0 for x in seeds) or len(set(seeds)) != len(seeds):
+            raise BudgetError(f"{prefix}.seeds", "a list of distinct non-negative integers", seeds)
+        seeds = tuple(seeds)
+    elif seeds is not None and not (is_int(seeds) and seeds > 0):
+        raise BudgetError(f"{prefix}.seeds", "null, a positive integer (keep the first n seeds) or a list of seeds",
+                          seeds)
     restrict = data.get("restrict") or {}
     if not isinstance(restrict, dict):
         raise BudgetError(f"{prefix}.restrict", "a mapping of grid axis to a list of values", restrict)

@@ -98,6 +98,9 @@ class Plan:
 
 
 def budget_seeds(spec: Spec, budget: Budget) -> tuple[int, ...]:
+    """The seeds a budget trains: the spec's, the first n of them, or the budget's own list."""
+    if isinstance(budget.seeds, tuple):
+        return budget.seeds
     return spec.seeds if budget.seeds is None else spec.seeds[: budget.seeds]
 
 
