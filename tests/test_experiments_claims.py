@@ -127,3 +127,11 @@ def test_cells_outside_the_ci_are_read_phase_by_phase_beside_their_fixed_srd_cel
     # the ASRD cell's phases, then its fixed-SRD counterpart's (5 seeds), five phases each
     assert "q = 0.1 (3 seeds):" in "\n".join(lines) and "fixed SRD (5 seeds):" in "\n".join(lines)
     assert sum(ln.startswith("| 0–200 |") for ln in lines) == 2
+
+
+def test_findings_are_read_per_hypothesis(tmp_path: Path) -> None:
+    assert report.read_findings(tmp_path / "missing.md") == {}
+    path = tmp_path / "findings.md"
+    path.write_text("# Findings\n\nintro, not under a hypothesis\n\n## H1: robustness\n\nThe window moves it.\n\n"
+                    "- a list item\n\n## H2\n\n## H0\nPrecise goals.\n")
+    assert report.read_findings(path) == {"H1": "The window moves it.\n\n- a list item", "H0": "Precise goals."}

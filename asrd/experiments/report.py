@@ -76,6 +76,11 @@ def window_counts(ref: MemberRef) -> tuple[int, int]:
     return len(inside_rows) * n_test, int(last_train - first_train)
 
 
+def final_evaluations(ref: MemberRef) -> int:
+    """Evaluations (metric rows) in a member's last 10 % of training steps."""
+    return sum(1 for r in ref.metrics() if r["env_steps"] >= (1 - 0.1) * ref.steps)
+
+
 _CONFIGS: dict[Path, dict[str, Any]] = {}
 
 
@@ -205,6 +210,8 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
 
     cl = claims_mod.load_claims(claims_path)
     sources = committed.committed_sweeps(results_dir)
+    findings_path = Path(results_dir) / FINDINGS
+    findings = read_findings(findings_path)
     specs: dict[str, Spec] = {}
 
     def plan_of(artefact: str, budget: str) -> grid.Plan:
@@ -255,6 +262,9 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
         n_run = sum(r.verdict != "not run" for r in rs)
         lines += ["", f"**{h}: {verdict}.** {sum(r.verdict == 'reproduced' for r in rs)} of the {n_run} claims "
                   f"with results are reproduced ({len(rs) - n_run} not run yet).", ""]
+        if findings.get(h):
+            lines += [f"*What we found, looking for the causes* (written after the results came in, from "
+                      f"`{_relative(findings_path)}`; not a criterion):", "", findings[h], ""]
     lines += outside_section(blocks, cl.cell_slack)
     lines += compute_section(cl, plan_of, sources)
     return "\n".join(lines) + "\n"
@@ -292,7 +302,7 @@ def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
             shown_before[runs_of_cell] = f"{label} ({block.artefact})"
             lines += [f"### {heading}", ""]
             counts = [window_counts(m)[0] for m in res.members]
-            evaluations = [len([r for r in m.metrics() if r["env_steps"] >= (1 - 0.1) * m.steps]) for m in res.members]
+            evaluations = [final_evaluations(m) for m in res.members]
             note = (f"{min(evaluations)}-{max(evaluations)} evaluations ({min(counts)}-{max(counts)} episodes) per "
                     "seed in the last 10 % of training steps.")
             if diagnose.all_or_nothing(res.members):
@@ -320,6 +330,29 @@ def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
     return lines
 
 
+FINDINGS = "findings.md"
+
+
+def read_findings(path: Path) -> dict[str, str]:
+    """Hypothesis -> the text under its ``## H...`` heading in the findings file (none if it is missing).
+
+    The findings are what we wrote after the numbers came in (the causes we looked for and what we
+    saw); the report prints each hypothesis's findings under its verdict, never in its place.
+    """
+    try:
+        text = Path(path).read_text()
+    except FileNotFoundError:
+        return {}
+    out: dict[str, list[str]] = {}
+    current: list[str] | None = None
+    for line in text.splitlines():
+        if line.startswith("## "):
+            current = out.setdefault(line[3:].split(":")[0].strip(), [])
+        elif current is not None:
+            current.append(line)
+    return {h: "\n".join(body).strip() for h, body in out.items() if "\n".join(body).strip()}
+
+
 def metric_section(blocks: Sequence[TableBlock]) -> list[str]:
     """Evaluation vs training-episode success, and which reading the paper's numbers allow."""
     lines = ["## The metric: evaluation or training-episode success?", "",
@@ -331,21 +364,30 @@ def metric_section(blocks: Sequence[TableBlock]) -> list[str]:
              "Which reading can the paper's numbers come from? Over 5 seeds, each seed's success is k/n for its n "
              "episodes in the window; cells with a small reported std pin the possible k/n down. The table takes n "
              "from our runs of the same cell (same schedule; the range over our seeds) and asks whether 5 seeds with "
-             "a common n in that range can give the paper's mean ± std after rounding to 0.1. It is a check of "
-             "granularity, not proof: the paper's runs may have had other episode counts.", "",
+             "a common n in that range can give the paper's mean ± std after rounding to 0.1. Where every "
+             "evaluation of a cell succeeded in all of its episodes or in none (an env without randomness, whose "
+             "deterministic policies play one episode n times), n counts evaluations, marked *(evaluations)*. It "
+             "is a check of granularity, not proof: the paper's runs may have had other episode counts.", "",
              "| cell | paper | eval episodes per seed (ours) | possible? | training episodes per seed (ours) | possible? |",
              "|---|---|---|---|---|---|"]
     n_rows = 0
+    seen: set[frozenset[tuple[Path, int]]] = set()
     for block in blocks:
         for res in block.results:
             if res.reported is None or res.reported.std > 2.0 or not res.members:
                 continue
+            runs_of_cell = frozenset((m.run_dir, m.index) for m in res.members)
+            if runs_of_cell in seen:  # the same runs under another artefact or budget
+                continue
+            seen.add(runs_of_cell)
             counts = [window_counts(m) for m in res.members]
-            evals = [c[0] for c in counts]
+            identical = diagnose.all_or_nothing(res.members)
+            evals = [final_evaluations(m) for m in res.members] if identical else [c[0] for c in counts]
             trains = [c[1] for c in counts]
             mean, std = res.reported.mean, res.reported.std
             lines.append(f"| {cell_label(block.plan.spec, res.cell)} | {res.reported.text()} | "
-                         f"{min(evals)}-{max(evals)} | {_word(possible_with(mean, std, evals))} | "
+                         f"{min(evals)}-{max(evals)}{' (evaluations)' if identical else ''} | "
+                         f"{_word(possible_with(mean, std, evals))} | "
                          f"{min(trains)}-{max(trains)} | {_word(possible_with(mean, std, trains))} |")
             n_rows += 1
     if n_rows == 0:
