@@ -96,6 +96,27 @@ def test_ablate_trains_the_controls_and_writes_the_table(source: Path, tmp_path:
     again = CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(out), "--steps", "1500",
                                      "--dry-run"])
     assert "0 controls to train" in again.output
+    # REPORT.md's section finds a control of the source's own length in the sweep folders it is given
+    from asrd.experiments import aggregate, report
+
+    same_length = tmp_path / "same-length"
+    assert CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(same_length)]).exit_code == 0
+
+    _, refs = ablate.sources_of(source)
+    asrd_ref = next(r for r in refs if r.member["quantile"] is not None)
+    cell = aggregate.CellResult(key=(), cell=ablate.cell_of(asrd_ref), stats=aggregate.summarise([0.0], [1]),
+                                expected_seeds=(1,), reported=None, members=tuple(refs))
+    spec = load_spec(Path(__file__).resolve().parents[1] / "paper" / "table1.yaml")
+    block = report.TableBlock("table1", "smoke", grid.expand(spec, spec.budget("smoke")), [cell])
+    assert report.final_eps_section([block], [out / ablate.SWEEP], 0.05)[-2].startswith("| not run")  # 1500 steps
+    lines = report.final_eps_section([block], [same_length / ablate.SWEEP], 0.05)
+    rows = [ln for ln in lines if ln.startswith("| Drawbridge HAC q = 0.3")]
+    assert len(rows) == 1, lines
+    cells = [c.strip() for c in rows[0].strip("|").split("|")]
+    control = discover([same_length / ablate.SWEEP])[0]
+    assert cells[4].startswith(f"{100 * control.final_success():.1f} ± 0.0")
+    assert cells[6] in ("**yes**", "**not shown**", "**no**") and float(cells[5]) <= 1.0
+    assert report.final_eps_section([block], [], 0.05)[-2].startswith("| not run")
 
 
 def test_ablate_refuses_an_unknown_folder_and_a_fixed_srd_run(tmp_path: Path) -> None:

@@ -17,7 +17,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from asrd.experiments import aggregate, claims as claims_mod, committed, diagnose, grid, store
+from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, diagnose, grid, store
 from asrd.experiments.aggregate import CellResult, MemberRef
 from asrd.experiments.spec import Spec
 from asrd.experiments.tables import show
@@ -265,9 +265,47 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
         if findings.get(h):
             lines += [f"*What we found, looking for the causes* (written after the results came in, from "
                       f"`{_relative(findings_path)}`; not a criterion):", "", findings[h], ""]
+    lines += final_eps_section(blocks, sources, cl.alpha)
     lines += outside_section(blocks, cl.cell_slack)
     lines += compute_section(cl, plan_of, sources)
     return "\n".join(lines) + "\n"
+
+
+def final_eps_section(blocks: Sequence[TableBlock], sources: Sequence[Path], alpha: float) -> list[str]:
+    """Adaptive, or just tighter: every ASRD cell with committed controls of ``asrd ablate final-eps``."""
+    lines = ["## Adaptive, or just tighter?", "",
+             "Beyond the paper. ASRD usually ends below ε0, so a gain may come from the smaller threshold it "
+             "settles on rather than from adapting it. The control of an ASRD run is a fixed-SRD run with the "
+             "same env, algorithm, seed and hyperparameters whose ε is, from step 0, the ASRD run's final ε (per "
+             "norm group, the median ε over its last 10 % of steps): `asrd ablate final-eps`. Criterion, fixed "
+             f"before the controls ran: adaptation beats its own final threshold when the one-sided exact "
+             f"permutation test over seeds that ASRD's mean exceeds the control's gives p ≤ {alpha:g} (**yes**); "
+             "a higher ASRD mean with p above that is **not shown**; an equal or lower one is **no**.", "",
+             "| cell | final ε (mean over seeds) | ASRD | fixed at ε0 × multiplier | fixed at ASRD's final ε | p | "
+             "adaptation beats its final ε? |",
+             "|---|---|---|---|---|---|---|"]
+    n_rows = 0
+    seen: set[tuple[Any, ...]] = set()
+    controls = ablate.finished_controls(sources)
+    for block in blocks:
+        asrd_cells = [r for r in block.results if r.cell.get("quantile") is not None and r.members]
+        if not asrd_cells:
+            continue
+        refs = [m for r in block.results for m in r.members]
+        found = ablate.sources(refs, strict=False)
+        for row in ablate.compare(found, refs, controls):
+            if row.control.n == 0 or ablate.cell_key(row.cell) in seen:
+                continue
+            seen.add(ablate.cell_key(row.cell))
+            n_rows += 1
+            diff = row.asrd.mean - row.control.mean
+            word = "**yes**" if row.p <= alpha and diff > 0 else "**not shown**" if diff > 0 else "**no**"
+            lines.append(f"| {cell_label(block.plan.spec, row.cell)} | {', '.join(f'{e:.4g}' for e in row.final_epsilon)} | "
+                         f"{ablate.stats_text(row.asrd, row.asrd.n)} | {ablate.stats_text(row.fixed, row.asrd.n)} | "
+                         f"{ablate.stats_text(row.control, row.asrd.n)} | {row.p:.3f} | {word} |")
+    if n_rows == 0:
+        lines.append("| not run: no committed controls yet | | | | | | |")
+    return lines + [""]
 
 
 def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
