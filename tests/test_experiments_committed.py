@@ -55,6 +55,10 @@ def test_archive_copies_only_the_processes_of_the_plan(tmp_path: Path) -> None:
     assert copied and {r.run_id for r in drawbridge_hac.runs} <= set(index)
     assert all(loc.proc.manifest["env"] == "drawbridge" and loc.proc.manifest["algo"] == "hac" for loc in index.values())
     assert not list((tmp_path / "archive").rglob("checkpoints"))
+    # a second budget over the same runs copies none of the processes that the first archive holds
+    again = reproduce.archive_sweep(drawbridge_hac, SMOKE / "sweep", tmp_path / "other",
+                                    committed_elsewhere=[tmp_path / "archive", tmp_path / "other"])
+    assert again == [] and not store.scan(tmp_path / "other")
 
 
 def test_measured_speeds_and_estimates() -> None:

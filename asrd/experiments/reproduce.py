@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 
+from asrd import runs as asrd_runs
 from asrd.experiments import ablate, aggregate, grid, plots, references, store, tables
 from asrd.experiments import sweep as sweep_mod
 from asrd.experiments.committed import Coverage, committed_sweeps
@@ -101,18 +102,23 @@ def render(plan: grid.Plan, sweep_dirs: Path | Sequence[Path], out_dir: Path) ->
     return Rendered(out_dir, files, results)
 
 
-def archive_sweep(plan: grid.Plan, sweep_dir: Path, archive_dir: Path) -> list[Path]:
+def archive_sweep(plan: grid.Plan, sweep_dir: Path, archive_dir: Path,
+                  committed_elsewhere: Sequence[Path] = ()) -> list[Path]:
     """Copy the finished processes of a sweep folder that hold runs of ``plan`` into an archive, without checkpoints.
 
     The archive holds every such run's config, metrics, subgoal records and summary, so the results
     can be rebuilt from it alone. Processes of other artefacts or budgets that share the sweep
-    folder are left out; processes already in the archive and not in the sweep folder stay.
-    Returns the copied process folders.
+    folder are left out, and so are those that another committed archive (``committed_elsewhere``)
+    already holds finished (a process id names its runs, so one name is one process): a budget
+    that shares runs with another reads them there. Processes already in the archive and not in
+    the sweep folder stay. Returns the copied process folders.
     """
     if sweep_dir.resolve() == archive_dir.resolve():
         return []
     wanted = {r.run_id for r in plan.runs}
-    procs = sorted({loc.proc.path for rid, loc in store.scan(sweep_dir).items() if rid in wanted and loc.proc.done})
+    elsewhere = [d for d in committed_elsewhere if d.resolve() != archive_dir.resolve()]
+    procs = sorted({loc.proc.path for rid, loc in store.scan(sweep_dir).items() if rid in wanted and loc.proc.done
+                    and not any(asrd_runs.is_done(store.procs_dir(d) / loc.proc.path.name) for d in elsewhere)})
     store.procs_dir(archive_dir).mkdir(parents=True, exist_ok=True)
     # the plan's own spec and budget: a shared sweep folder's files name whichever sweep wrote last
     sweep_mod.save_spec_copy(plan, archive_dir, sweep_mod.read_sweep_info(archive_dir))
@@ -153,9 +159,9 @@ def render_artefact(plan: grid.Plan, sources: Sequence[Path], results_dir: Path,
     """
     out_dir = results_folder(results_dir, plan.spec, plan.budget.name)
     archive = out_dir / "sweep"
-    if trained_in is not None:
-        archive_sweep(plan, trained_in, archive)
     dirs = [d for d in sources if trained_in is None or d.resolve() != trained_in.resolve()]
+    if trained_in is not None:
+        archive_sweep(plan, trained_in, archive, committed_elsewhere=dirs)
     if store.procs_dir(archive).is_dir() and archive.resolve() not in {d.resolve() for d in dirs}:
         dirs.append(archive)
     rendered = render(plan, dirs, out_dir)
