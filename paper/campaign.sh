@@ -5,37 +5,35 @@
 #
 # Every item is a named budget of a spec in paper/, trained into one shared sweep folder, so a
 # run that two artefacts share (same configuration, same run id) is trained once and read by both.
-# A sweep resumes where it stopped: rerunning this script continues the campaign.
-# Order: item 1 on both cores; then two lanes of one core each, Platforms (Figure 5 and Table 1's
-# Platforms cells) beside the rest of the campaign.
+# A sweep resumes where it stopped: rerunning this script continues the campaign, skipping every
+# finished run. To continue from the committed results on a fresh machine, copy the committed
+# process folders into SWEEP_DIR/procs first (they hold no checkpoints; finished runs need none).
 #
-# Measured in the first hour of item 1: a 25-member Drawbridge HAC process trains about 940
-# agent-env-steps/s with another process on the second core, 5.5x below the benchmark of
-# results/benchmarks/throughput.md (which times a window before the top level learns and without
-# evaluations or checkpoints). Scaled by that factor, items 1-5 need about 44 h on two cores, more
-# than the 30 h the campaign affords, so items 3 and 5 (Pendulum, Drawbridge HiTS; about 19 h) are
-# not run; Platforms HiTS alone needs about 46 h on one core, so Platforms HAC (about 70 h) is not
-# run either. Their lines stay below, commented out, with their cost.
+# Each budget's members per process is sized so that one process finishes within a working
+# session of about 3 hours, since the campaign's machine keeps no files between sessions. Whole
+# runs measured so far (CPU time of finished processes, one torch thread): Drawbridge HAC at K = 7
+# about 2,100 agent-env-steps/s, at K = 25 about 1,450. `asrd reproduce ARTEFACT --budget B` prints
+# each item's remaining cost from these measurements where they exist.
+#
+# Platforms (issue 10) is not in this script: its 5 M-step runs train at about 29 agent-env-steps/s
+# per member in a 6-member process (about 50 h per process), which only a machine that keeps its
+# files, or a cluster (`--backend slurm`), can afford:
+#   asrd sweep paper/figure5.yaml --budget hits-3seeds -j 1 --out SWEEP_DIR
+#   asrd sweep paper/figure5.yaml --budget hac-3seeds -j 1 --out SWEEP_DIR
 set -uo pipefail
 cd "$(dirname "$0")/.."
 sweep_dir=${1:?usage: paper/campaign.sh SWEEP_DIR}
 asrd=${ASRD:-asrd}
 
-item() {  # item SPEC BUDGET JOBS
-    echo "$(date -Is) start $1 --budget $2 -j $3"
-    "$asrd" sweep "paper/$1.yaml" --budget "$2" -j "$3" --out "$sweep_dir"
+item() {  # item SPEC BUDGET
+    echo "$(date -Is) start $1 --budget $2"
+    "$asrd" sweep "paper/$1.yaml" --budget "$2" -j 2 --out "$sweep_dir"
     echo "$(date -Is) end $1 --budget $2 (exit $?)"
 }
 
-item table1 drawbridge-hac 2                      # 1. Table 1, Drawbridge HAC, whole block (100 runs)
-(
-    item figure5 hits-3seeds 1                    # Platforms HiTS, fixed vs q = 0.5, seeds 0-2
-    # item figure5 hac-3seeds 1                   # Platforms HAC, fixed vs q = 0.5, seeds 0-2: ~70 h, not run
-) &
-(
-    item figure4 paper 1                          # 2. Figure 4, UR5Reacher (60 runs)
-    item table2 drawbridge-hac 1                  # 4. Table 2, Drawbridge HAC, windows 50 / 500
-    # item table1 pendulum-m1 1                   # 3. Table 1, Pendulum, multiplier 1 (40 runs): ~9 h, not run
-    # item table1 drawbridge-hits-m1 1            # 5. Table 1, Drawbridge HiTS, multiplier 1, seeds 0-2: ~10 h, not run
-) &
-wait
+item table1 drawbridge-hac               # 1. Table 1, Drawbridge HAC, the whole block (100 runs)
+item table1 drawbridge-hac-m1-10seeds    # 1b. seeds 5-9 of the headline cells (15 runs)
+item table2 drawbridge-hac               # 4. Table 2, Drawbridge HAC, windows 50 / 500 (10 runs)
+item figure4 paper                       # 2. Figure 4, UR5Reacher (60 runs)
+item table1 pendulum-m1                  # 3. Table 1, Pendulum, multiplier 1 (40 runs)
+item table1 drawbridge-hits-m1           # 5. Table 1, Drawbridge HiTS, multiplier 1, seeds 0-2 (12 runs)
