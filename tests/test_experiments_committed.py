@@ -83,11 +83,13 @@ def test_speeds_of_committed_runs_pool_steps_and_cpu_time_and_replace_the_benchm
     from asrd.experiments.budgets import replace
 
     runs = [r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"]
-    procs = grid.group(runs, replace(plan.budget, members_per_process=2))[:3]
+    procs = grid.group(runs, replace(plan.budget, members_per_process=2))[:4]
     written = []
-    for proc, (cpu_s, done) in zip(procs, [(100.0, True), (300.0, True), (50.0, False)]):
+    # (CPU seconds, finished, steps per run): the preset's 500 k steps, or a short run
+    for proc, (cpu_s, done, steps) in zip(procs, [(100.0, True, 500_000), (300.0, True, 500_000),
+                                                 (50.0, False, 500_000), (1.0, True, 500)]):
         rec = store.write_manifest(tmp_path, proc, "smoke")
-        summary = {"env": "drawbridge", "algo": "hac", "members": [r.member for r in proc.runs],
+        summary = {"env": "drawbridge", "algo": "hac", "members": [r.member for r in proc.runs], "steps": steps,
                    "env_steps": [1000] * len(proc.runs), "cpu_time_s": cpu_s}
         (rec.path / "summary.json").write_text(json.dumps(summary))
         if done:
@@ -95,7 +97,8 @@ def test_speeds_of_committed_runs_pool_steps_and_cpu_time_and_replace_the_benchm
         written.append(rec)
     assert all(len(p.runs) == 2 for p in procs)
     speeds = cost.run_speeds([tmp_path])
-    # the two finished processes pool 4000 steps over 400 CPU seconds; the unfinished one is left out
+    # the two finished processes pool 4000 steps over 400 CPU seconds; the unfinished one and the
+    # short run (the speed of the start of training) are left out
     assert speeds == {("drawbridge", "hac"): {2: pytest.approx(4000 / 400)}}
     benchmark = cost.measured_speeds(THROUGHPUT)
     both = cost.combined(benchmark, speeds)

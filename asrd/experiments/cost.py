@@ -19,9 +19,11 @@ from __future__ import annotations
 import heapq
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
+from asrd import config as asrd_config
 from asrd.experiments import grid, store
 
 THROUGHPUT = Path("results") / "benchmarks" / "throughput.md"
@@ -54,30 +56,60 @@ def measured_speeds(path: Path = THROUGHPUT) -> Speeds:
     return out
 
 
-def run_speeds(sweep_dirs: Iterable[Path]) -> Speeds:
-    """(env, algo) -> {K: agent-env-steps per CPU second} of the finished processes of these sweeps.
+@dataclass(frozen=True)
+class FinishedProcess:
+    """What a finished trainer process cost, from its ``summary.json``."""
 
-    Processes of one env, algorithm and K pool their steps and CPU seconds. A process whose
-    summary lacks its CPU time (older runs) is left out: its wall time may include waiting for a
-    core.
+    env: str
+    algo: str
+    members: int
+    agent_env_steps: int
+    cpu_seconds: float
+    peak_rss_mb: float
+
+
+def finished_processes(sweep_dirs: Iterable[Path]) -> list[FinishedProcess]:
+    """Every finished process of these sweep folders at the original step count (the preset's steps)
+    whose summary records its CPU time.
+
+    Shorter runs are left out (their speed is that of the start of training), and so is a process
+    without a recorded CPU time (older runs: their wall time may include waiting for a core). A
+    process found in several folders (an archive and the sweep it came from) counts once.
     """
-    pooled: dict[tuple[str, str], dict[int, list[float]]] = {}
+    out: dict[str, FinishedProcess] = {}
     for sweep_dir in sweep_dirs:
         for rec in store.processes(Path(sweep_dir)):
-            if not rec.done:
+            if not rec.done or rec.process_id in out:
                 continue
             try:
                 summary = json.loads((rec.path / "summary.json").read_text())
-                cpu_s = float(summary.get("cpu_time_s") or 0.0)
-                steps = float(sum(summary["env_steps"]))
-                k = len(summary["members"])
+                proc = FinishedProcess(str(summary["env"]), str(summary["algo"]), len(summary["members"]),
+                                       int(sum(summary["env_steps"])), float(summary.get("cpu_time_s") or 0.0),
+                                       float(summary.get("peak_rss_mb") or 0.0))
             except (OSError, ValueError, KeyError, TypeError):
                 continue
-            if cpu_s <= 0 or k == 0:
-                continue
-            slot = pooled.setdefault((str(summary["env"]), str(summary["algo"])), {}).setdefault(k, [0.0, 0.0])
-            slot[0] += steps
-            slot[1] += cpu_s
+            if proc.cpu_seconds > 0 and proc.members > 0 and summary.get("steps") == _preset_steps(proc.env, proc.algo):
+                out[rec.process_id] = proc
+    return list(out.values())
+
+
+def _preset_steps(env: str, algo: str) -> int | None:
+    try:
+        return int(asrd_config.load_preset(env, algo)["steps"])
+    except asrd_config.ConfigError:  # an algorithm this installation does not know
+        return None
+
+
+def run_speeds(sweep_dirs: Iterable[Path]) -> Speeds:
+    """(env, algo) -> {K: agent-env-steps per CPU second} of the finished processes of these sweeps.
+
+    Processes of one env, algorithm and K pool their steps and CPU seconds.
+    """
+    pooled: dict[tuple[str, str], dict[int, list[float]]] = {}
+    for proc in finished_processes(sweep_dirs):
+        slot = pooled.setdefault((proc.env, proc.algo), {}).setdefault(proc.members, [0.0, 0.0])
+        slot[0] += proc.agent_env_steps
+        slot[1] += proc.cpu_seconds
     return {pair: {k: steps / seconds for k, (steps, seconds) in by_k.items()} for pair, by_k in pooled.items()}
 
 

@@ -17,7 +17,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, diagnose, grid, store
+from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, cost, diagnose, grid, store
 from asrd.experiments.aggregate import CellResult, MemberRef
 from asrd.experiments.spec import Spec
 from asrd.experiments.tables import show
@@ -457,4 +457,16 @@ def compute_section(cl: claims_mod.Claims, plan_of, sources: Sequence[Path]) -> 
         cov = committed.coverage(plan, sources)
         lines.append(f"| {item.label} (`{item.artefact} --budget {item.budget}`) | {n_done}/{len(plan.runs)} | "
                      f"{cov.done_agent_env_steps:,} | {hours:.1f} | {rss:.1f} |")
+    lines += ["", "Training speed of whole runs at the paper's budget, per env, algorithm and members per process K "
+              "(every finished process of the committed sweeps; evaluations, checkpoints and full buffers "
+              "included). `asrd reproduce` estimates the cost of missing runs from these where they exist.", "",
+              "| env | algo | K | processes | agent-env-steps per CPU second | peak RSS per process (GB) |",
+              "|---|---|---|---|---|---|"]
+    by_kind: dict[tuple[str, str, int], list[cost.FinishedProcess]] = {}
+    for proc in cost.finished_processes(sources):
+        by_kind.setdefault((proc.env, proc.algo, proc.members), []).append(proc)
+    for (env, algo, k), procs in sorted(by_kind.items()):
+        speed = sum(p.agent_env_steps for p in procs) / sum(p.cpu_seconds for p in procs)
+        lines.append(f"| {env} | {algo} | {k} | {len(procs)} | {speed:,.0f} | "
+                     f"{max(p.peak_rss_mb for p in procs) / 1024:.2f} |")
     return lines + [""]
