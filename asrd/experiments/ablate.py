@@ -90,7 +90,8 @@ def _freeze(value: Any) -> Any:
     return tuple(value) if isinstance(value, list) else value
 
 
-def cell_key(cell: dict[str, Any]) -> tuple[Any, ...]:
+def axes_key(cell: dict[str, Any]) -> tuple[Any, ...]:
+    """The values of a cell's axes (env, algorithm, member axes) as a hashable tuple."""
     return tuple(_freeze(cell[a]) for a in CELL_AXES)
 
 
@@ -226,7 +227,7 @@ def compare(found: Sequence[Source], baselines: Iterable[MemberRef], controls: d
     fixed_by_key = {_baseline_key(r): r for r in baselines if is_fixed_at_eps0(r.member) and r.done}
     by_cell: dict[tuple[Any, ...], list[Source]] = {}
     for s in found:
-        by_cell.setdefault(cell_key(s.control.cell), []).append(s)
+        by_cell.setdefault(axes_key(s.control.cell), []).append(s)
     rows = []
     for group in by_cell.values():
         asrd = _percent([s.ref for s in group])

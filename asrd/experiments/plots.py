@@ -27,7 +27,7 @@ from asrd.experiments.budgets import AXES  # noqa: E402
 from asrd.experiments.references import CellValues  # noqa: E402
 from asrd.experiments.spec import Reported  # noqa: E402
 from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
-from asrd.runs import FINAL_FRACTION  # noqa: E402
+from asrd.runs import FINAL_FRACTION, atomic_write_text  # noqa: E402
 
 CURVE_POINTS = 60
 X_AXES = {"env_steps": "training env steps (per agent)", "wall_time_s": "wall-clock seconds of training"}
@@ -80,8 +80,8 @@ def _group(refs: Sequence[MemberRef], axes: Sequence[str]) -> dict[tuple[Any, ..
 def _save(fig: plt.Figure, out_base: Path) -> list[Path]:
     out_base.parent.mkdir(parents=True, exist_ok=True)
     paths = [out_base.with_suffix(".png"), out_base.with_suffix(".pdf")]
-    for p in paths:
-        fig.savefig(p, dpi=130, bbox_inches="tight")
+    for p in paths:  # no creation date in the PDF: the same runs render to the same bytes
+        fig.savefig(p, dpi=130, bbox_inches="tight", metadata={"CreationDate": None} if p.suffix == ".pdf" else None)
     plt.close(fig)
     return paths
 
@@ -286,8 +286,8 @@ def _write_stats(rows: Sequence[StatsRow], axes: Sequence[str], out_base: Path, 
                                        + numbers) + " |")
         w.writerow(list(values) + [variant, phase, st.n, st.mean, st.std, st.p90])
     md_path.parent.mkdir(parents=True, exist_ok=True)
-    md_path.write_text("\n".join(lines) + "\n")
-    csv_path.write_text(buf.getvalue())
+    atomic_write_text(md_path, "\n".join(lines) + "\n")
+    atomic_write_text(csv_path, buf.getvalue())
     return [md_path, csv_path]
 
 

@@ -294,9 +294,9 @@ def final_eps_section(blocks: Sequence[TableBlock], sources: Sequence[Path], alp
         refs = [m for r in block.results for m in r.members]
         found = ablate.sources(refs, strict=False)
         for row in ablate.compare(found, refs, controls):
-            if row.control.n == 0 or ablate.cell_key(row.cell) in seen:
+            if row.control.n == 0 or ablate.axes_key(row.cell) in seen:
                 continue
-            seen.add(ablate.cell_key(row.cell))
+            seen.add(ablate.axes_key(row.cell))
             n_rows += 1
             diff = row.asrd.mean - row.control.mean
             word = "**yes**" if row.p <= alpha and diff > 0 else "**not shown**" if diff > 0 else "**no**"

@@ -17,6 +17,7 @@ from typing import Any
 from asrd.experiments.aggregate import CellResult
 from asrd.experiments.grid import Plan
 from asrd.experiments.spec import Spec
+from asrd.runs import atomic_write_text
 
 ENV_NAMES = {"drawbridge": "Drawbridge", "pendulum": "Pendulum", "platforms": "Platforms", "ur5reacher": "UR5Reacher"}
 ALGO_NAMES = {"hac": "HAC", "hits": "HiTS", "sac_her": "SAC+HER (flat)"}  # sac_her: benchmarks/flat_baseline.py
@@ -190,6 +191,6 @@ def write_tables(plan: Plan, results: list[CellResult], out_dir: Path) -> list[P
              "cells.csv": cells_csv(plan, results), "seeds.csv": seeds_csv(plan, results)}
     paths = []
     for name, text in files.items():
-        (out_dir / name).write_text(text)
+        atomic_write_text(out_dir / name, text)
         paths.append(out_dir / name)
     return paths
