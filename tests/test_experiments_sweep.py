@@ -65,7 +65,7 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> Non
     out = tmp_path / "sweep"
     cmd = ASRD + ["sweep", str(spec_path), "--budget", "tiny", "--out", str(out), "-j", "1"]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
+    deadline = time.time() + 900  # only bounds a hang: on a loaded machine the first run alone takes minutes
     killed_with_partial = False
     while time.time() < deadline and proc.poll() is None:
         dirs = sorted((out / "procs").glob("*")) if (out / "procs").exists() else []
@@ -77,7 +77,8 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> Non
             killed_with_partial = True
             break
         time.sleep(0.02)
-    assert killed_with_partial, "the sweep finished before it could be killed mid-run"
+    assert killed_with_partial, ("the sweep finished before it could be killed mid-run" if proc.poll() is not None
+                                 else "no run finished within the deadline")
     time.sleep(0.5)
     before = {d.name: _snapshot(d) for d in (out / "procs").iterdir() if runs.is_done(d)}
     partial_dirs = [d for d in (out / "procs").iterdir() if not runs.is_done(d) and runs.list_checkpoints(d)]
