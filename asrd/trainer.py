@@ -81,8 +81,23 @@ def _git_commit() -> str:
     return commit + ("+dirty" if dirty else "")
 
 
+def _cpu_model() -> str:
+    """The CPU's model name (Linux), else what ``platform`` knows."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
 def versions() -> dict[str, str]:
-    out = {"python": sys.version.split()[0], "platform": platform.platform(), "asrd_commit": _git_commit()}
+    """What a run was trained with. The CPU and torch's kernel capability are recorded because
+    results are bit-identical only where the kernels round alike: on another CPU, the same
+    configuration diverges once a rounding difference changes a sampled action."""
+    out = {"python": sys.version.split()[0], "platform": platform.platform(), "asrd_commit": _git_commit(),
+           "cpu": _cpu_model(), "torch_cpu_capability": str(torch.backends.cpu.get_cpu_capability())}
     for pkg in ("asrd", "torch", "numpy", "gymnasium", "gymnasium-robotics", "mujoco", "pymunk"):
         try:
             out[pkg] = metadata.version(pkg)

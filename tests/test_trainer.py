@@ -144,6 +144,8 @@ def test_run_folder_is_self_describing(tmp_path: Path) -> None:
     train(cfg, tmp_path)
     config = runs.read_config(tmp_path)
     assert config["members"][0]["quantile"] == 0.1 and "torch" in config["versions"]
+    assert config["versions"]["torch_cpu_capability"] == torch.backends.cpu.get_cpu_capability()
+    assert config["versions"]["cpu"] not in ("", "unknown")
     commit = config["versions"]["asrd_commit"]
     assert commit == "unknown" or re.fullmatch(r"[0-9a-f]{40}(\+dirty)?", commit), commit
     rows = runs.read_metrics(tmp_path)
