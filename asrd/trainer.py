@@ -94,8 +94,8 @@ def _cpu_model() -> str:
 
 def versions() -> dict[str, str]:
     """What a run was trained with. The CPU and torch's kernel capability are recorded because
-    results are bit-identical only where the kernels round alike: on another CPU, the same
-    configuration diverges once a rounding difference changes a sampled action."""
+    results are bit-identical only where the kernels round alike: where two runs of one
+    configuration differ, these and ``asrd_commit`` tell whether the host or the code did it."""
     out = {"python": sys.version.split()[0], "platform": platform.platform(), "asrd_commit": _git_commit(),
            "cpu": _cpu_model(), "torch_cpu_capability": str(torch.backends.cpu.get_cpu_capability())}
     for pkg in ("asrd", "torch", "numpy", "gymnasium", "gymnasium-robotics", "mujoco", "pymunk"):
