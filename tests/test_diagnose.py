@@ -24,7 +24,7 @@ SUBGOALS = [(100, True, (3, 4, 0), (0.1, 0.2, 0.3)), (200, False, (0, 0, 0), (0.
 @pytest.fixture()
 def run_dir(tmp_path: Path) -> Path:
     rows = [{"member": m, "round": i + 1, "env_steps": s, "train_episodes": i + 1, "eval_success": ev,
-             "train_success": tr, "eval_return": 0.0, "n_subgoals": ns, "mean_subgoal_distance": 0.0,
+             "train_success": tr, "eval_return": -float(s), "n_subgoals": ns, "mean_subgoal_distance": 0.0,
              "steps_per_s": 1.0, "wall_time_s": 1.0, "eps_0": 0.1, "eps_1": 0.2, "eps_2": 0.3}
             for m, member_rows in ROWS.items() for i, (s, ev, tr, ns) in enumerate(member_rows)]
     runs.write_metrics(tmp_path, rows, 3)
@@ -53,6 +53,8 @@ def test_two_phases_by_hand(run_dir: Path) -> None:
     assert first.steps_per_subgoal == pytest.approx(500 / 3) and second.steps_per_subgoal == pytest.approx(250.0)
     assert first.epsilon == pytest.approx((0.1, 0.2, 0.3)) and second.epsilon == pytest.approx((0.3, 0.2, 0.1))
     assert first.distance == pytest.approx((5 + 0 + 1) / 3) and second.distance == pytest.approx((10 + 2) / 2)
+    # only evaluations that failed in every episode: none in the first phase, the one at step 500 in the second
+    assert math.isnan(first.failed_eval_return) and second.failed_eval_return == pytest.approx(-500.0)
 
 
 def test_a_member_without_subgoal_records_has_no_subgoal_statistics(run_dir: Path) -> None:
@@ -69,6 +71,7 @@ def test_cell_phases_average_the_members(run_dir: Path) -> None:
     # subgoal statistics: only member 0 has records, and the mean skips the member without
     assert both[0].subgoals_reached == pytest.approx(100 / 3)
     assert both[0].epsilon == pytest.approx((0.1, 0.2, 0.3))
+    assert both[1].failed_eval_return == pytest.approx((-500 + (-500 - 750 - 1000) / 3) / 2)
 
 
 def test_final_success_over_moving_windows_and_all_or_nothing(run_dir: Path) -> None:
@@ -83,4 +86,4 @@ def test_the_phase_table_has_one_row_per_phase_and_the_header_s_columns(run_dir:
     lines = diagnose.phase_table(diagnose.member_phases(ref(run_dir, 0), phases=2))
     n_columns = diagnose.PHASE_TABLE_HEADER[0].count("|")
     assert len(lines) == 2 and all(line.count("|") == n_columns for line in lines)
-    assert lines[0].startswith("| 0–500 | 100.0 (1) | 50.0 | 33.3 | 166.7 | 2.00 | 0.100, 0.200, 0.300 | 2.000 |")
+    assert lines[0].startswith("| 0–500 | 100.0 (1) | 50.0 | 33.3 | 166.7 | 2.00 | — | 0.100, 0.200, 0.300 | 2.000 |")

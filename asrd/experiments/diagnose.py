@@ -3,7 +3,9 @@
 A cell whose final success differs from the paper's is read phase by phase (equal spans of env
 steps): how often the deterministic policy succeeded in evaluation and the stochastic one in
 training, how often the lower level reached its subgoal, how long a subgoal lasted, how many
-subgoals an evaluation episode used, and the lower level's threshold ε per goal dimension. All of
+subgoals an evaluation episode used, what a failed evaluation episode returned (in the four
+built-in envs, −1 per step until success: minus its length), and the lower level's threshold ε
+per goal dimension. All of
 it comes from a run folder's ``metrics.csv`` (one row per evaluation) and its subgoal record (one
 row per ended high-level action of a training episode).
 """
@@ -35,6 +37,7 @@ class PhaseStats:
     subgoals_reached: float      # ended high-level actions whose subgoal the lower level reached
     steps_per_subgoal: float     # env steps of the phase per ended high-level action
     subgoals_per_eval_episode: float
+    failed_eval_return: float    # mean return of the evaluations that failed in every episode
     epsilon: tuple[float, ...]   # mean ε per goal dimension at the ended high-level actions
     distance: float              # mean l2 distance achieved − subgoal at the ended high-level actions
 
@@ -69,6 +72,7 @@ def member_phases(ref: MemberRef, phases: int = PHASES) -> list[PhaseStats]:
             subgoals_reached=100.0 * float(reached[mask].mean()) if n_sub else math.nan,
             steps_per_subgoal=(hi - lo) / n_sub if n_sub else math.nan,
             subgoals_per_eval_episode=_mean([r["n_subgoals"] for r in in_rows]),
+            failed_eval_return=_mean([r["eval_return"] for r in in_rows if r["eval_success"] == 0.0]),
             epsilon=tuple(float(e) for e in eps[mask].mean(axis=0)) if n_sub else (),
             distance=float(np.linalg.norm(delta[mask], axis=1).mean()) if n_sub else math.nan,
         ))
@@ -89,6 +93,7 @@ def cell_phases(members: Sequence[MemberRef], phases: int = PHASES) -> list[Phas
             subgoals_reached=_mean([p.subgoals_reached for p in ps]),
             steps_per_subgoal=_mean([p.steps_per_subgoal for p in ps]),
             subgoals_per_eval_episode=_mean([p.subgoals_per_eval_episode for p in ps]),
+            failed_eval_return=_mean([p.failed_eval_return for p in ps]),
             epsilon=eps, distance=_mean([p.distance for p in ps])))
     return out
 
@@ -125,11 +130,12 @@ def phase_table(stats: Sequence[PhaseStats]) -> list[str]:
         eps = ", ".join(f"{e:.3f}" for e in p.epsilon) or "—"
         lines.append(f"| {_steps(p.lo)}–{_steps(p.hi)} | {_f(p.eval_success)} ({p.evaluations}) | "
                      f"{_f(p.train_success)} | {_f(p.subgoals_reached)} | {_f(p.steps_per_subgoal)} | "
-                     f"{_f(p.subgoals_per_eval_episode, 2)} | {eps} | {_f(p.distance, 3)} |")
+                     f"{_f(p.subgoals_per_eval_episode, 2)} | {_f(p.failed_eval_return)} | {eps} | {_f(p.distance, 3)} |")
     return lines
 
 
 PHASE_TABLE_HEADER = [
     "| env steps | eval success % (evaluations) | training-episode success % | subgoals reached % | "
-    "env steps per subgoal | subgoals per eval episode | ε per goal dim | distance to subgoal |",
-    "|---|---|---|---|---|---|---|---|"]
+    "env steps per subgoal | subgoals per eval episode | return of failed evaluations | ε per goal dim | "
+    "distance to subgoal |",
+    "|---|---|---|---|---|---|---|---|---|"]
