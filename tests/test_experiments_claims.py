@@ -135,3 +135,17 @@ def test_findings_are_read_per_hypothesis(tmp_path: Path) -> None:
     path.write_text("# Findings\n\nintro, not under a hypothesis\n\n## H1: robustness\n\nThe window moves it.\n\n"
                     "- a list item\n\n## H2\n\n## H0\nPrecise goals.\n")
     assert report.read_findings(path) == {"H1": "The window moves it.\n\n- a list item", "H0": "Precise goals."}
+
+
+def test_final_success_beside_the_lower_level_s_subgoals_per_cell(synthetic) -> None:  # noqa: F811
+    plan, sweep = synthetic
+    block = report.TableBlock("synthetic", "tiny", plan, aggregate.aggregate(plan, sweep))
+    assert report.reach_section([block])[-2] == "No table has 5 cells with results yet."
+    lines = report.reach_section([block], min_cells=2)
+    # the synthetic lower level never reaches a subgoal: no rank correlation to compute
+    assert any(ln.startswith("### synthetic, budget `tiny`: ρ undefined") for ln in lines)
+    rows = [ln for ln in lines if ln.startswith("| Drawbridge HAC")]
+    assert [ln.split("|")[2].strip() for ln in rows] == ["32.0", "50.0"]  # fixed SRD, q = 0.1: mean final success
+    assert all(ln.split("|")[3].strip() == "0.0" for ln in rows)
+    # 30 ended subgoals per member over 1000 steps: 6 in the last fifth, 200 / 6 steps each
+    assert all(ln.split("|")[4].strip() == f"{200 / 6:.0f}" for ln in rows)

@@ -265,10 +265,50 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
         if findings.get(h):
             lines += [f"*What we found, looking for the causes* (written after the results came in, from "
                       f"`{_relative(findings_path)}`; not a criterion):", "", findings[h], ""]
+    lines += reach_section(blocks)
     lines += final_eps_section(blocks, sources, cl.alpha)
     lines += outside_section(blocks, cl.cell_slack)
     lines += compute_section(cl, plan_of, sources)
     return "\n".join(lines) + "\n"
+
+
+def reach_section(blocks: Sequence[TableBlock], min_cells: int = 5) -> list[str]:
+    """Per block with enough cells: final success beside how the lower level ended its subgoals in the
+    last training phase, and the rank correlation across cells (Spearman) of the two."""
+    from scipy import stats as scipy_stats
+
+    lines = ["## Final success and the lower level's subgoals, cell by cell", "",
+             f"For every table with at least {min_cells} cells with results: each cell's final success beside the "
+             f"last of {diagnose.PHASES} training phases of its lower level (mean over seeds): the share of "
+             "high-level actions whose subgoal it reached, the env steps a subgoal lasted, and the return of "
+             "failed evaluations (minus their length in the built-in envs). ρ is Spearman's rank correlation "
+             "across cells of final success with the share of subgoals reached.", ""]
+    n_tables = 0
+    seen: set[frozenset[tuple[Path, int]]] = set()
+    for block in blocks:
+        cells = [r for r in block.results if r.members]
+        runs_of_block = frozenset((m.run_dir, m.index) for r in cells for m in r.members)
+        if len(cells) < min_cells or runs_of_block in seen:
+            continue
+        seen.add(runs_of_block)
+        n_tables += 1
+        last = [diagnose.cell_phases(r.members)[-1] for r in cells]
+        reached, final = [p.subgoals_reached for p in last], [r.stats.mean for r in cells]
+        if len(set(reached)) > 1 and len(set(final)) > 1:
+            rho = scipy_stats.spearmanr(reached, final)
+            corr = f"ρ = {rho.statistic:.2f} (p = {rho.pvalue:.2g}, {len(cells)} cells)"
+        else:
+            corr = f"ρ undefined: one of the two is the same in all {len(cells)} cells"
+        lines += [f"### {block.artefact}, budget `{block.budget}`: {corr}", "",
+                  "| cell | final success % | subgoals reached % | env steps per subgoal | return of failed evaluations |",
+                  "|---|---|---|---|---|"]
+        for r, p in zip(cells, last):
+            lines.append(f"| {cell_label(block.plan.spec, r.cell)} | {_fmt(r.stats.mean)} | {_fmt(p.subgoals_reached)} | "
+                         f"{_fmt(p.steps_per_subgoal, 0)} | {_fmt(p.failed_eval_return, 0)} |")
+        lines.append("")
+    if n_tables == 0:
+        lines += [f"No table has {min_cells} cells with results yet.", ""]
+    return lines
 
 
 def final_eps_section(blocks: Sequence[TableBlock], sources: Sequence[Path], alpha: float) -> list[str]:
