@@ -18,6 +18,7 @@ from typing import Sequence
 
 import numpy as np
 
+from asrd import runs as asrd_runs
 from asrd.experiments.aggregate import MemberRef
 from asrd.experiments.plots import phase_of
 
@@ -100,8 +101,7 @@ def cell_phases(members: Sequence[MemberRef], phases: int = PHASES) -> list[Phas
 
 def final_success_over(ref: MemberRef, fraction: float) -> float:
     """Mean eval success (%) over the evaluations in the last ``fraction`` of the member's steps."""
-    lo = (1.0 - fraction) * ref.steps
-    return 100.0 * _mean([r["eval_success"] for r in ref.metrics() if r["env_steps"] >= lo])
+    return 100.0 * asrd_runs.final_success(ref.metrics(), ref.index, ref.steps, fraction)
 
 
 def all_or_nothing(members: Sequence[MemberRef]) -> bool:

@@ -17,6 +17,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from asrd import runs as asrd_runs
 from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, cost, diagnose, grid, store
 from asrd.experiments.aggregate import CellResult, MemberRef
 from asrd.experiments.spec import Spec
@@ -78,7 +79,7 @@ def window_counts(ref: MemberRef) -> tuple[int, int]:
 
 def final_evaluations(ref: MemberRef) -> int:
     """Evaluations (metric rows) in a member's last 10 % of training steps."""
-    return sum(1 for r in ref.metrics() if r["env_steps"] >= (1 - 0.1) * ref.steps)
+    return sum(1 for r in ref.metrics() if r["env_steps"] >= (1 - asrd_runs.FINAL_FRACTION) * ref.steps)
 
 
 _CONFIGS: dict[Path, dict[str, Any]] = {}
@@ -86,7 +87,6 @@ _CONFIGS: dict[Path, dict[str, Any]] = {}
 
 def _config_of(run_dir: Path) -> dict[str, Any]:
     if run_dir not in _CONFIGS:
-        from asrd import runs as asrd_runs
 
         _CONFIGS[run_dir] = asrd_runs.read_config(run_dir)
     return _CONFIGS[run_dir]
