@@ -87,7 +87,6 @@ _CONFIGS: dict[Path, dict[str, Any]] = {}
 
 def _config_of(run_dir: Path) -> dict[str, Any]:
     if run_dir not in _CONFIGS:
-
         _CONFIGS[run_dir] = asrd_runs.read_config(run_dir)
     return _CONFIGS[run_dir]
 
