@@ -82,6 +82,12 @@ def final_evaluations(ref: MemberRef) -> int:
     return sum(1 for r in ref.metrics() if r["env_steps"] >= (1 - asrd_runs.FINAL_FRACTION) * ref.steps)
 
 
+def runs_of(members: Sequence[MemberRef]) -> frozenset[tuple[Path, int]]:
+    """The runs behind some members (folder and member index): one cell read under two budgets
+    or artefacts has the same runs, and is shown once."""
+    return frozenset((m.run_dir, m.index) for m in members)
+
+
 _CONFIGS: dict[Path, dict[str, Any]] = {}
 
 
@@ -286,7 +292,7 @@ def reach_section(blocks: Sequence[TableBlock], min_cells: int = 5) -> list[str]
     seen: set[frozenset[tuple[Path, int]]] = set()
     for block in blocks:
         cells = [r for r in block.results if r.members]
-        runs_of_block = frozenset((m.run_dir, m.index) for r in cells for m in r.members)
+        runs_of_block = runs_of([m for r in cells for m in r.members])
         if len(cells) < min_cells or runs_of_block in seen:
             continue
         seen.add(runs_of_block)
@@ -372,7 +378,7 @@ def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
             label = cell_label(block.plan.spec, res.cell)
             heading = (f"{label} ({block.artefact}, budget `{block.budget}`): paper {res.reported.text()}, "
                        f"ours {res.stats.text()}")
-            runs_of_cell = frozenset((m.run_dir, m.index) for m in res.members)
+            runs_of_cell = runs_of(res.members)
             if runs_of_cell in shown_before:
                 lines += [f"### {heading}", "", f"The same runs as {shown_before[runs_of_cell]}, above.", ""]
                 continue
@@ -453,7 +459,7 @@ def metric_section(blocks: Sequence[TableBlock]) -> list[str]:
         for res in block.results:
             if res.reported is None or res.reported.std > 2.0 or not res.members:
                 continue
-            runs_of_cell = frozenset((m.run_dir, m.index) for m in res.members)
+            runs_of_cell = runs_of(res.members)
             if runs_of_cell in seen:  # the same runs under another artefact or budget
                 continue
             seen.add(runs_of_cell)
