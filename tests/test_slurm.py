@@ -46,7 +46,7 @@ blocks:
 render: {kind: curves, panels: algo, lines: [quantile]}
 budgets:
   tiny: {steps: 400, members_per_process: 3}
-  tiny3: {steps: 400, members_per_process: 1, restrict: {algo: [hac]}}
+  tiny3: {steps: 3000, members_per_process: 1, restrict: {algo: [hac]}}
 """
 HOLD = ["--slurm-param", "slurm_additional_parameters={hold: true}"]
 
@@ -107,7 +107,7 @@ def _assert_all_trained_once(spec_path: Path, budget: str, out: Path) -> None:
         assert not (proc / store.FAILED).exists()
         starts = _starts(proc)
         assert starts == 1, f"{proc.name} trained {starts} times:\n{(proc / store.LOG).read_text()}"
-        assert runs.read_metrics(proc)[-1]["env_steps"] == 400
+        assert runs.read_metrics(proc)[-1]["env_steps"] == spec.budget(budget).steps
 
 
 def _state(job: str) -> str:
@@ -148,9 +148,10 @@ def test_killed_driver_rerun_watches_its_queued_and_running_jobs(slurm: None, tm
         array = next(iter(jobs.values())).split("_")[0]
         first = f"{array}_0"
         subprocess.run(["scontrol", "release", first], check=True)
-        first_dir = next(out / "procs" / name for name, job in jobs.items() if job == first)
-        _until(lambda: _starts(first_dir) == 1, f"job {first} to start training")
-        subprocess.run(["scontrol", "suspend", first], check=True)  # keeps it running, paused, till the rerun watches
+        # suspended as soon as Slurm reports it running: a 3000-step run cannot end within one poll
+        # (at 400 steps a job once ended before it was suspended). It stays paused till the rerun watches.
+        _until(lambda: _state(first) == "RUNNING", f"job {first} to start")
+        subprocess.run(["scontrol", "suspend", first], check=True)
         os.kill(driver.pid, signal.SIGKILL)
         driver.wait()
     finally:
