@@ -10,7 +10,10 @@
 # process folders into SWEEP_DIR/procs first (they hold no checkpoints; finished runs need none).
 #
 # Each budget's members per process is sized so that one process finishes within a working
-# session of about 3 hours, since the campaign's machine keeps no files between sessions. Whole
+# session of about 3 hours: the campaign's machine does not always keep its files between
+# sessions (once it lost every checkpoint), and a process that ends within a session loses
+# nothing then. Where the files are kept, a process stopped at a session's end resumes from its
+# last checkpoint when this script is run again. Whole
 # runs measured so far (CPU time of finished processes, one torch thread): Drawbridge HAC at K = 7
 # about 2,100 agent-env-steps/s, at K = 25 about 1,450. `asrd reproduce ARTEFACT --budget B` prints
 # each item's remaining cost from these measurements where they exist.
