@@ -7,6 +7,9 @@ Layout of ``RUN/``:
   achieved flag, ε at the time), appended at each checkpoint;
 - ``checkpoints/round_<round>.pt``: full training state; the two newest are kept, and the
   last one written before a member stopped;
+- ``starts.jsonl``: one line per trainer start (the first and each resume): the round it started
+  from, when, and the versions it trained with (a folder written before starts were recorded
+  has none);
 - ``summary.json``: final success per member, the paper's metric (mean eval success over the
   last 10 % of training steps), and each member's status (``finished`` or ``stopped``, with why);
 - ``DONE``: written atomically when training finished.
@@ -343,6 +346,39 @@ def read_summary(run_dir: Path) -> dict[str, Any]:
     return data
 
 
+STARTS = "starts.jsonl"
+
+
+def record_start(run_dir: Path, start: dict[str, Any]) -> None:
+    """Add one trainer start to ``starts.jsonl`` (the file is rewritten whole, atomically)."""
+    path = Path(run_dir) / STARTS
+    before = _ended_text(path) if path.exists() else ""
+    atomic_write_text(path, before + json.dumps(start, sort_keys=True) + "\n")
+
+
+def read_starts(run_dir: Path) -> list[dict[str, Any]]:
+    """The trainer starts of a run folder, oldest first; each a JSON object with a ``versions`` object."""
+    path = Path(run_dir) / STARTS
+    if not path.exists():
+        return []
+    starts = []
+    for number, line in enumerate(_ended_text(path).splitlines(), 1):
+        try:
+            start = json.loads(line)
+        except json.JSONDecodeError:
+            raise RunFolderError(path, f"garbled: line {number} is not JSON") from None
+        if not isinstance(start, dict) or not isinstance(start.get("versions"), dict):
+            raise RunFolderError(path, f"line {number}: expected an object with a versions object, got {shown(start)}")
+        starts.append(start)
+    return starts
+
+
+def trained_with(run_dir: Path) -> list[str]:
+    """The asrd commits a run was trained with: ``config.yaml``'s, then each recorded start's, once each."""
+    recorded = [read_config(run_dir).get("versions", {})] + [s["versions"] for s in read_starts(run_dir)]
+    return list(dict.fromkeys(str(v.get("asrd_commit", "unrecorded")) for v in recorded))
+
+
 def mark_done(run_dir: Path) -> None:
     atomic_write_text(run_dir / "DONE", "done\n")
 
@@ -368,6 +404,7 @@ def check_run_folder(run_dir: Path) -> None:
     else:
         config = from_dict(data)
         n_members, steps = config.n_members, config.steps
+    read_starts(run_dir)
     rows = read_metrics(run_dir)
     for row in rows:
         if row["member"] >= n_members:

@@ -30,7 +30,7 @@ import torch
 
 import envs
 from asrd import runs
-from asrd.config import RunConfig, buffer_sizes, from_dict
+from asrd.config import ConfigError, RunConfig, buffer_sizes, from_dict
 from asrd.levels import TwoLevels, two_levels
 from asrd.learner import learn
 from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
@@ -396,21 +396,34 @@ def _json_safe(value: Any) -> Any:
     return value
 
 
-def train(cfg: RunConfig, run_dir: Path, progress: ProgressHook | None = None,
-          warn: Callable[[str], None] = print) -> Trainer | None:
-    """Train all members of ``cfg`` into ``run_dir``; resumes from its checkpoint, returns at once if DONE."""
+def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print) -> Trainer:
+    """The trainer of ``run_dir`` for ``cfg``, at its newest checkpoint if it has one.
+
+    A new folder gets ``config.yaml``; an existing one must hold the same configuration. Every
+    start, the first and each resume, is recorded in ``starts.jsonl`` with the round it starts
+    from and the versions (commit, CPU, kernels) it trains with, since a resumed run may be
+    continued by other code or on another host than the one ``config.yaml`` names.
+    """
     run_dir = Path(run_dir)
-    if runs.is_done(run_dir):
-        return None
     runs.make_folder(run_dir)
-    config_path = run_dir / "config.yaml"
-    if config_path.exists():
+    if (run_dir / "config.yaml").exists():
         if read_run_config(run_dir) != cfg:
-            raise ValueError(f"config: {run_dir} holds a run with another configuration; use a new --out")
+            raise ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
     else:
         runs.write_config(run_dir, {**cfg.to_dict(), "versions": versions()})
     trainer = Trainer(cfg, run_dir, warn)
     trainer.load_latest_checkpoint(warn)
+    runs.record_start(run_dir, {"round": trainer.round, "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                                "versions": versions()})
+    return trainer
+
+
+def train(cfg: RunConfig, run_dir: Path, progress: ProgressHook | None = None,
+          warn: Callable[[str], None] = print) -> Trainer | None:
+    """Train all members of ``cfg`` into ``run_dir``; resumes from its checkpoint, returns at once if DONE."""
+    if runs.is_done(run_dir):
+        return None
+    trainer = open_run(cfg, run_dir, warn)
     trainer.run(progress)
     return trainer
 

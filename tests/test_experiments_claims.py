@@ -106,6 +106,26 @@ def test_granularity_check() -> None:
     assert report.achievable(50.0, 30.0, [50] * 5) is None  # a wide std decides nothing
 
 
+def test_granularity_table_shows_a_shared_cell_once_from_its_most_runs(synthetic) -> None:  # noqa: F811
+    import dataclasses
+
+    from asrd.experiments.spec import Reported
+
+    plan, sweep = synthetic
+    fixed = next(r for r in aggregate.aggregate(plan, sweep) if r.cell["quantile"] is None)  # 5 seeds
+    all_seeds = dataclasses.replace(fixed, reported=Reported(32.0, 1.0))
+    # the same cell under another budget with 3 of the seeds (told apart here by its paper std)
+    three_seeds = dataclasses.replace(fixed, reported=Reported(32.0, 1.5), members=fixed.members[:3])
+
+    def rows(*blocks: list[aggregate.CellResult]) -> list[str]:
+        lines = report.metric_section([report.TableBlock("synthetic", f"b{i}", plan, list(rs))
+                                       for i, rs in enumerate(blocks)])
+        return [ln.split("|")[2].strip() for ln in lines if ln.startswith("| ") and "32.0 ±" in ln]
+
+    assert rows([three_seeds], [all_seeds]) == rows([all_seeds], [three_seeds]) == ["32.0 ± 1.0"]
+    assert rows([three_seeds]) == ["32.0 ± 1.5"]
+
+
 def test_cells_outside_the_ci_are_read_phase_by_phase_beside_their_fixed_srd_cell(synthetic) -> None:  # noqa: F811
     import dataclasses
 

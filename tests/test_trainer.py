@@ -11,7 +11,7 @@ import torch
 
 from asrd import runs
 from asrd.config import resolve
-from asrd.trainer import Trainer, train
+from asrd.trainer import Trainer, open_run, train, versions
 
 # Small batches so both levels learn within a few episodes; both algorithms are exercised.
 # Batch sizes are multiples of 32 floats, as in every preset (see asrd.sac.FlatParams on alignment).
@@ -95,8 +95,24 @@ def test_resumed_run_equals_uninterrupted_run(tmp_path: Path, algo: str) -> None
     assert not runs.is_done(tmp_path / "resumed")
     train(cfg, tmp_path / "resumed")
     assert runs.is_done(tmp_path / "resumed")
+    # the resume is recorded with the round it continued from and what it trained with
+    [start] = runs.read_starts(tmp_path / "resumed")
+    assert start["round"] == 2 and start["versions"] == versions()
+    assert [s["round"] for s in runs.read_starts(tmp_path / "straight")] == [0]
     assert_same(_final_state(tmp_path / "straight"), _final_state(tmp_path / "resumed"))
     assert runs.read_summary(tmp_path / "straight")["final_success"] == runs.read_summary(tmp_path / "resumed")["final_success"]
+
+
+def test_a_run_resumed_by_other_code_names_both_commits(tmp_path: Path) -> None:
+    cfg = resolve("drawbridge", "hac", SMALL, [{"seed": 1}])
+    open_run(cfg, tmp_path).run(stop_after_rounds=3)
+    config = runs.read_config(tmp_path)
+    config["versions"]["asrd_commit"] = "0" * 40  # as if the first session ran other code
+    runs.write_config(tmp_path, config)
+    newest = max(c.round_index for c in runs.list_checkpoints(tmp_path))
+    train(cfg, tmp_path)
+    assert newest > 0 and [s["round"] for s in runs.read_starts(tmp_path)] == [0, newest]
+    assert runs.trained_with(tmp_path) == ["0" * 40, versions()["asrd_commit"]]
 
 
 FIRST_LAYOUT_LISTS = ("window_train", "finished_eval", "last_eval_wall", "last_eval_steps")
@@ -148,6 +164,9 @@ def test_run_folder_is_self_describing(tmp_path: Path) -> None:
     assert config["versions"]["cpu"] not in ("", "unknown")
     commit = config["versions"]["asrd_commit"]
     assert commit == "unknown" or re.fullmatch(r"[0-9a-f]{40}(\+dirty)?", commit), commit
+    [start] = runs.read_starts(tmp_path)
+    assert start["round"] == 0 and start["versions"]["asrd_commit"] == commit
+    assert runs.trained_with(tmp_path) == [commit]
     rows = runs.read_metrics(tmp_path)
     assert rows and rows[-1]["env_steps"] == cfg.steps
     assert {"eps_0", "eps_1", "eps_2", "eval_success", "train_success", "n_subgoals"} <= rows[0].keys()

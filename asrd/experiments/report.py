@@ -171,8 +171,8 @@ def claim_row(result: claims_mod.ClaimResult) -> str:
 def commits_of(plan: grid.Plan, sources: Sequence[Path]) -> list[str]:
     """The asrd commits (short) the finished runs of a plan were trained with, as their run folders record."""
     found = aggregate.plan_members(plan, sources)
-    commits = {str(_config_of(m.run_dir).get("versions", {}).get("asrd_commit", "unrecorded"))[:10] for m in found.values()}
-    return sorted(commits)
+    run_dirs = {m.run_dir for m in found.values()}
+    return sorted({commit[:10] for run_dir in run_dirs for commit in asrd_runs.trained_with(run_dir)})
 
 
 def compute_of(plan: grid.Plan, sources: Sequence[Path]) -> tuple[int, float, float, int]:
@@ -453,27 +453,31 @@ def metric_section(blocks: Sequence[TableBlock]) -> list[str]:
              "is a check of granularity, not proof: the paper's runs may have had other episode counts.", "",
              "| cell | paper | eval episodes per seed (ours) | possible? | training episodes per seed (ours) | possible? |",
              "|---|---|---|---|---|---|"]
-    n_rows = 0
-    seen: set[frozenset[tuple[Path, int]]] = set()
+    # one row per cell: where two artefacts or budgets share runs (a budget with more seeds of a
+    # cell), the row of the most runs stands in the place of the first
+    chosen: list[tuple[TableBlock, CellResult, frozenset[tuple[Path, int]]]] = []
     for block in blocks:
         for res in block.results:
             if res.reported is None or res.reported.std > 2.0 or not res.members:
                 continue
             runs_of_cell = runs_of(res.members)
-            if runs_of_cell in seen:  # the same runs under another artefact or budget
-                continue
-            seen.add(runs_of_cell)
-            counts = [window_counts(m) for m in res.members]
-            identical = diagnose.all_or_nothing(res.members)
-            evals = [final_evaluations(m) for m in res.members] if identical else [c[0] for c in counts]
-            trains = [c[1] for c in counts]
-            mean, std = res.reported.mean, res.reported.std
-            lines.append(f"| {cell_label(block.plan.spec, res.cell)} | {res.reported.text()} | "
-                         f"{min(evals)}-{max(evals)}{' (evaluations)' if identical else ''} | "
-                         f"{_word(possible_with(mean, std, evals))} | "
-                         f"{min(trains)}-{max(trains)} | {_word(possible_with(mean, std, trains))} |")
-            n_rows += 1
-    if n_rows == 0:
+            shared = [i for i, (_, _, other) in enumerate(chosen) if runs_of_cell & other]
+            if not shared:
+                chosen.append((block, res, runs_of_cell))
+            elif all(len(chosen[i][2]) < len(runs_of_cell) for i in shared):
+                chosen[shared[0]] = (block, res, runs_of_cell)
+                chosen = [c for i, c in enumerate(chosen) if i not in shared[1:]]
+    for block, res, _ in chosen:
+        counts = [window_counts(m) for m in res.members]
+        identical = diagnose.all_or_nothing(res.members)
+        evals = [final_evaluations(m) for m in res.members] if identical else [c[0] for c in counts]
+        trains = [c[1] for c in counts]
+        mean, std = res.reported.mean, res.reported.std
+        lines.append(f"| {cell_label(block.plan.spec, res.cell)} | {res.reported.text()} | "
+                     f"{min(evals)}-{max(evals)}{' (evaluations)' if identical else ''} | "
+                     f"{_word(possible_with(mean, std, evals))} | "
+                     f"{min(trains)}-{max(trains)} | {_word(possible_with(mean, std, trains))} |")
+    if not chosen:
         lines.append("| no cell with a reported std of at most 2 points has committed runs yet | | | | | |")
     return lines + [""]
 

@@ -34,7 +34,7 @@ from typing import Any, Sequence
 
 from asrd import config as asrd_config
 from asrd import runs as asrd_runs
-from asrd.trainer import ProgressHook, Trainer, read_run_config, versions
+from asrd.trainer import ProgressHook, Trainer, open_run
 
 RUN = "run"
 FILES = ("tune.md", "tune.csv", "tune.json")
@@ -182,16 +182,7 @@ class Tuner:
 
 def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None) -> TuneResult:
     """Run (or resume) the successive halving into ``out_dir/run`` and write its tables beside it."""
-    cfg = plan.config()
-    run_dir = Path(out_dir) / RUN
-    asrd_runs.make_folder(run_dir)
-    if (run_dir / "config.yaml").exists():
-        if read_run_config(run_dir) != cfg:
-            raise asrd_config.ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
-    else:
-        asrd_runs.write_config(run_dir, {**cfg.to_dict(), "versions": versions()})
-    trainer = Trainer(cfg, run_dir)
-    trainer.load_latest_checkpoint()
+    trainer = open_run(plan.config(), Path(out_dir) / RUN)
     tuner = Tuner(plan, trainer)
     tuner.run(progress)
     result = tuner.result()
