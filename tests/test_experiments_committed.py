@@ -34,6 +34,8 @@ def results_dir(tmp_path: Path) -> Path:
 
 def test_coverage_finds_every_committed_run_and_names_the_missing(results_dir: Path) -> None:
     plan = smoke_plan()
+    # a progress snapshot (unfinished runs committed to be seen early) is not a result
+    shutil.copytree(SMOKE / "sweep", results_dir / committed.PROGRESS / "snapshot" / "sweep")
     sources = committed.committed_sweeps(results_dir)
     assert sources == [results_dir / "table1" / "smoke" / "sweep"]
     full = committed.coverage(plan, sources)
@@ -123,7 +125,8 @@ def test_reproduce_shows_the_plan_trains_nothing_without_consent_and_renders(res
 
 def test_plot_histograms_without_paths_renders_the_most_complete_committed_budget(tmp_path: Path) -> None:
     results_dir = tmp_path / "results"
-    shutil.copytree(ROOT / "results" / "figure5" / "smoke" / "sweep", results_dir / "figure5" / "smoke" / "sweep")
+    # Figure 5's smoke runs are Table 1's Platforms smoke cells: committed once, in Table 1's sweep
+    shutil.copytree(SMOKE / "sweep", results_dir / "table1" / "smoke" / "sweep")
     spec = load_spec(ROOT / "paper" / "figure5.yaml")
     assert committed.most_complete_budget(spec, committed.committed_sweeps(results_dir)) == "smoke"
     import os

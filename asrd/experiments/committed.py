@@ -16,9 +16,14 @@ from asrd.experiments import grid, store
 from asrd.experiments.spec import Spec
 
 
+PROGRESS = "progress"  # results/progress/<name>/sweep: snapshots of unfinished runs, not results
+
+
 def committed_sweeps(results_dir: Path = Path("results")) -> list[Path]:
-    """Every archived sweep folder under ``results_dir`` (those with a ``procs/`` folder)."""
-    return sorted(p for p in Path(results_dir).glob("*/*/sweep") if store.procs_dir(p).is_dir())
+    """Every archived sweep folder under ``results_dir`` (those with a ``procs/`` folder), except the
+    progress snapshots under ``results_dir/progress``."""
+    return sorted(p for p in Path(results_dir).glob("*/*/sweep")
+                  if store.procs_dir(p).is_dir() and p.parent.parent.name != PROGRESS)
 
 
 @dataclass(frozen=True)

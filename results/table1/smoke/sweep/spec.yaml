@@ -68,3 +68,45 @@ budgets:
     seeds: 3
     restrict: {env: [drawbridge], algo: [hac], srd_multiplier: [1]}
     members_per_process: 12
+  # The reproduction campaign at the paper's step counts (see results/REPORT.md). Members per
+  # process are sized so that one process finishes within a working session of about 3 hours (the
+  # campaign's machine keeps no files from one session to the next, so a process that does not
+  # finish is lost). Whole Drawbridge HAC runs train faster per core at K = 7 (about 2,100
+  # agent-env-steps per CPU second) than at K = 25 (1,450); item 1's first 50 runs ran at K = 25.
+  # A run's id does not depend on its process, so regrouping keeps every finished run.
+  drawbridge-hac:
+    description: "paper steps; Drawbridge HAC, the whole block (every SRD variant and multiplier), 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [drawbridge], algo: [hac]}
+    members_per_process: 7
+  # More seeds for the cells of the headline claim whose 5-seed CI misses the paper's mean (fixed
+  # SRD, q = 0.1 and q = 0.25 at multiplier 1): seeds 0-4 are item 1's runs (same run ids), so
+  # only seeds 5-9 train. Not a paper budget: the verdicts stay on the paper's 5 seeds.
+  drawbridge-hac-m1-10seeds:
+    description: "paper steps; Drawbridge HAC, SRD multiplier 1, fixed SRD and q = 0.1, 0.25, seeds 0-9"
+    steps_scale: 1.0
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    restrict: {env: [drawbridge], algo: [hac], srd_multiplier: [1], quantile: [null, 0.1, 0.25]}
+    members_per_process: 8
+  pendulum-m1:
+    description: "paper steps; Pendulum HAC and HiTS, SRD multiplier 1 only, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [pendulum], srd_multiplier: [1]}
+    members_per_process: 5
+  drawbridge-hits-m1:
+    description: "paper steps; Drawbridge HiTS, SRD multiplier 1 only, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [1]}
+    members_per_process: 3
+  platforms-m1:
+    description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.5, first 3 seeds"
+    steps_scale: 1.0
+    seeds: 3
+    restrict: {env: [platforms], srd_multiplier: [1], quantile: [null, 0.5]}
+    members_per_process: 6
+  ur5reacher-m1:
+    description: "paper steps; UR5Reacher HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.1 (Figure 4's tolerance x 1 runs), 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [ur5reacher], srd_multiplier: [1], quantile: [null, 0.1]}
+    members_per_process: 5
