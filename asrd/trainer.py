@@ -406,15 +406,16 @@ def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print)
     """
     run_dir = Path(run_dir)
     runs.make_folder(run_dir)
+    trained_with = versions()
     if (run_dir / "config.yaml").exists():
         if read_run_config(run_dir) != cfg:
             raise ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
     else:
-        runs.write_config(run_dir, {**cfg.to_dict(), "versions": versions()})
+        runs.write_config(run_dir, {**cfg.to_dict(), "versions": trained_with})
     trainer = Trainer(cfg, run_dir, warn)
     trainer.load_latest_checkpoint(warn)
     runs.record_start(run_dir, {"round": trainer.round, "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-                                "versions": versions()})
+                                "versions": trained_with})
     return trainer
 
 

@@ -32,11 +32,11 @@ def planned() -> dict[str, grid.Run]:
             if name in spec.budget_names:
                 out.update({r.run_id: r for r in grid.expand(spec, spec.budget(name)).runs})
     # the final-ε controls of `asrd ablate`: derived from the committed ASRD runs they control
-    from asrd.experiments import ablate
+    from asrd.experiments import ablate, committed
     from asrd.experiments.aggregate import discover
 
     if any(ROOT.glob("results/ablate/*/sweep")):
-        sources = [d for d in sorted(ROOT.glob("results/*/*/sweep")) if d.parts[-3] != "ablate"]
+        sources = [d for d in committed.committed_sweeps(ROOT / "results") if d.parts[-3] != "ablate"]
         out.update({s.control.run_id: s.control for s in ablate.sources(discover(sources), strict=False)})
     return out
 
