@@ -392,8 +392,8 @@ def check_run_folder(run_dir: Path) -> None:
 
     Beyond each file's own checks: the members named in ``metrics.csv`` and in the subgoal parts
     exist in ``config.yaml``, and a finished run (``DONE``) has ``summary.json`` with one value per
-    member and, for every member, the evaluation the trainer makes when its budget runs out (so
-    a ``metrics.csv`` cut at a line end is found too). ``DONE`` is looked at first: it is written
+    member and, for every member that trained to the end, the evaluation the trainer makes when its
+    budget runs out (so a ``metrics.csv`` cut at a line end is found too). ``DONE`` is looked at first: it is written
     last, so a run that is finished then has every file in its final state.
     """
     run_dir = Path(run_dir)
@@ -415,13 +415,22 @@ def check_run_folder(run_dir: Path) -> None:
     if len(outside):
         raise RunFolderError(run_dir / "subgoals", f"member: expected an index below {n_members} "
                                                    f"(the members of config.yaml), got {outside[0]}")
+    statuses: list[Any] = [{"status": "finished"}] * n_members
     if done or (run_dir / "summary.json").exists():
-        values = read_summary(run_dir)["final_success"]
+        summary = read_summary(run_dir)
+        values = summary["final_success"]
         if len(values) != n_members:
             raise RunFolderError(run_dir / "summary.json", f"final_success: expected {n_members} values "
                                                            f"(one per member), got {len(values)}")
+        statuses = summary.get("member_status", statuses)
+        if not (isinstance(statuses, list) and len(statuses) == n_members
+                and all(isinstance(x, dict) and isinstance(x.get("status"), str) for x in statuses)):
+            raise RunFolderError(run_dir / "summary.json", f"member_status: expected a mapping with a status per "
+                                                           f"member ({n_members}), got {shown(statuses)}")
     if done:
         for member in range(n_members):
+            if statuses[member]["status"] != "finished" or "ended_early_at" in statuses[member]:
+                continue  # stopped by a failure or by successive halving: no evaluation at the end
             if not any(r["member"] == member and r["env_steps"] >= steps for r in rows):
                 raise RunFolderError(run_dir / "metrics.csv", f"truncated: the run is finished (DONE) but "
                                                               f"member {member} has no evaluation at env step "

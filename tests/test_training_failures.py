@@ -63,6 +63,7 @@ def test_a_member_with_a_non_finite_parameter_stops_and_the_other_finishes_uncha
         {"status": "finished"},
         {"status": "stopped", "message": stopped.stop_reason, "last_good_checkpoint": "checkpoints/round_0000002.pt"}]
     assert runs.is_done(tmp_path)
+    runs.check_run_folder(tmp_path)  # finished, though the stopped member has no evaluation at the end
     latest, *older = runs.list_checkpoints(tmp_path)
     assert all_finite(latest.path)
     assert [ref.round_index for ref in older][-1:] == [2] and len(older) == 2  # the newest two and the last good one

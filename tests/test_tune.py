@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,8 @@ import pytest
 from typer.testing import CliRunner
 
 from asrd.config import resolve
-from asrd.experiments import tune
+from asrd.experiments import aggregate, grid, report, tune
+from asrd.experiments.spec import load_spec
 from asrd.trainer import Trainer, load_trainer
 from asrd_cli.main import app
 from test_trainer import assert_same, member_view
@@ -117,6 +119,35 @@ def test_tune_q_chooses_one_order_and_its_members_equal_a_run_without_the_others
     assert_same(learned(member_view(alone, 0)), learned(member_view(tuned, chosen)))
 
 
+def test_a_finished_tuning_rebuilds_its_tables_from_the_run_folder_without_checkpoints(tmp_path: Path) -> None:
+    out = tmp_path / "tune"
+    args = ["tune-q", "--env", "drawbridge", "--algo", "hac", "--quantiles", "0.1,0.5,0.75", "--seeds", "0",
+            "--rungs", "0.4,0.7", "--out", str(out)] + [f"--set={k}={v}" for k, v in TINY.items()]
+    assert CliRunner().invoke(app, args).exit_code == 0
+    tables = {name: (out / name).read_text() for name in tune.FILES}
+    metrics = (out / "run" / "metrics.csv").read_text()
+    info = json.loads(tables["tune.json"])
+    assert [len(r["kept"]) for r in info["rung_scores"]] == [2, 1]  # the better half of three, then the best
+    shutil.rmtree(out / "run" / "checkpoints")
+    for name in tune.FILES:
+        (out / name).unlink()
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert {name: (out / name).read_text() for name in tune.FILES} == tables
+    assert (out / "run" / "metrics.csv").read_text() == metrics  # nothing trained
+    # a folder whose steps disagree with its evaluations: a rejected candidate that ran to the end
+    summary = json.loads((out / "run" / "summary.json").read_text())
+    rejected = next(i for i, q in enumerate(info["quantiles"]) if q not in info["rung_scores"][0]["kept"])
+    summary["env_steps"][rejected] = TINY["steps"]
+    (out / "run" / "summary.json").write_text(json.dumps(summary))
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 2
+    errors = [line for line in result.output.splitlines() if line.startswith("error: ")]
+    assert len(errors) == 1 and "Traceback" not in result.output
+    assert errors[0].startswith(f"error: {out / 'run' / 'summary.json'}: env_steps: q "
+                                f"{info['quantiles'][rejected]:g} ran to the end")
+
+
 @pytest.mark.parametrize("option,value,message", [
     ("--quantiles", "0,0.5", "--quantiles: expected a quantile order strictly between 0 and 1"),
     ("--quantiles", "0.5,1.5", "--quantiles: expected a quantile order strictly between 0 and 1"),
@@ -132,3 +163,36 @@ def test_bad_tune_options_get_one_line(tmp_path: Path, option: str, value: str, 
     assert result.output.strip().startswith("error: " + message)
     assert len(result.output.strip().splitlines()) == 1
     assert not (tmp_path / "t").exists()
+
+
+def _cell(q: float, values: list[float]) -> "aggregate.CellResult":
+    cell = {"env": "drawbridge", "algo": "hac", "quantile": q, "srd_multiplier": 1.0, "window": 1000}
+    return aggregate.CellResult(key=(q,), cell=cell, stats=aggregate.summarise(values, list(range(len(values)))),
+                                expected_seeds=tuple(range(len(values))), reported=None)
+
+
+def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path) -> None:
+    out = tmp_path / "results" / "tune" / "drawbridge-hac"
+    args = ["tune-q", "--env", "drawbridge", "--algo", "hac", "--quantiles", "0.1,0.5", "--seeds", "0",
+            "--rungs", "0.5", "--out", str(out)] + [f"--set={k}={v}" for k, v in TINY.items()]
+    assert CliRunner().invoke(app, args).exit_code == 0
+    chosen = json.loads((out / "tune.json").read_text())["chosen_quantile"]
+    other = 0.5 if chosen == 0.1 else 0.1
+    spec = load_spec(Path(__file__).resolve().parents[1] / "paper" / "table1.yaml")
+    plan = grid.expand(spec, spec.budget("smoke"))
+
+    def row(cells: list[aggregate.CellResult]) -> list[str]:
+        lines = report.tune_section([report.TableBlock("table1", "smoke", plan, cells)], tmp_path / "results")
+        found = [ln for ln in lines if ln.startswith("| `")]
+        assert len(found) == 1, lines
+        return [c.strip() for c in found[0].strip("|").split("|")]
+
+    agrees = row([_cell(chosen, [80.0, 90.0, 100.0]), _cell(other, [85.0, 95.0, 100.0])])
+    assert agrees[2] == f"{chosen:g}" and agrees[5].startswith(f"q = {other:g}: 93.3") and agrees[7] == "**agrees**"
+    assert agrees[4] == f"{100 * json.loads((out / 'tune.json').read_text())['agent_env_steps'] / (2 * TINY['steps']):.0f} % of 6,000"
+    worse = row([_cell(chosen, [0.0, 10.0, 0.0]), _cell(other, [85.0, 95.0, 100.0])])
+    assert worse[6] == "3.3 ± 4.7 (3 seeds)" and worse[7] == "**worse**"
+    assert row([_cell(other, [85.0, 95.0])])[6:] == ["not run", "**not in the grid**"]
+    elsewhere = _cell(chosen, [80.0])
+    elsewhere.cell["srd_multiplier"] = 2.0  # another setting is not compared
+    assert row([elsewhere])[5:] == ["— (no campaign cell of this setting yet)", "—", "**not in the grid**"]

@@ -19,6 +19,7 @@ import numpy as np
 
 from asrd import runs as asrd_runs
 from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, cost, diagnose, grid, store
+from asrd.experiments import tune as tune_mod
 from asrd.experiments.aggregate import CellResult, MemberRef
 from asrd.experiments.spec import Spec
 from asrd.experiments.tables import show
@@ -272,6 +273,7 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
                       f"`{_relative(findings_path)}`; not a criterion):", "", findings[h], ""]
     lines += reach_section(blocks)
     lines += final_eps_section(blocks, sources, cl.alpha)
+    lines += tune_section(blocks, results_dir)
     lines += outside_section(blocks, cl.cell_slack)
     lines += compute_section(cl, plan_of, sources)
     return "\n".join(lines) + "\n"
@@ -350,6 +352,62 @@ def final_eps_section(blocks: Sequence[TableBlock], sources: Sequence[Path], alp
                          f"{ablate.stats_text(row.control, row.asrd.n)} | {row.p:.3f} | {word} |")
     if n_rows == 0:
         lines.append("| not run: no committed controls yet | | | | | | |")
+    return lines + [""]
+
+
+TUNE = "tune"
+
+
+def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
+    """q without a grid: every committed ``asrd tune-q`` beside the campaign's ASRD cells of the same
+    env, algorithm, SRD multiplier, window and goal tolerance (the cell with the most seeds where
+    one is read under several budgets)."""
+    lines = ["## q without a grid", "",
+             "Beyond the paper. `asrd tune-q` chooses q by successive halving over candidate orders (every "
+             "candidate × seed a member of one process; at each rung the worse half stops, at the last only the "
+             "best goes on). Criterion, fixed before the tunings ran: the choice **agrees** with the grid when "
+             "the campaign's mean for the chosen q lies inside the 95 % CI of the campaign's best ASRD cell (the "
+             "one with the highest mean) of the same setting, it is **worse** when it lies below, and **not in "
+             "the grid** when the campaign did not run the chosen q. Compute: agent-env-steps of the tuning "
+             "against its own full grid (every candidate × seed to the end).", "",
+             "| tuning | candidates | chosen q | its final success (tuning seeds) | compute | campaign's best q | "
+             "campaign, chosen q | verdict |",
+             "|---|---|---|---|---|---|---|---|"]
+    folders = sorted(p.parent for p in (Path(results_dir) / TUNE).glob(f"*/{tune_mod.FILES[2]}"))
+    for folder in folders:
+        res = tune_mod.load_result(folder)
+        plan = res.plan
+        setting = {"env": plan.env, "algo": plan.algo, **plan.member_fields}
+        cells: dict[float, CellResult] = {}
+        for block in blocks:
+            for r in block.results:
+                q = r.cell.get("quantile")
+                same = all(r.cell.get(k, d) == setting[k] for k, d in
+                           (("env", None), ("algo", None), ("srd_multiplier", 1.0), ("window", 1000),
+                            ("goal_tolerance_scale", 1.0)))
+                if same and isinstance(q, float) and r.stats.n and (q not in cells or r.stats.n > cells[q].stats.n):
+                    cells[q] = r
+        chosen = aggregate.summarise([100 * v for v in res.final_success], list(plan.seeds))
+        compute = f"{100 * res.agent_env_steps / res.full_grid_agent_env_steps:.0f} % of {res.full_grid_agent_env_steps:,}"
+        name = (f"`{_relative(folder)}`: {show('env', plan.env)} {show('algo', plan.algo)}, m "
+                f"{setting['srd_multiplier']:g}, tol ×{setting['goal_tolerance_scale']:g}")
+        head = (f"| {name} | {', '.join(f'{q:g}' for q in plan.quantiles)} | {res.chosen_q:g} | "
+                f"{chosen.text()} [{_fmt(chosen.ci_low)}, {_fmt(chosen.ci_high)}] | {compute} | ")
+        if not cells:
+            lines.append(head + "— (no campaign cell of this setting yet) | — | **not in the grid** |")
+            continue
+        best = max(cells.values(), key=lambda r: r.stats.mean)
+        best_text = (f"q = {best.cell['quantile']:g}: {best.stats.text()} [{_fmt(best.stats.ci_low)}, "
+                     f"{_fmt(best.stats.ci_high)}] ({best.stats.n} seeds)")
+        mine = cells.get(res.chosen_q)
+        if mine is None:
+            lines.append(head + f"{best_text} | not run | **not in the grid** |")
+            continue
+        agrees = mine is best or mine.stats.mean >= best.stats.ci_low
+        lines.append(head + f"{best_text} | {mine.stats.text()} ({mine.stats.n} seeds) | "
+                            f"**{'agrees' if agrees else 'worse'}** |")
+    if not folders:
+        lines.append("| not run: no committed tuning yet | | | | | | | |")
     return lines + [""]
 
 

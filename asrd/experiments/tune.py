@@ -34,7 +34,7 @@ from typing import Any, Sequence
 
 from asrd import config as asrd_config
 from asrd import runs as asrd_runs
-from asrd.trainer import ProgressHook, Trainer, open_run
+from asrd.trainer import ProgressHook, Trainer, open_run, read_run_config
 
 RUN = "run"
 FILES = ("tune.md", "tune.csv", "tune.json")
@@ -135,13 +135,24 @@ class TuneResult:
         return self.plan.quantiles[self.chosen]
 
 
+def rung_steps_of(plan: TunePlan, steps: int) -> list[int]:
+    """R_r = round(f_r · S), at least one step."""
+    return [max(1, round(f * steps)) for f in plan.rungs]
+
+
+def decide_rung(plan: TunePlan, rows: list[dict[str, float]], alive: Sequence[int], r: int,
+                rung_steps: Sequence[int]) -> RungResult:
+    """Rung r: the scores of the candidates still running and the ones that go on."""
+    scores = {c: candidate_score(rows, plan.members_of(c), rung_steps[r]) for c in alive}
+    return RungResult(plan.rungs[r], rung_steps[r], scores, survivors(alive, scores, r == len(rung_steps) - 1))
+
+
 class Tuner:
     """Successive halving on one trainer: after every round, stop the candidates a reached rung rejects."""
 
     def __init__(self, plan: TunePlan, trainer: Trainer) -> None:
         self.plan, self.trainer = plan, trainer
-        steps = trainer.cfg.steps
-        self.rung_steps = [max(1, round(f * steps)) for f in plan.rungs]
+        self.rung_steps = rung_steps_of(plan, trainer.cfg.steps)
         self.alive = list(range(len(plan.quantiles)))
         self.rungs: list[RungResult] = []
 
@@ -151,15 +162,12 @@ class Tuner:
     def apply_rungs(self) -> None:
         """Decide every rung that all running candidates have reached; stop the rejected ones' members."""
         while len(self.rungs) < len(self.rung_steps) and self._reached(self.rung_steps[len(self.rungs)]):
-            r = len(self.rungs)
-            scores = {c: candidate_score(self.trainer.metrics, self.plan.members_of(c), self.rung_steps[r])
-                      for c in self.alive}
-            kept = survivors(self.alive, scores, r == len(self.rung_steps) - 1)
-            for c in set(self.alive) - set(kept):
+            rung = decide_rung(self.plan, self.trainer.metrics, self.alive, len(self.rungs), self.rung_steps)
+            for c in set(self.alive) - set(rung.kept):
                 for m in self.plan.members_of(c):
                     self.trainer.end_budget(m)
-            self.rungs.append(RungResult(self.plan.rungs[r], self.rung_steps[r], scores, kept))
-            self.alive = kept
+            self.rungs.append(rung)
+            self.alive = rung.kept
 
     def run(self, progress: ProgressHook | None = None) -> None:
         while True:
@@ -181,13 +189,76 @@ class Tuner:
 
 
 def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None) -> TuneResult:
-    """Run (or resume) the successive halving into ``out_dir/run`` and write its tables beside it."""
-    trainer = open_run(plan.config(), Path(out_dir) / RUN)
-    tuner = Tuner(plan, trainer)
-    tuner.run(progress)
-    result = tuner.result()
+    """Run (or resume) the successive halving into ``out_dir/run`` and write its tables beside it.
+
+    A finished tuning trains nothing: its decisions are read back from its run folder alone
+    (``read_back``), so the tables can be rebuilt where the checkpoints have been deleted."""
+    run_dir = Path(out_dir) / RUN
+    if asrd_runs.is_done(run_dir):
+        if read_run_config(run_dir) != plan.config():
+            raise asrd_config.ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
+        result = read_back(run_dir, plan)
+    else:
+        tuner = Tuner(plan, open_run(plan.config(), run_dir))
+        tuner.run(progress)
+        result = tuner.result()
     write_outputs(result, Path(out_dir))
     return result
+
+
+def read_back(run_dir: Path, plan: TunePlan) -> TuneResult:
+    """The result of a finished tuning from its ``metrics.csv`` and ``summary.json``.
+
+    The rungs are decided again from the recorded evaluations, which gives the decisions taken
+    while it trained (a rung's score reads only evaluations up to the rung). Checked against the
+    steps each member took: no member of a rejected candidate ran to the end."""
+    run_dir = Path(run_dir)
+    cfg = read_run_config(run_dir)
+    expected = [(q, s) for q in plan.quantiles for s in plan.seeds]
+    if [(m.quantile, m.seed) for m in cfg.members] != expected:
+        raise asrd_runs.RunFolderError(run_dir / "config.yaml", "members: expected the candidates × seeds "
+                                       f"{[f'q {q:g} seed {s}' for q, s in expected]} in this order")
+    rows = asrd_runs.read_metrics(run_dir)
+    summary = asrd_runs.read_summary(run_dir)
+    env_steps = summary.get("env_steps")
+    if not (isinstance(env_steps, list) and len(env_steps) == cfg.n_members
+            and all(isinstance(v, int) for v in env_steps)):
+        raise asrd_runs.RunFolderError(run_dir / "summary.json", f"env_steps: expected a whole number per member, "
+                                       f"got {asrd_runs.shown(env_steps)}")
+    rung_steps, alive, rungs = rung_steps_of(plan, cfg.steps), list(range(len(plan.quantiles))), []
+    for r in range(len(rung_steps)):
+        rungs.append(decide_rung(plan, rows, alive, r, rung_steps))
+        alive = rungs[-1].kept
+    chosen = alive[0]
+    for c in set(range(len(plan.quantiles))) - {chosen}:
+        if any(env_steps[m] >= cfg.steps for m in plan.members_of(c)):
+            raise asrd_runs.RunFolderError(run_dir / "summary.json", f"env_steps: q {plan.quantiles[c]:g} ran to "
+                                           "the end, but the evaluations in metrics.csv stop it at a rung")
+    finals = summary["final_success"]
+    return TuneResult(plan=plan, steps=cfg.steps, rungs=rungs, chosen=chosen,
+                      final_success=[math.nan if finals[m] is None else float(finals[m]) for m in plan.members_of(chosen)],
+                      agent_env_steps=sum(env_steps), full_grid_agent_env_steps=cfg.steps * cfg.n_members)
+
+
+def load_result(out_dir: Path) -> TuneResult:
+    """The result of the finished tuning in ``out_dir``, read back from its run folder; the candidate
+    orders, seeds and rungs come from its ``tune.json``, everything measured from ``run/``."""
+    out_dir = Path(out_dir)
+    info = asrd_runs.read_json(out_dir / FILES[2])
+    try:
+        quantiles, seeds = tuple(float(q) for q in info["quantiles"]), tuple(int(x) for x in info["seeds"])
+        rungs = check_rungs([float(f) for f in info["rungs"]], "rungs")
+    except (KeyError, TypeError, ValueError, asrd_config.ConfigError) as err:
+        raise asrd_runs.RunFolderError(out_dir / FILES[2], f"expected quantiles, seeds and rungs: {err}") from None
+    run_dir = out_dir / RUN
+    if not asrd_runs.is_done(run_dir):
+        raise asrd_runs.RunFolderError(run_dir, "unfinished: the tuning has not ended (no DONE)")
+    cfg = read_run_config(run_dir)
+    first = cfg.members[0]
+    plan = TunePlan(cfg.env, cfg.algo, quantiles, seeds, rungs, cfg.steps,
+                    member_fields={"window": first.window, "srd_multiplier": first.srd_multiplier,
+                                   "goal_tolerance_scale": first.goal_tolerance_scale})
+    return read_back(run_dir, plan)
 
 
 # ----------------------------------------------------------------------------- outputs
@@ -199,7 +270,11 @@ def _pct(x: float) -> str:
 def markdown(res: TuneResult) -> str:
     plan = res.plan
     head = ["q"] + [f"rung {r.fraction:g} ({r.step:,} steps)" for r in res.rungs]
+    fields = {"srd_multiplier": 1.0, "window": 1000, "goal_tolerance_scale": 1.0, **plan.member_fields}
+    setting = (f"SRD multiplier {fields['srd_multiplier']:g}, window {fields['window']}, "
+               f"goal tolerance × {fields['goal_tolerance_scale']:g}")
     lines = [f"# tune-q: {plan.env} {plan.algo}, seeds {', '.join(map(str, plan.seeds))}, {res.steps:,} steps", "",
+             setting + ".", "",
              "Score at a rung: mean over seeds of the mean eval success (%) over the evaluations in the last 10% "
              "of the steps up to the rung, and the mean distance to the subgoal there (the tie-break). "
              "Stopped: the candidate's members took no more steps.", "",
