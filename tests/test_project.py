@@ -56,3 +56,23 @@ def test_cli_bad_input_gives_one_line_error_naming_the_field(args: list[str], fi
     lines = [ln for ln in result.output.strip().splitlines() if ln.strip()]
     assert len(lines) == 1, lines
     assert lines[0].startswith("error:") and field in lines[0], lines[0]
+
+
+SCRIPTS = sorted([*ROOT.glob("paper/*.sh"), *ROOT.glob("benchmarks/*.sh")])
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=[s.name for s in SCRIPTS])
+def test_campaign_scripts_parse(script: Path) -> None:
+    import subprocess
+
+    checked = subprocess.run(["bash", "-n", str(script)], capture_output=True, text=True)
+    assert checked.returncode == 0, checked.stderr
+
+
+def test_every_campaign_item_names_a_budget_of_its_spec() -> None:
+    from asrd.experiments.spec import load_spec
+
+    items = re.findall(r"^item (\S+) (\S+)", (ROOT / "paper" / "campaign.sh").read_text(), re.MULTILINE)
+    assert len(items) >= 5
+    for artefact, budget in items:
+        load_spec(ROOT / "paper" / f"{artefact}.yaml").budget(budget)  # a SpecError names a missing one

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The runs beyond the paper that results/REPORT.md reports ("Adaptive, or just tighter?" and
+# "q without a grid"), on the cells where the campaign (paper/campaign.sh) knows the answer.
+#
+#   paper/beyond.sh OUT_DIR
+#
+# 1. Final-ε controls of Figure 4's precise-goal ASRD cells (UR5Reacher, q = 0.1, goal tolerance
+#    × 0.25 and × 0.1, HAC and HiTS, 5 seeds): read from the committed results/figure4/paper/sweep,
+#    so Figure 4 must be committed first. Two processes at a time.
+# 2. `asrd tune-q` with candidates 0.05, 0.1, 0.25, 0.5, 0.75 and seeds 0-2 on Drawbridge HAC and
+#    Pendulum HAC (multiplier 1) and UR5Reacher HAC at goal tolerance × 0.25: one process each
+#    (every candidate × seed a member), two at a time.
+#
+# Everything resumes where it stopped when the script is run again; a finished item trains nothing.
+# Commit OUT_DIR/ablate-* to results/ablate/ and OUT_DIR/tune-* to results/tune/ without checkpoints.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+out=${1:?usage: paper/beyond.sh OUT_DIR}
+asrd=${ASRD:-asrd}
+
+step() {  # step NAME COMMAND...
+    echo "$(date -Is) start $1"
+    "${@:2}"
+    echo "$(date -Is) end $1 (exit $?)"
+}
+
+tune() {  # tune ENV TOLERANCE_SCALE NAME
+    step "$3" "$asrd" tune-q --env "$1" --algo hac --quantiles 0.05,0.1,0.25,0.5,0.75 --seeds 0-2 \
+        --goal-tolerance-scale "$2" --out "$out/$3"
+}
+
+step ablate-ur5reacher-precise "$asrd" ablate final-eps results/figure4/paper/sweep --where quantile=0.1 \
+    --where goal_tolerance_scale=0.25,0.1 -j 2 --out "$out/ablate-ur5reacher-precise"
+( tune drawbridge 1 tune-drawbridge-hac; tune pendulum 1 tune-pendulum-hac ) &
+( tune ur5reacher 0.25 tune-ur5reacher-hac-tol0.25 ) &
+wait
