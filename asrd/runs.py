@@ -156,11 +156,14 @@ def write_config(run_dir: Path, config: dict[str, Any]) -> None:
     atomic_write_text(run_dir / "config.yaml", yaml.safe_dump(stamped, sort_keys=False))
 
 
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's, about 10x faster, where PyYAML has it
+
+
 def read_config(run_dir: Path) -> dict[str, Any]:
     """``config.yaml`` as a plain dict, checked: valid YAML, a known run-folder format, a valid run config."""
     path = Path(run_dir) / "config.yaml"
     try:
-        data = yaml.safe_load(_ended_text(path))
+        data = yaml.load(_ended_text(path), Loader=SAFE_LOADER)
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
