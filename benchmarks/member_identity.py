@@ -1,0 +1,80 @@
+"""Member independence on real runs: the same member trained in different processes gives the same numbers.
+
+    python benchmarks/member_identity.py RUN_DIR OTHER [OTHER ...]
+
+RUN_DIR is a trainer run folder (e.g. a tune-q folder's ``run/``); each OTHER is a run folder or a
+sweep folder. For every member of RUN_DIR, every member of an OTHER run with the same run
+configuration (all but the member list) and the same member fields is compared with it: the rows of
+``metrics.csv`` (all columns but the timing ones) over the evaluations both have, and the ended-subgoal
+records over the env steps both reached. A member of another process, at another position and
+beside other members, must give identical values: members share no data and no random stream.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from asrd import runs
+from asrd.experiments import store
+from asrd.trainer import read_run_config
+
+TIMING = {"steps_per_s", "wall_time_s", "member", "round"}
+
+
+def run_folders(path: Path) -> list[Path]:
+    return [path] if runs.is_run_folder(path) else sorted(p for p in store.procs_dir(path).iterdir() if runs.is_run_folder(p))
+
+
+def rows_of(run_dir: Path, member: int) -> list[dict[str, float]]:
+    return [{k: v for k, v in r.items() if k not in TIMING} for r in runs.read_metrics(run_dir) if r["member"] == member]
+
+
+def subgoals_of(run_dir: Path, member: int, up_to: float) -> dict[str, np.ndarray]:
+    record = runs.read_subgoals(run_dir)
+    keep = (record["member"] == member) & (record["env_step"] <= up_to)
+    return {k: v[keep] for k, v in record.items() if k != "member"}
+
+
+def compare(run_dir: Path, others: list[Path]) -> list[str]:
+    cfg = read_run_config(run_dir)
+    lines = []
+    for i, member in enumerate(cfg.members):
+        mine = rows_of(run_dir, i)
+        for other in others:
+            other_cfg = read_run_config(other)
+            if dataclasses.replace(other_cfg, members=()) != dataclasses.replace(cfg, members=()):
+                continue
+            for j, theirs_cfg in enumerate(other_cfg.members):
+                if theirs_cfg != member:
+                    continue
+                theirs = rows_of(other, j)
+                n = min(len(mine), len(theirs))
+                up_to = min(mine[n - 1]["env_steps"], theirs[n - 1]["env_steps"]) if n else 0
+                same_rows = n > 0 and mine[:n] == theirs[:n]
+                a, b = subgoals_of(run_dir, i, up_to), subgoals_of(other, j, up_to)
+                same_subgoals = all(np.array_equal(a[k], b[k]) for k in a)
+                verdict = "identical" if same_rows and same_subgoals else "DIFFERENT"
+                lines.append(f"| {member.quantile} | {member.seed} | {i} | {other.name} member {j} | {n} evaluations "
+                             f"to env step {up_to:,.0f}, {len(a['env_step']):,} ended subgoals | {verdict} |")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("run_dir", type=Path)
+    parser.add_argument("others", type=Path, nargs="+")
+    args = parser.parse_args(argv)
+    others = [p for path in args.others for p in run_folders(path)]
+    lines = compare(args.run_dir, others)
+    print("| q | seed | member | the same member elsewhere | compared | result |\n|---|---|---|---|---|---|")
+    print("\n".join(lines) if lines else "| no member of the other folders has the same configuration | | | | | |")
+    return 0 if lines and all(line.endswith("| identical |") for line in lines) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

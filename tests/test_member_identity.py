@@ -1,0 +1,46 @@
+"""benchmarks/member_identity.py: the same member trained in two processes is found identical, a changed one is not."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from asrd_cli.main import app
+
+ROOT = Path(__file__).resolve().parents[1]
+SMALL = {"steps": 2000, "test_frequency": 2, "n_test_episodes": 1, "checkpoint_every": 4,
+         "low.batch_size": 64, "top.batch_size": 32, "low.learning_starts": 0, "top.learning_starts": 0}
+
+
+def _train(out: Path, seeds: str) -> None:
+    result = CliRunner().invoke(app, ["train", "--env", "drawbridge", "--algo", "hac", "--quantile", "0.25",
+                                      "--seeds", seeds, "--quiet", "--out", str(out)]
+                                + [f"--set={k}={v}" for k, v in SMALL.items()])
+    assert result.exit_code == 0, result.output
+
+
+def _check(*paths: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, str(ROOT / "benchmarks" / "member_identity.py"), *map(str, paths)],
+                          capture_output=True, text=True)
+
+
+def test_a_member_of_two_processes_is_identical_and_a_changed_record_is_found(tmp_path: Path) -> None:
+    pair, alone = tmp_path / "pair", tmp_path / "alone"
+    _train(pair, "3,5")
+    _train(alone, "5")
+    same = _check(pair, alone)
+    assert same.returncode == 0, same.stdout + same.stderr
+    rows = [line for line in same.stdout.splitlines() if line.startswith("| 0.25 |")]
+    assert len(rows) == 1 and rows[0].startswith("| 0.25 | 5 | 1 | alone member 0 |") and rows[0].endswith("| identical |")
+    metrics = alone / "metrics.csv"
+    lines = metrics.read_text().splitlines()
+    header = lines[0].split(",")
+    last = lines[-1].split(",")
+    column = header.index("mean_subgoal_distance")
+    last[column] = repr(float(last[column]) + 1e-9)
+    metrics.write_text("\n".join(lines[:-1] + [",".join(last)]) + "\n")
+    changed = _check(pair, alone)
+    assert changed.returncode == 1 and "| DIFFERENT |" in changed.stdout
