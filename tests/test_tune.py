@@ -188,11 +188,12 @@ def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path)
         return [c.strip() for c in found[0].strip("|").split("|")]
 
     agrees = row([_cell(chosen, [80.0, 90.0, 100.0]), _cell(other, [85.0, 95.0, 100.0])])
-    assert agrees[2] == f"{chosen:g}" and agrees[5].startswith(f"q = {other:g}: 93.3") and agrees[7] == "**agrees**"
+    assert agrees[2] == f"{chosen:g}" and agrees[5].startswith(f"q = {other:g}: 93.3") and agrees[8] == "**agrees**"
+    assert agrees[6] == "85.0 ± 0.0 (seeds 0)"  # the tuning's seeds are 0
     assert agrees[4] == f"{100 * json.loads((out / 'tune.json').read_text())['agent_env_steps'] / (2 * TINY['steps']):.0f} % of 6,000"
     worse = row([_cell(chosen, [0.0, 10.0, 0.0]), _cell(other, [85.0, 95.0, 100.0])])
-    assert worse[6] == "3.3 ± 4.7 (3 seeds)" and worse[7] == "**worse**"
-    assert row([_cell(other, [85.0, 95.0])])[6:] == ["not run", "**not in the grid**"]
+    assert worse[7] == "3.3 ± 4.7 (3 seeds)" and worse[8] == "**worse**"
+    assert row([_cell(other, [85.0, 95.0])])[7:] == ["not run", "**not in the grid**"]
     elsewhere = _cell(chosen, [80.0])
     elsewhere.cell["srd_multiplier"] = 2.0  # another setting is not compared
-    assert row([elsewhere])[5:] == ["— (no campaign cell of this setting yet)", "—", "**not in the grid**"]
+    assert row([elsewhere])[5:] == ["— (no campaign cell of this setting yet)", "—", "—", "**not in the grid**"]

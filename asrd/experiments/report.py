@@ -369,10 +369,11 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
              "the campaign's mean for the chosen q lies inside the 95 % CI of the campaign's best ASRD cell (the "
              "one with the highest mean) of the same setting, it is **worse** when it lies below, and **not in "
              "the grid** when the campaign did not run the chosen q. Compute: agent-env-steps of the tuning "
-             "against its own full grid (every candidate × seed to the end).", "",
+             "against its own full grid (every candidate × seed to the end). The campaign's best cell is also shown over the "
+             "tuning's own seeds, the like-for-like comparison where the two share seeds.", "",
              "| tuning | candidates | chosen q | its final success (tuning seeds) | compute | campaign's best q | "
-             "campaign, chosen q | verdict |",
-             "|---|---|---|---|---|---|---|---|"]
+             "campaign's best q on the tuning's seeds | campaign, chosen q | verdict |",
+             "|---|---|---|---|---|---|---|---|---|"]
     folders = sorted(p.parent for p in (Path(results_dir) / TUNE).glob(f"*/{tune_mod.FILES[2]}"))
     for folder in folders:
         res = tune_mod.load_result(folder)
@@ -394,11 +395,14 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
         head = (f"| {name} | {', '.join(f'{q:g}' for q in plan.quantiles)} | {res.chosen_q:g} | "
                 f"{chosen.text()} [{_fmt(chosen.ci_low)}, {_fmt(chosen.ci_high)}] | {compute} | ")
         if not cells:
-            lines.append(head + "— (no campaign cell of this setting yet) | — | **not in the grid** |")
+            lines.append(head + "— (no campaign cell of this setting yet) | — | — | **not in the grid** |")
             continue
         best = max(cells.values(), key=lambda r: r.stats.mean)
         best_text = (f"q = {best.cell['quantile']:g}: {best.stats.text()} [{_fmt(best.stats.ci_low)}, "
                      f"{_fmt(best.stats.ci_high)}] ({best.stats.n} seeds)")
+        same_seeds = [v for v, seed in zip(best.stats.values, best.stats.seeds) if seed in plan.seeds]
+        best_text += (f" | {_mean_std(same_seeds)} (seeds {', '.join(str(x) for x in best.stats.seeds if x in plan.seeds)})"
+                      if same_seeds else " | —")
         mine = cells.get(res.chosen_q)
         if mine is None:
             lines.append(head + f"{best_text} | not run | **not in the grid** |")
@@ -407,7 +411,7 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
         lines.append(head + f"{best_text} | {mine.stats.text()} ({mine.stats.n} seeds) | "
                             f"**{'agrees' if agrees else 'worse'}** |")
     if not folders:
-        lines.append("| not run: no committed tuning yet | | | | | | | |")
+        lines.append("| not run: no committed tuning yet | | | | | | | | |")
     return lines + [""]
 
 
