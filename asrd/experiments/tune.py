@@ -19,7 +19,9 @@ Output (``OUT``): ``run/``, one run folder whose members are every candidate × 
 ``c · n_seeds + j`` is candidate c, seed j; a stopped member's final success is null), and
 ``tune.md``, ``tune.csv``, ``tune.json``: every candidate's score at every rung, the chosen q,
 its final success, and the agent-env-steps used against those of the full grid (every candidate
-× seed to S).
+× seed to S). A finished tuning's tables are rebuilt from ``run/`` alone (``read_back``): a rung's
+score reads only evaluations up to the rung, so deciding the rungs again from the final
+``metrics.csv`` gives the decisions taken while it trained.
 """
 
 from __future__ import annotations
