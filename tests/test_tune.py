@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from asrd.config import resolve
-from asrd.experiments import aggregate, grid, report, tune
+from asrd.experiments import aggregate, cost, grid, report, tune
 from asrd.experiments.spec import load_spec
 from asrd.trainer import Trainer, load_trainer
 from asrd_cli.main import app
@@ -194,6 +194,13 @@ def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path)
     worse = row([_cell(chosen, [0.0, 10.0, 0.0]), _cell(other, [85.0, 95.0, 100.0])])
     assert worse[7] == "3.3 ± 4.7 (3 seeds)" and worse[8] == "**worse**"
     assert row([_cell(other, [85.0, 95.0])])[7:] == ["not run", "**not in the grid**"]
+    # the compute section charges the tuning what its process cost
+    proc, steps = cost.process_cost(out / "run")
+    summary = json.loads((out / "run" / "summary.json").read_text())
+    assert steps == TINY["steps"] and proc.members == 2 and proc.cpu_seconds == summary["cpu_time_s"] > 0
+    [compute] = report.beyond_compute(tmp_path / "results")
+    assert compute.startswith(f"| beyond the paper: `{out.as_posix()}` | 2 members in 1 process | "
+                              f"{json.loads((out / 'tune.json').read_text())['agent_env_steps']:,} | ")
     elsewhere = _cell(chosen, [80.0])
     elsewhere.cell["srd_multiplier"] = 2.0  # another setting is not compared
     assert row([elsewhere])[5:] == ["— (no campaign cell of this setting yet)", "—", "—", "**not in the grid**"]

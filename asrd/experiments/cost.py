@@ -81,16 +81,24 @@ def finished_processes(sweep_dirs: Iterable[Path]) -> list[FinishedProcess]:
         for rec in store.processes(Path(sweep_dir)):
             if not rec.done or rec.process_id in out:
                 continue
-            try:
-                summary = json.loads((rec.path / "summary.json").read_text())
-                proc = FinishedProcess(str(summary["env"]), str(summary["algo"]), len(summary["members"]),
-                                       int(sum(summary["env_steps"])), float(summary.get("cpu_time_s") or 0.0),
-                                       float(summary.get("peak_rss_mb") or 0.0))
-            except (OSError, ValueError, KeyError, TypeError):
-                continue
-            if proc.cpu_seconds > 0 and proc.members > 0 and summary.get("steps") == _preset_steps(proc.env, proc.algo):
-                out[rec.process_id] = proc
+            found = process_cost(rec.path)
+            if found is not None and found[1] == _preset_steps(found[0].env, found[0].algo):
+                out[rec.process_id] = found[0]
     return list(out.values())
+
+
+def process_cost(run_dir: Path) -> tuple[FinishedProcess, int] | None:
+    """What a finished trainer run folder cost and its configured steps per member, from its
+    ``summary.json``; None where the summary is unreadable or records no CPU time."""
+    try:
+        summary = json.loads((Path(run_dir) / "summary.json").read_text())
+        proc = FinishedProcess(str(summary["env"]), str(summary["algo"]), len(summary["members"]),
+                               int(sum(summary["env_steps"])), float(summary.get("cpu_time_s") or 0.0),
+                               float(summary.get("peak_rss_mb") or 0.0))
+        steps = int(summary["steps"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    return (proc, steps) if proc.cpu_seconds > 0 and proc.members > 0 else None
 
 
 def _preset_steps(env: str, algo: str) -> int | None:

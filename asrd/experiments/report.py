@@ -275,7 +275,7 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
     lines += final_eps_section(blocks, sources, cl.alpha)
     lines += tune_section(blocks, results_dir)
     lines += outside_section(blocks, cl.cell_slack)
-    lines += compute_section(cl, plan_of, sources)
+    lines += compute_section(cl, plan_of, sources, results_dir)
     return "\n".join(lines) + "\n"
 
 
@@ -556,7 +556,28 @@ def _word(x: bool | None) -> str:
     return "—" if x is None else "yes" if x else "**no**"
 
 
-def compute_section(cl: claims_mod.Claims, plan_of, sources: Sequence[Path]) -> list[str]:
+def beyond_compute(results_dir: Path) -> list[str]:
+    """Rows of the studies beyond the paper: each committed ``asrd ablate final-eps`` sweep and
+    ``asrd tune-q`` run, with what its finished processes cost."""
+    studies = [(p.parent, [rec.path for rec in store.processes(p) if rec.done])
+               for p in sorted((Path(results_dir) / ABLATE).glob("*/sweep"))]
+    studies += [(p.parent, [p] if asrd_runs.is_done(p) else [])
+                for p in sorted((Path(results_dir) / TUNE).glob(f"*/{tune_mod.RUN}"))]
+    rows = []
+    for folder, run_dirs in studies:
+        costs = [c[0] for c in map(cost.process_cost, run_dirs) if c is not None]
+        members = sum(c.members for c in costs)
+        rows.append(f"| beyond the paper: `{_relative(folder)}` | {members} members in {len(costs)} "
+                    f"process{'es' if len(costs) != 1 else ''} | {sum(c.agent_env_steps for c in costs):,} | "
+                    f"{sum(c.cpu_seconds for c in costs) / 3600:.1f} | "
+                    f"{max((c.peak_rss_mb for c in costs), default=0.0) / 1024:.1f} |")
+    return rows
+
+
+ABLATE = "ablate"
+
+
+def compute_section(cl: claims_mod.Claims, plan_of, sources: Sequence[Path], results_dir: Path) -> list[str]:
     lines = ["## Compute per campaign item", "",
              "CPU hours of the finished runs (each process's CPU time shared among its members; one torch thread "
              "per process), from the run folders' `summary.json`.", "",
@@ -568,6 +589,7 @@ def compute_section(cl: claims_mod.Claims, plan_of, sources: Sequence[Path]) -> 
         cov = committed.coverage(plan, sources)
         lines.append(f"| {item.label} (`{item.artefact} --budget {item.budget}`) | {n_done}/{len(plan.runs)} | "
                      f"{cov.done_agent_env_steps:,} | {hours:.1f} | {rss:.1f} |")
+    lines += beyond_compute(results_dir)
     lines += ["", "Training speed of whole runs at the paper's budget, per env, algorithm and members per process K "
               "(every finished process of the committed sweeps; evaluations, checkpoints and full buffers "
               "included). `asrd reproduce` estimates the cost of missing runs from these where they exist.", "",
