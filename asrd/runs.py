@@ -396,8 +396,8 @@ def check_run_folder(run_dir: Path) -> None:
     Beyond each file's own checks: the members named in ``metrics.csv`` and in the subgoal parts
     exist in ``config.yaml``, and a finished run (``DONE``) has ``summary.json`` with one value per
     member and, for every member that trained to the end, the evaluation the trainer makes when its
-    budget runs out (so a ``metrics.csv`` cut at a line end is found too). ``DONE`` is looked at first: it is written
-    last, so a run that is finished then has every file in its final state.
+    budget runs out (so a ``metrics.csv`` cut at a line end is found too). ``DONE`` is looked at
+    first: it is written last, so a run that is finished then has every file in its final state.
     """
     run_dir = Path(run_dir)
     done = is_done(run_dir)

@@ -25,6 +25,9 @@ from asrd.experiments.spec import Spec
 from asrd.experiments.tables import show
 
 
+ABLATE, TUNE = "ablate", "tune"  # results/ablate/<name>/sweep, results/tune/<name>/{run, tune.json}
+
+
 def _fmt(x: float, digits: int = 1) -> str:
     return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
 
@@ -355,9 +358,6 @@ def final_eps_section(blocks: Sequence[TableBlock], sources: Sequence[Path], alp
     return lines + [""]
 
 
-TUNE = "tune"
-
-
 def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
     """q without a grid: every committed ``asrd tune-q`` beside the campaign's ASRD cells of the same
     env, algorithm, SRD multiplier, window and goal tolerance (the cell with the most seeds where
@@ -572,9 +572,6 @@ def beyond_compute(results_dir: Path) -> list[str]:
                     f"{sum(c.cpu_seconds for c in costs) / 3600:.1f} | "
                     f"{max((c.peak_rss_mb for c in costs), default=0.0) / 1024:.1f} |")
     return rows
-
-
-ABLATE = "ablate"
 
 
 def compute_section(cl: claims_mod.Claims, plan_of, sources: Sequence[Path], results_dir: Path) -> list[str]:
