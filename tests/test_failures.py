@@ -145,6 +145,8 @@ RUN_CORRUPTIONS: dict[str, tuple[Callable[[Path], Path], str]] = {
     "summary-truncated": (lambda d: _truncate(d / "summary.json"), "not valid JSON"),
     "summary-garbled": (lambda d: _replace(d / "summary.json", '"final_success"', '"final_succes"'),
                         "final_success: expected a list"),
+    "summary-bad-status": (lambda d: _replace(d / "summary.json", '"status": "finished"', '"state": "finished"'),
+                           "member_status: expected a mapping with a status per member"),
     "starts-truncated": (lambda d: _truncate(d / "starts.jsonl"), "truncated"),
     "starts-garbled": (lambda d: _replace(d / "starts.jsonl", '"versions": {', '"versions": 7, "was": {'),
                        "line 1: expected an object with a versions object"),
