@@ -24,6 +24,7 @@ render:
   kind: table
   rows: [env, algo, quantile]
   columns: srd_multiplier
+  final_eps_control: true  # beyond the paper: ASRD beside a fixed SRD at its final ε (asrd ablate final-eps)
 reported:
   # SRD multiplier:                  0.25          0.5            1             2             4
   - {env: drawbridge, algo: hac, quantile: null, values: ["97.5 ± 1.7", "60.1 ± 30.4", "10.8 ± 6.7", "0.1 ± 0.0", "0.4 ± 1.0"]}

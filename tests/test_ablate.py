@@ -130,12 +130,12 @@ def test_ablate_refuses_an_unknown_folder_and_a_fixed_srd_run(tmp_path: Path) ->
     assert not (tmp_path / "o").exists()
 
 
+CONTROL_LINE = "  final_eps_control: true"
+
+
 def test_a_spec_can_ask_for_the_final_eps_rows_beside_its_table(tmp_path: Path) -> None:
     root = Path(__file__).resolve().parents[1]
-    text = (root / "paper" / "table1.yaml").read_text().replace(
-        "  columns: srd_multiplier\n", "  columns: srd_multiplier\n  final_eps_control: true\n", 1)
-    (tmp_path / "table1.yaml").write_text(text)
-    spec = load_spec(tmp_path / "table1.yaml")
+    spec = load_spec(root / "paper" / "table1.yaml")  # Table 1's spec asks for them
     assert spec.render.final_eps_control
     plan = grid.expand(spec, spec.budget("smoke"))
     rendered = reproduce.render(plan, [root / "results" / "table1" / "smoke" / "sweep"], tmp_path / "out")
@@ -149,12 +149,21 @@ def test_a_spec_can_ask_for_the_final_eps_rows_beside_its_table(tmp_path: Path) 
     table = (tmp_path / "out" / "table.md").read_text()
     assert "## Table 1: ASRD against a fixed SRD at its final ε" in table
     assert (tmp_path / "out" / ablate.TABLE_CSV).exists()
+    # without the option, the table stands alone
+    text = (root / "paper" / "table1.yaml").read_text()
+    assert CONTROL_LINE in text
+    (tmp_path / "plain.yaml").write_text(text.replace(CONTROL_LINE, "  final_eps_control: false", 1))
+    plain = load_spec(tmp_path / "plain.yaml")
+    reproduce.render(grid.expand(plain, plain.budget("smoke")), [root / "results" / "table1" / "smoke" / "sweep"],
+                     tmp_path / "plain")
+    assert "final ε" not in (tmp_path / "plain" / "table.md").read_text()
+    assert not (tmp_path / "plain" / ablate.TABLE_CSV).exists()
 
 
 def test_final_eps_control_must_be_a_boolean(tmp_path: Path) -> None:
     root = Path(__file__).resolve().parents[1]
-    text = (root / "paper" / "table1.yaml").read_text().replace(
-        "  columns: srd_multiplier\n", "  columns: srd_multiplier\n  final_eps_control: 1\n", 1)
-    (tmp_path / "t.yaml").write_text(text)
+    text = (root / "paper" / "table1.yaml").read_text()
+    assert CONTROL_LINE in text
+    (tmp_path / "t.yaml").write_text(text.replace(CONTROL_LINE, "  final_eps_control: 1", 1))
     with pytest.raises(SpecError, match="render.final_eps_control: expected true or false, got 1"):
         load_spec(tmp_path / "t.yaml")

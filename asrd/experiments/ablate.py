@@ -240,7 +240,7 @@ def compare(found: Sequence[Source], baselines: Iterable[MemberRef], controls: d
 
 
 def _fmt(x: float, digits: int = 1) -> str:
-    return "nan" if math.isnan(x) else f"{x:.{digits}f}"
+    return "—" if math.isnan(x) else f"{x:.{digits}f}"
 
 
 def stats_text(stats: Stats | None, n_planned: int) -> str:
