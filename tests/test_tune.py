@@ -204,3 +204,35 @@ def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path)
     elsewhere = _cell(chosen, [80.0])
     elsewhere.cell["srd_multiplier"] = 2.0  # another setting is not compared
     assert row([elsewhere])[5:] == ["— (no campaign cell of this setting yet)", "—", "—", "**not in the grid**"]
+
+
+def _learned_rows(run_dir: Path) -> list[dict[str, float]]:
+    from asrd import runs
+
+    return [{k: v for k, v in r.items() if k not in ("steps_per_s", "wall_time_s")} for r in runs.read_metrics(run_dir)]
+
+
+def test_a_tuning_killed_after_a_rung_resumes_to_the_same_result(tmp_path: Path) -> None:
+    from asrd.trainer import open_run
+
+    longer = {**TINY, "steps": 12000, "checkpoint_every": 2}  # rounds of up to 1000 steps: rungs 3 k steps apart
+    plan = tune.TunePlan("drawbridge", "hac", (0.1, 0.5, 0.75), (0,), (0.4, 0.7), None, longer)
+    straight = tune.tune(plan, tmp_path / "straight")
+    # the same tuning, killed at the first checkpoint after its first rung (nothing after it is kept)
+    trainer = open_run(plan.config(), tmp_path / "killed" / tune.RUN)
+    tuner = tune.Tuner(plan, trainer)
+    while True:
+        tuner.apply_rungs()
+        if tuner.rungs and trainer.round % longer["checkpoint_every"] == 0:
+            break
+        trainer.run(stop_after_rounds=1)
+    assert len(tuner.rungs) == 1 and trainer.active_members(), "must stop between the two rungs"
+    del tuner, trainer
+    resumed = tune.tune(plan, tmp_path / "killed")
+    from asrd import runs
+
+    assert [start["round"] > 0 for start in runs.read_starts(tmp_path / "killed" / tune.RUN)] == [False, True]
+    assert resumed.chosen == straight.chosen and resumed.rungs == straight.rungs
+    assert resumed.agent_env_steps == straight.agent_env_steps
+    assert (tmp_path / "killed" / "tune.json").read_text() == (tmp_path / "straight" / "tune.json").read_text()
+    assert _learned_rows(tmp_path / "killed" / tune.RUN) == _learned_rows(tmp_path / "straight" / tune.RUN)
