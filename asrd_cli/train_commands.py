@@ -205,18 +205,30 @@ def register(app: typer.Typer) -> None:
         phases: Optional[int] = typer.Option(
             None, min=1, max=100, help="Instead: per member, N equal training phases (eval and train success, "
                                        "subgoals reached, steps per subgoal, ε, distance to the subgoal)."),
+        by_method: bool = typer.Option(
+            False, "--by-method", help="Instead: per method (all but the seed) across the finished run folders, "
+                                       "final success with its 95% CI and training speed."),
     ) -> None:
         """Per member: mean eval and train success over a window of env steps (default: the paper's last 10%)."""
         if out is not None:
             check_output_file(out, "--out")
         if phases is not None and (from_step is not None or to_step is not None):
             fail("--phases: the phases span the whole run; leave out --from-step and --to-step")
-        lines = ["| run | member | seed | quantile | window (env steps) | evaluations | mean eval success | mean train success |",
-                 "|---|---|---|---|---|---|---|---|"] if phases is None else []
+        if by_method and (phases is not None or from_step is not None or to_step is not None):
+            fail("--by-method: it reads the paper's final window of finished runs; leave out --phases, "
+                 "--from-step and --to-step")
         for run_dir in run_dirs:
             if not runs.is_run_folder(run_dir):
                 fail(f"run_dirs: {run_dir} is not a run folder (no config.yaml)")
             runs.check_run_folder(run_dir)
+        if by_method:
+            from asrd.experiments import methods
+
+            _echo_and_write(methods.markdown(methods.collect(run_dirs)), out)
+            return
+        lines = ["| run | member | seed | quantile | window (env steps) | evaluations | mean eval success | mean train success |",
+                 "|---|---|---|---|---|---|---|---|"] if phases is None else []
+        for run_dir in run_dirs:
             config = runs.read_config(run_dir)
             if phases is not None:
                 lines += _phase_tables(run_dir, config, phases)
@@ -230,11 +242,14 @@ def register(app: typer.Typer) -> None:
                 tr = runs.window_means(rows, i, lo, hi, "train_success")
                 lines.append(f"| {run_dir.name} | {i} | {member['seed']} | {member['quantile']} | {lo:,.0f}–{hi:,.0f} | "
                              f"{n} | {ev:.3f} | {tr:.3f} |")
-        text = "\n".join(lines) + "\n"
-        typer.echo(text)
-        if out is not None:
-            out.parent.mkdir(parents=True, exist_ok=True)
-            runs.atomic_write_text(out, text)
+        _echo_and_write("\n".join(lines) + "\n", out)
+
+
+def _echo_and_write(text: str, out: Path | None) -> None:
+    typer.echo(text)
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        runs.atomic_write_text(out, text)
 
 
 def _phase_tables(run_dir: Path, config: dict[str, Any], phases: int) -> list[str]:

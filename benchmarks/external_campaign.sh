@@ -48,7 +48,7 @@ flat() {  # flat ENV SEED STEPS NAME
 wait
 
 for env in pointmaze antmaze; do
-    "$asrd" summarize "$out"/runs/$env-* --out "$out/$env-final.md"
+    "$asrd" summarize "$out"/runs/$env-* --by-method --out "$out/$env-final.md"
     "$asrd" plot curves "$out"/runs/$env-* --panels none --title "$env: eval success vs env steps" \
         --out "$out/$env-curves-steps.png"
     "$asrd" plot curves "$out"/runs/$env-* --panels none --x wall_time_s --title "$env: eval success vs wall-clock" \

@@ -97,3 +97,43 @@ def test_summarize_by_phases_reads_the_metrics_and_the_subgoal_record(tmp_path: 
     assert "| 500–1,000 | 0.0 (1) | 25.0 | 0.0 | 250.0 | 5.00 | -1.0 |" in result.output
     both = CliRunner().invoke(app, ["summarize", str(tmp_path), "--phases", "2", "--from-step", "10"])
     assert both.exit_code != 0 and "--phases" in both.output and "Traceback" not in both.output
+
+
+def _finished_folder(path: Path, members: list[dict], finals: list[float], wall: float, cpu: float) -> Path:
+    from asrd import runs
+
+    cfg = resolve("drawbridge", "hac", {"steps": 1000}, members)
+    runs.write_config(path, cfg.to_dict())
+    rows = [{"member": m, "round": 1, "env_steps": 1000, "train_episodes": 1, "eval_success": finals[m],
+             "train_success": 0.0, "eval_return": -1.0, "n_subgoals": 5.0, "mean_subgoal_distance": 0.1,
+             "steps_per_s": 1.0, "wall_time_s": 1.0, "eps_0": 0.1, "eps_1": 0.05, "eps_2": 0.2}
+            for m in range(len(members))]
+    runs.write_metrics(path, rows, 3)
+    runs.write_summary(path, {"env": "drawbridge", "algo": "hac", "steps": 1000, "final_success": finals,
+                              "members": members, "env_steps": [1000] * len(members),
+                              "member_status": [{"status": "finished"}] * len(members),
+                              "wall_time_s": wall, "cpu_time_s": cpu, "peak_rss_mb": 100.0})
+    runs.mark_done(path)
+    return path
+
+
+def test_summarize_by_method_groups_the_seeds_of_several_folders(tmp_path: Path) -> None:
+    both = _finished_folder(tmp_path / "both", [{"seed": 0, "quantile": 0.1}, {"seed": 1}], [0.5, 1.0], 4.0, 2.0)
+    alone = _finished_folder(tmp_path / "alone", [{"seed": 2}], [0.0], 1.0, 1.0)
+    result = CliRunner().invoke(app, ["summarize", str(both), str(alone), "--by-method", "--out", str(tmp_path / "m.md")])
+    assert result.exit_code == 0, result.output
+    rows = {r[0]: r for r in ([c.strip() for c in ln.strip("|").split("|")]
+                              for ln in (tmp_path / "m.md").read_text().splitlines() if ln.startswith("| Drawbridge"))}
+    assert set(rows) == {"Drawbridge HAC ASRD q = 0.1, N 1000", "Drawbridge HAC fixed SRD"}
+    asrd, fixed = rows["Drawbridge HAC ASRD q = 0.1, N 1000"], rows["Drawbridge HAC fixed SRD"]
+    assert asrd[1:4] == ["0", "50.0 ± 0.0", "—"] and asrd[4:6] == ["500", "1,000"]  # 2000 steps in 4 s, 2 CPU s
+    assert fixed[1:3] == ["1, 2", "50.0 ± 50.0"] and fixed[6] == "alone, both"
+    assert fixed[4:6] == ["600", "1,000"]  # both folders: 3000 agent-env-steps in 5 s, 3 CPU s
+    (tmp_path / "unfinished").mkdir()
+    _finished_folder(tmp_path / "unfinished", [{"seed": 5}], [1.0], 1.0, 1.0)
+    (tmp_path / "unfinished" / "DONE").unlink()
+    bad = CliRunner().invoke(app, ["summarize", str(both), str(tmp_path / "unfinished"), "--by-method"])
+    assert bad.exit_code != 0 and "Traceback" not in bad.output
+    assert bad.output.strip().splitlines()[-1].startswith(f"error: {tmp_path / 'unfinished'}: unfinished (no DONE)")
+    mixed = CliRunner().invoke(app, ["summarize", str(both), "--by-method", "--phases", "2"])
+    assert mixed.exit_code != 0 and mixed.output.startswith("error: --by-method")

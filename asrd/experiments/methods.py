@@ -1,0 +1,97 @@
+"""Final success and training speed per method, over any run folders (``asrd summarize --by-method``).
+
+A method is what a member is trained with apart from its seed: env, algorithm, quantile order,
+SRD multiplier, window and goal tolerance. Its members may sit in one run folder (asrd's batched
+members) or in several (one folder per seed, as the flat baseline writes them). Per method: the
+paper's metric over its seeds (mean ± population std and the 95 % bootstrap CI of the mean) and
+how fast its runs trained, as agent-env-steps per second of wall-clock and of CPU time, from the
+run folders' ``summary.json``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Sequence
+
+from asrd import runs
+from asrd.experiments import aggregate
+from asrd.experiments.tables import show
+
+METHOD_FIELDS = ("quantile", "srd_multiplier", "window", "goal_tolerance_scale")
+
+
+@dataclass
+class Method:
+    env: str
+    algo: str
+    fields: tuple[Any, ...]
+    seeds: list[int] = field(default_factory=list)
+    finals: list[float] = field(default_factory=list)  # percent, per seed
+    run_dirs: set[Path] = field(default_factory=set)
+
+    def label(self) -> str:
+        quantile, multiplier, window, tolerance = self.fields
+        parts = [show("env", self.env), show("algo", self.algo)]
+        if self.algo in ("hac", "hits"):
+            parts.append("fixed SRD" if quantile is None else f"ASRD q = {quantile:g}, N {window}")
+            if multiplier not in (None, 1, 1.0):
+                parts.append(f"m {multiplier:g}")
+        if tolerance not in (None, 1, 1.0):
+            parts.append(f"tol ×{tolerance:g}")
+        return " ".join(parts)
+
+
+def _key(value: Any) -> Any:
+    return tuple(value) if isinstance(value, list) else value
+
+
+def collect(run_dirs: Sequence[Path]) -> list[Method]:
+    """The methods of the finished members of these run folders, in the order first met."""
+    methods: dict[tuple[Any, ...], Method] = {}
+    for run_dir in map(Path, run_dirs):
+        if not runs.is_done(run_dir):
+            raise runs.RunFolderError(run_dir, "unfinished (no DONE): a method's final success needs its runs ended")
+        config = runs.read_config(run_dir)
+        summary = runs.read_summary(run_dir)
+        for i, member in enumerate(config["members"]):
+            fields = tuple(_key(member.get(f)) for f in METHOD_FIELDS)
+            key = (config["env"], config["algo"], fields)
+            method = methods.setdefault(key, Method(config["env"], config["algo"], fields))
+            value = summary["final_success"][i]
+            method.run_dirs.add(run_dir)
+            if value is not None:
+                method.seeds.append(int(member["seed"]))
+                method.finals.append(100.0 * float(value))
+    return list(methods.values())
+
+
+def speed(run_dirs: set[Path]) -> tuple[float, float]:
+    """(agent-env-steps per wall-clock second, per CPU second) of these run folders together."""
+    steps = wall = cpu = 0.0
+    for run_dir in run_dirs:
+        summary = runs.read_summary(run_dir)
+        steps += float(sum(summary.get("env_steps") or []))
+        wall += float(summary.get("wall_time_s") or 0.0)
+        cpu += float(summary.get("cpu_time_s") or 0.0)
+    return (steps / wall if wall else math.nan, steps / cpu if cpu else math.nan)
+
+
+def _rate(x: float) -> str:
+    return "—" if math.isnan(x) else f"{x:,.0f}"
+
+
+def markdown(methods: Sequence[Method]) -> str:
+    lines = ["Final success: mean eval success over the evaluations in the last 10 % of each member's training "
+             "steps, in %, mean ± std over seeds and the 95 % bootstrap CI of the mean. Speed: agent-env-steps "
+             "per second of the runs' wall-clock and CPU time (evaluations and checkpoints included).", "",
+             "| method | seeds | final success | 95 % CI | agent-env-steps/s (wall) | per CPU s | run folders |",
+             "|---|---|---|---|---|---|---|"]
+    for m in methods:
+        stats = aggregate.summarise(m.finals, m.seeds)
+        wall, cpu = speed(m.run_dirs)
+        ci = "—" if stats.n < 2 else f"[{stats.ci_low:.1f}, {stats.ci_high:.1f}]"
+        lines.append(f"| {m.label()} | {', '.join(map(str, m.seeds)) or 'none finished'} | {stats.text()} | {ci} | "
+                     f"{_rate(wall)} | {_rate(cpu)} | {', '.join(sorted(p.name for p in m.run_dirs))} |")
+    return "\n".join(lines) + "\n"
