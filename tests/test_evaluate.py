@@ -129,6 +129,9 @@ def test_summarize_by_method_groups_the_seeds_of_several_folders(tmp_path: Path)
     assert asrd[1:4] == ["0", "50.0 ± 0.0", "—"] and asrd[4:6] == ["500", "1,000"]  # 2000 steps in 4 s, 2 CPU s
     assert fixed[1:3] == ["1, 2", "50.0 ± 50.0"] and fixed[6] == "alone, both"
     assert fixed[4:6] == ["600", "1,000"]  # both folders: 3000 agent-env-steps in 5 s, 3 CPU s
+    per_group = _finished_folder(tmp_path / "per-group", [{"seed": 0, "quantile": [0.1, 0.2, 0.3]}], [1.0], 1.0, 1.0)
+    labels = CliRunner().invoke(app, ["summarize", str(per_group), "--by-method"])
+    assert "| Drawbridge HAC ASRD q = 0.1, 0.2, 0.3, N 1000 | 0 | 100.0 ± 0.0 |" in labels.output, labels.output
     (tmp_path / "unfinished").mkdir()
     _finished_folder(tmp_path / "unfinished", [{"seed": 5}], [1.0], 1.0, 1.0)
     (tmp_path / "unfinished" / "DONE").unlink()

@@ -35,7 +35,11 @@ class Method:
         quantile, multiplier, window, tolerance = self.fields
         parts = [show("env", self.env), show("algo", self.algo)]
         if self.algo in ("hac", "hits"):
-            parts.append("fixed SRD" if quantile is None else f"ASRD q = {quantile:g}, N {window}")
+            if quantile is None:
+                parts.append("fixed SRD")
+            else:
+                orders = ", ".join(f"{q:g}" for q in quantile) if isinstance(quantile, tuple) else f"{quantile:g}"
+                parts.append(f"ASRD q = {orders}, N {window}")
             if multiplier not in (None, 1, 1.0):
                 parts.append(f"m {multiplier:g}")
         if tolerance not in (None, 1, 1.0):
