@@ -365,7 +365,7 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
     lines = ["## q without a grid", "",
              "Beyond the paper. `asrd tune-q` chooses q by successive halving over candidate orders (every "
              "candidate × seed a member of one process; at each rung the worse half stops, at the last only the "
-             "best goes on). Criterion, fixed before the tunings ran: the choice **agrees** with the grid when "
+             "best goes on). Criterion, fixed before the result of any tuning was seen: the choice **agrees** with the grid when "
              "the campaign's mean for the chosen q lies inside the 95 % CI of the campaign's best ASRD cell (the "
              "one with the highest mean) of the same setting, it is **worse** when it lies below, and **not in "
              "the grid** when the campaign did not run the chosen q. Compute: agent-env-steps of the tuning "
