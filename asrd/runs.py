@@ -134,7 +134,7 @@ def read_json(path: Path) -> Any:
     try:
         return json.loads(read_text(path))
     except json.JSONDecodeError as err:
-        raise RunFolderError(path, f"truncated or garbled: not valid JSON ({err.msg}, line {err.lineno} "
+        raise RunFolderError(path, f"truncated or garbled: not valid JSON ({err.msg}: line {err.lineno}, "
                                    f"column {err.colno})") from None
 
 

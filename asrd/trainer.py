@@ -16,11 +16,13 @@ every ``test_frequency`` episodes, an evaluation.
 
 from __future__ import annotations
 
+import pickle
 import platform
 import resource
 import subprocess
 import sys
 import time
+import zipfile
 from importlib import metadata
 from pathlib import Path
 from typing import Any, Callable
@@ -47,6 +49,8 @@ class CheckpointError(RuntimeError):
 
 
 CHECKPOINT_LAYOUT = 2
+# what torch.load raises for a truncated or garbled file: a torn zip archive, a broken pickle
+_UNREADABLE = (RuntimeError, EOFError, OSError, pickle.UnpicklingError, zipfile.BadZipFile)
 _FIRST_LAYOUT_MEMBER_LISTS = ("window_train", "finished_eval", "last_eval_wall", "last_eval_steps")
 
 
@@ -373,10 +377,9 @@ class Trainer:
         refs = runs.list_checkpoints(self.run_dir)
         for ref in refs:
             try:
-                state = torch.load(ref.path, weights_only=False)
-                self.load_state_dict(state)
-            except Exception as exc:  # a truncated or corrupt file
-                warn(f"checkpoint {ref.path.name} is corrupt ({type(exc).__name__}); trying the previous one")
+                self.load_state_dict(read_checkpoint(ref.path))
+            except CheckpointError as exc:  # any other error is a bug and keeps its traceback
+                warn(f"checkpoint {ref.path.name} is corrupt ({exc}); trying the previous one")
                 continue
             runs.drop_subgoal_parts_after(self.run_dir, self.round)
             self.last_checkpoint = ref.round_index
@@ -384,6 +387,17 @@ class Trainer:
         if refs:
             raise CheckpointError(f"checkpoints: no readable checkpoint in {self.run_dir / 'checkpoints'}")
         return False
+
+
+def read_checkpoint(path: Path) -> dict[str, Any]:
+    """A checkpoint's trainer state; CheckpointError where the file is truncated, garbled or not a state."""
+    try:
+        state = torch.load(path, weights_only=False)
+    except _UNREADABLE as exc:
+        raise CheckpointError(f"{type(exc).__name__}: {exc}") from exc
+    if not isinstance(state, dict) or "round" not in state:
+        raise CheckpointError("not a trainer state")
+    return state
 
 
 def _json_safe(value: Any) -> Any:

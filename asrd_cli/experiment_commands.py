@@ -60,7 +60,7 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
         t.add_column(col)
     for p, peak in zip(plan.processes, peaks):
         axes = []
-        for axis in ("seed", "quantile", "srd_multiplier", "window", "goal_tolerance_scale"):
+        for axis in ("seed",) + MEMBER_AXES:
             vals = sorted({repr(r.member[axis]) for r in p.runs})
             if len(vals) > 1 or axis != "seed":
                 axes.append(f"{axis}={','.join(vals)}")
@@ -69,12 +69,11 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
     out_console.print(t)
     if list_runs:
         rt = Table(title="runs")
-        for col in ("run id", "env", "algo", "seed", "quantile", "srd_multiplier", "window", "goal_tol_scale", "steps"):
+        for col in ("run id", "env", "algo", "seed") + MEMBER_AXES + ("steps",):
             rt.add_column(col)
         for r in plan.runs:
-            m = r.member
-            rt.add_row(r.run_id, r.env, r.algo, str(r.seed), str(m["quantile"]), f"{m['srd_multiplier']:g}",
-                       str(m["window"]), f"{m['goal_tolerance_scale']:g}", _fmt_steps(r.steps))
+            values = [f"{v:g}" if isinstance(v, float) else str(v) for v in (r.member[a] for a in MEMBER_AXES)]
+            rt.add_row(r.run_id, r.env, r.algo, str(r.seed), *values, _fmt_steps(r.steps))
         out_console.print(rt)
     bt = Table(title="cost per budget")
     for col in ("budget", "runs", "processes", "agent-env-steps", "what it changes"):

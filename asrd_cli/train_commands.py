@@ -151,12 +151,15 @@ def register(app: typer.Typer) -> None:
             for hook in hooks:
                 hook(info)
 
+        def warn(message: str) -> None:  # one line per warning, also where the output is piped
+            console.print(message, soft_wrap=True)
+
         configure_training_process()
         if view is None:
-            run_training(cfg, run_dir, progress, warn=console.print)
+            run_training(cfg, run_dir, progress, warn=warn)
         else:
             with view.live:
-                run_training(cfg, run_dir, progress, warn=console.print)
+                run_training(cfg, run_dir, progress, warn=warn)
         summary = runs.read_summary(run_dir)
         console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
         stopped = [s["message"] for s in summary.get("member_status", []) if s["status"] == "stopped"]

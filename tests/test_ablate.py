@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from asrd import runs
 from asrd.config import ConfigError, resolve
-from asrd.experiments import ablate, grid, reproduce
+from asrd.experiments import ablate, claims, grid, reproduce
 from asrd.experiments.aggregate import discover
 from asrd.experiments.spec import SpecError, load_spec
 from asrd.trainer import Trainer, train
@@ -115,7 +115,12 @@ def test_ablate_trains_the_controls_and_writes_the_table(source: Path, tmp_path:
     cells = [c.strip() for c in rows[0].strip("|").split("|")]
     control = discover([same_length / ablate.SWEEP])[0]
     assert cells[4].startswith(f"{100 * control.final_success():.1f} ± 0.0")
-    assert cells[6] in ("**yes**", "**not shown**", "**no**") and float(cells[5]) <= 1.0
+    asrd_pct, control_pct = 100 * asrd_ref.final_success(), 100 * control.final_success()
+    assert cells[3].startswith(f"{asrd_pct:.1f} ± 0.0")
+    p = claims.permutation_p(np.array([asrd_pct]), np.array([control_pct]))
+    assert cells[5] == f"{p:.3f}"
+    # one seed each: p is 0.5 at best, so a higher ASRD mean is "not shown", an equal or lower one "no"
+    assert cells[6] == ("**not shown**" if asrd_pct > control_pct else "**no**")
     assert report.final_eps_section([block], [], 0.05)[-2].startswith("| not run")
 
 

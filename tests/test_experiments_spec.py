@@ -200,6 +200,24 @@ def test_dry_run_prints_grid_and_costs(tmp_path: Path) -> None:
         assert budget in result.output
 
 
+
+def test_dry_run_lists_each_run_with_its_member_axes(tmp_path: Path) -> None:
+    result = CliRunner(env={"COLUMNS": "250"}).invoke(
+        app, ["sweep", str(PAPER / "table1.yaml"), "-b", "drawbridge-hac-m1", "--dry-run", "--list-runs",
+              "--out", str(tmp_path / "s")])
+    assert result.exit_code == 0, result.output
+    spec = load_spec(paper_dir() / "table1.yaml")
+    plan = grid.expand(spec, spec.budget("drawbridge-hac-m1"))
+    header = next(line for line in result.output.splitlines() if "run id" in line)
+    for axis in ("seed", "quantile", "srd_multiplier", "window", "goal_tolerance_scale", "steps"):
+        assert axis in header
+    for r in plan.runs:
+        row = next(line for line in result.output.splitlines() if r.run_id in line and "│" in line)
+        cells = [c.strip() for c in row.split("│")[1:-1]]
+        q = r.member["quantile"]
+        assert cells[3:8] == [str(r.seed), "None" if q is None else f"{q:g}", "1", "1000", "1"], row
+
+
 def test_budget_can_restrict_env_and_algo() -> None:
     spec = load_spec(paper_dir() / "table1.yaml")
     plan = grid.expand(spec, spec.budget("drawbridge-hac-m1"))

@@ -207,7 +207,8 @@ def test_flat_baseline_writes_a_run_folder_that_summarize_and_plot_read(tmp_path
         mine = [r for r in rows if r["member"] == member]
         # every 2nd training episode of 20 steps (at 40 env steps), then once when the budget ends mid-episode
         assert [r["env_steps"] for r in mine] == [40, 70] and [r["train_episodes"] for r in mine] == [2, 4]
-        assert all(np.isnan(r["n_subgoals"]) and 0 <= r["eval_success"] <= 1 for r in mine)
+        # a flat agent has no subgoals; success is a share of the 2 deterministic evaluation episodes
+        assert all(np.isnan(r["n_subgoals"]) and r["eval_success"] in (0.0, 0.5, 1.0) for r in mine)
     assert list(rows[0]) == list(runs.METRIC_COLUMNS) and runs.is_done(out)
     assert len(runs.read_summary(out)["final_success"]) == 2
     summary = asrd("summarize", str(out))

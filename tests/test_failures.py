@@ -8,7 +8,6 @@ hundred env steps); every case corrupts a copy of one of them.
 
 from __future__ import annotations
 
-import os
 import shutil
 import subprocess
 import sys
@@ -25,6 +24,7 @@ from asrd.experiments import grid, store
 from asrd.experiments.spec import load_spec
 from asrd_cli.errors import one_line_errors
 from asrd_cli.main import app
+from lock_waiters import waiting_on
 
 ROOT = Path(__file__).resolve().parents[1]
 ASRD = [sys.executable, "-m", "asrd_cli.main"]
@@ -169,6 +169,15 @@ SWEEP_CORRUPTIONS: dict[str, tuple[Callable[[Path], Path], str]] = {
                          "missing, but the process folder holds files"),
     "sweep-json-truncated": (lambda s: _truncate(s / "sweep.json"), "not valid JSON"),
 }
+
+
+def test_a_json_record_that_is_not_json_names_where_it_breaks(tmp_path: Path) -> None:
+    path = tmp_path / "summary.json"
+    path.write_text('{"final_success": [0.5],\n "member_status": "stop')
+    with pytest.raises(runs.RunFolderError) as info:
+        runs.read_json(path)
+    assert str(info.value) == (f"{path}: truncated or garbled: not valid JSON "
+                               "(Unterminated string starting at: line 2, column 19)")
 
 
 def test_the_trained_folders_read_back(trained_run: Path, trained_sweep: tuple[Path, Path]) -> None:
@@ -423,13 +432,7 @@ def test_every_command_has_the_one_line_path() -> None:
 
 # ----------------------------------------------------------------------------- two sweeps at once
 
-def _blocked_on(lock: Path) -> int:
-    """Processes waiting for the flock on ``lock`` (Linux /proc/locks marks waiters with '->')."""
-    st = os.stat(lock)
-    key = f"{os.major(st.st_dev):02x}:{os.minor(st.st_dev):02x}:{st.st_ino}"
-    return sum(1 for line in Path("/proc/locks").read_text().splitlines() if "->" in line and key in line.split())
-
-
+@pytest.mark.slow
 def test_two_sweeps_started_at_once_train_every_run_once(tmp_path: Path) -> None:
     spec_path = tmp_path / "race.yaml"
     spec_path.write_text(RACE_SPEC)
@@ -443,10 +446,10 @@ def test_two_sweeps_started_at_once_train_every_run_once(tmp_path: Path) -> None
         sweeps = [subprocess.Popen(c, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
                   for c in commands]
         deadline = time.time() + 120
-        while _blocked_on(out / store.LOCK) < 2 and time.time() < deadline:
+        while waiting_on(out / store.LOCK) < 2 and time.time() < deadline:
             assert all(s.poll() is None for s in sweeps), [s.communicate() for s in sweeps]
             time.sleep(0.05)
-        assert _blocked_on(out / store.LOCK) == 2
+        assert waiting_on(out / store.LOCK) == 2
     outputs = [s.communicate(timeout=600) for s in sweeps]
     assert [s.returncode for s in sweeps] == [0, 0], outputs
 

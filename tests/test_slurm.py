@@ -31,6 +31,7 @@ from asrd.experiments.backends import process_config
 from asrd.experiments.store import read_manifest
 from asrd.experiments.slurm import JOB_FILE, SlurmBackend, queued_jobs, recorded_job
 from asrd.experiments.spec import load_spec
+from lock_waiters import waiting_on
 
 ROOT = Path(__file__).resolve().parents[1]
 ASRD = [sys.executable, "-m", "asrd_cli.main"]
@@ -49,6 +50,7 @@ budgets:
   tiny3: {steps: 3000, members_per_process: 1, restrict: {algo: [hac]}}
 """
 HOLD = ["--slurm-param", "slurm_additional_parameters={hold: true}"]
+pytestmark = pytest.mark.slow  # every test trains through real Slurm jobs
 
 
 @pytest.fixture(scope="session")
@@ -174,12 +176,17 @@ def test_killed_driver_rerun_watches_its_queued_and_running_jobs(slurm: None, tm
 
 def test_two_drivers_at_once_submit_once(slurm: None, tmp_path: Path) -> None:
     spec_path, out = _spec(tmp_path), tmp_path / "sweep"
+    out.mkdir()
     logs = [tmp_path / f"driver{i}.log" for i in range(2)]
     drivers = []
-    for log in logs:
-        with log.open("w") as err:
-            drivers.append(subprocess.Popen(_sweep_cmd(spec_path, "tiny", out, "-j", "2"), cwd=ROOT,
-                                            stdout=subprocess.DEVNULL, stderr=err))
+    with store.locked(out / store.LOCK):  # hold both at the sweep lock, then let them in together
+        for log in logs:
+            with log.open("w") as err:
+                drivers.append(subprocess.Popen(_sweep_cmd(spec_path, "tiny", out, "-j", "2"), cwd=ROOT,
+                                                stdout=subprocess.DEVNULL, stderr=err))
+        _until(lambda: waiting_on(out / store.LOCK) == 2 or any(d.poll() is not None for d in drivers),
+               "both drivers to wait for the sweep lock")
+        assert waiting_on(out / store.LOCK) == 2, [log.read_text() for log in logs]
     codes = [d.wait(timeout=600) for d in drivers]
     texts = [log.read_text() for log in logs]
     assert codes == [0, 0], texts

@@ -155,6 +155,28 @@ def test_corrupt_latest_checkpoint_falls_back_to_previous(tmp_path: Path) -> Non
     assert len(warnings) == 1 and latest.path.name in warnings[0] and "corrupt" in warnings[0]
 
 
+
+def test_a_checkpoint_that_is_not_a_state_is_skipped_and_a_bug_in_loading_is_not(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    cfg = resolve("drawbridge", "hac", {**SMALL, "steps": 4000}, [{"seed": 1}])
+    trainer = Trainer(cfg, tmp_path)
+    runs.write_config(tmp_path, cfg.to_dict())
+    trainer.run(stop_after_rounds=4)
+    latest, previous = runs.list_checkpoints(tmp_path)[:2]
+    torch.save([1, 2, 3], latest.path)  # a readable file that holds no trainer state
+    warnings: list[str] = []
+    fresh = Trainer(cfg, tmp_path)
+    assert fresh.load_latest_checkpoint(warnings.append) and fresh.round == previous.round_index
+    assert warnings == [f"checkpoint {latest.path.name} is corrupt (not a trainer state); trying the previous one"]
+
+    def broken(self: Trainer, state: dict) -> None:
+        raise AttributeError("a bug in loading")
+
+    monkeypatch.setattr(Trainer, "load_state_dict", broken)
+    with pytest.raises(AttributeError, match="a bug in loading"):
+        Trainer(cfg, tmp_path).load_latest_checkpoint(warnings.append)
+
+
 def test_run_folder_is_self_describing(tmp_path: Path) -> None:
     cfg = resolve("drawbridge", "hac", SMALL, [{"seed": 1, "quantile": 0.1, "window": 3}])
     train(cfg, tmp_path)

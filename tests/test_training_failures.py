@@ -90,6 +90,9 @@ def test_cli_train_with_a_diverging_learning_rate_names_each_member_in_one_line(
     assert errors == ["error: " + "; ".join(s["message"] for s in statuses) + f" (see {tmp_path / 'summary.json'})"]
     for i, s in enumerate(statuses):
         assert s["message"].startswith(f"member {i} (seed {i}): non-finite low-level loss or parameters at env step ")
+        # the warning printed when the member stopped is one line, also where the output is not a terminal
+        warning = [ln for ln in result.output.splitlines() if ln.startswith(s["message"])]
+        assert len(warning) == 1 and warning[0].endswith("the other members go on"), result.output
     assert all(all_finite(ref.path) for ref in runs.list_checkpoints(tmp_path))
 
 

@@ -33,12 +33,12 @@ from asrd import runs as asrd_runs
 from asrd.experiments import grid, store
 from asrd.experiments.aggregate import CellResult, MemberRef, Stats, discover, summarise
 from asrd.experiments.backends import LocalBackend, Outcome
-from asrd.experiments.budgets import MEMBER_AXES, Budget
+from asrd.experiments.budgets import AXES, MEMBER_AXES, Budget
 from asrd.experiments.claims import permutation_p
 from asrd.experiments.tables import show
 from asrd.runs import RunFolderError
 
-CELL_AXES = ("env", "algo") + MEMBER_AXES
+CELL_AXES = AXES  # a control is matched to its ASRD cell on every grid axis
 BUDGET = Budget(name="final-eps", description="fixed-SRD controls at ASRD's final ε")
 TABLE_MD, TABLE_CSV, SWEEP = "final_eps.md", "final_eps.csv", "sweep"
 

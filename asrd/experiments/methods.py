@@ -17,9 +17,10 @@ from typing import Any, Sequence
 
 from asrd import runs
 from asrd.experiments import aggregate
+from asrd.experiments.budgets import MEMBER_AXES
 from asrd.experiments.tables import show
 
-METHOD_FIELDS = ("quantile", "srd_multiplier", "window", "goal_tolerance_scale")
+METHOD_FIELDS = MEMBER_AXES  # what tells two methods of one env and algorithm apart
 
 
 @dataclass

@@ -21,6 +21,7 @@ from asrd import runs as asrd_runs
 from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, cost, diagnose, grid, store
 from asrd.experiments import tune as tune_mod
 from asrd.experiments.aggregate import CellResult, MemberRef
+from asrd.experiments.budgets import AXES
 from asrd.experiments.spec import Spec
 from asrd.experiments.tables import show
 
@@ -39,7 +40,7 @@ def _mean_std(values: Sequence[float]) -> str:
 
 def cell_label(spec: Spec, cell: dict[str, Any]) -> str:
     """The cell's varying axes, as the paper prints them."""
-    axes = [a for a in ("env", "algo", "quantile", "srd_multiplier", "window", "goal_tolerance_scale")
+    axes = [a for a in AXES
             if len(spec.axis_values(a)) > 1 or a in ("env", "algo")]
     names = {"quantile": "q", "srd_multiplier": "m", "window": "N", "goal_tolerance_scale": "tol ×"}
     parts = []

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from asrd.experiments.aggregate import CellResult
+from asrd.experiments.budgets import AXES
 from asrd.experiments.grid import Plan
 from asrd.experiments.spec import Spec
 from asrd.runs import atomic_write_text
@@ -175,7 +176,7 @@ def seeds_csv(plan: Plan, results: list[CellResult]) -> str:
     """One row per seed behind every cell: the cell's axes, seed, final success (%), run folder."""
     buf = io.StringIO()
     w = csv.writer(buf)
-    axes = ["env", "algo", "quantile", "srd_multiplier", "window", "goal_tolerance_scale"]
+    axes = list(AXES)
     w.writerow(axes + ["seed", "final_success", "run_id", "run_dir", "member_index", "budget"])
     for r in results:
         for m in r.members:
