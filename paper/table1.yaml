@@ -94,6 +94,11 @@ budgets:
     steps_scale: 1.0
     restrict: {env: [pendulum], srd_multiplier: [1]}
     members_per_process: 5
+  pendulum-hac-m1:
+    description: "paper steps; Pendulum HAC, SRD multiplier 1 only, 5 seeds (the HAC half of pendulum-m1: the cells tune-q on Pendulum HAC is checked against)"
+    steps_scale: 1.0
+    restrict: {env: [pendulum], algo: [hac], srd_multiplier: [1]}
+    members_per_process: 5
   drawbridge-hits-m1:
     description: "paper steps; Drawbridge HiTS, SRD multiplier 1 only, first 3 seeds"
     steps_scale: 1.0

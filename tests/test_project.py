@@ -69,10 +69,14 @@ def test_campaign_scripts_parse(script: Path) -> None:
     assert checked.returncode == 0, checked.stderr
 
 
-def test_every_campaign_item_names_a_budget_of_its_spec() -> None:
+def test_every_campaign_item_and_beyond_sweep_names_a_budget_of_its_spec() -> None:
     from asrd.experiments.spec import load_spec
 
     items = re.findall(r"^item (\S+) (\S+)", (ROOT / "paper" / "campaign.sh").read_text(), re.MULTILINE)
     assert len(items) >= 5
     for artefact, budget in items:
         load_spec(ROOT / "paper" / f"{artefact}.yaml").budget(budget)  # a SpecError names a missing one
+    sweeps = re.findall(r"sweep paper/(\S+)\.yaml --budget (\S+)", (ROOT / "paper" / "beyond.sh").read_text())
+    assert sweeps
+    for artefact, budget in sweeps:
+        load_spec(ROOT / "paper" / f"{artefact}.yaml").budget(budget)
