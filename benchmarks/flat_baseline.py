@@ -52,11 +52,14 @@ class Member:
 
     def __init__(self, cfg, index: int, seed: int, settings: dict[str, Any]) -> None:
         from stable_baselines3 import SAC, HerReplayBuffer
+        from stable_baselines3.common.logger import Logger
 
         env_cls = envs.env_class(cfg.env, cfg.env_settings)
         self.cfg, self.index, self.seed = cfg, index, seed
         self.model = SAC("MultiInputPolicy", env_cls(), replay_buffer_class=HerReplayBuffer,
                          replay_buffer_kwargs=HER, seed=seed, device="cpu", verbose=0, **settings)
+        # a logger with no outputs: SB3's default one makes an empty folder in the temp dir per learn call
+        self.model.set_logger(Logger(folder=None, output_formats=[]))
         self.eval_env = env_cls()
         self.eval_seed: int | None = int(np.random.SeedSequence((seed, 1)).generate_state(1)[0] % 2**31)
         self.train_episodes = 0

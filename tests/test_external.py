@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import os
 import re
 import shlex
 import subprocess
@@ -197,8 +198,12 @@ def test_flat_baseline_writes_a_run_folder_that_summarize_and_plot_read(tmp_path
     out = tmp_path / "sac"
     cmd = [sys.executable, str(ROOT / "benchmarks" / "flat_baseline.py"), "--env-id", "goal_envs:PointGoal-v0",
            "--seeds", "3,4", "--steps", "70", "--set", "test_frequency=2", "--set", "n_test_episodes=2", "--out", str(out)]
-    done = subprocess.run(cmd, cwd=Path(__file__).parent, capture_output=True, text=True, timeout=600)
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    done = subprocess.run(cmd, cwd=Path(__file__).parent, capture_output=True, text=True, timeout=600,
+                          env={**os.environ, "TMPDIR": str(scratch)})
     assert done.returncode == 0, done.stderr
+    assert list(scratch.glob("SB3-*")) == []  # SB3's default logger would leave a folder per seed
     config = runs.read_config(out)
     assert config["algo"] == "sac_her" and [m["seed"] for m in config["members"]] == [3, 4]
     assert config["sac"]["learning_starts"] == 20 and config["steps"] == 70
