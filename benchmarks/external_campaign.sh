@@ -7,8 +7,8 @@
 # of one process, and SAC + HER, one process per seed. AntMaze_UMaze-v5: HiTS fixed vs ASRD (q = 0.1)
 # and SAC + HER, 3 seeds. Two lanes of one core each; a flat agent costs about 20x an asrd agent per
 # env step, so lane 1 runs the asrd runs and AntMaze's flat runs, lane 2 PointMaze's flat runs.
-# Every asrd run resumes where it stopped (rerun the script); a flat-baseline run that did not
-# finish starts again. Needs the extras: pip install -e '.[robotics,baselines]'.
+# Every run resumes where it stopped (rerun the script): an asrd run bit-identically, a flat-baseline
+# run from its last checkpoint (every 20k env steps). Needs the extras: pip install -e '.[robotics,baselines]'.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: benchmarks/external_campaign.sh OUT_DIR [POINTMAZE_STEPS] [ANTMAZE_STEPS]}

@@ -15,13 +15,24 @@ evaluation schedule of an asrd run, written as an asrd run folder.
 - The run folder has asrd's ``config.yaml`` (``algo: sac_her``), ``metrics.csv`` with
   ``METRIC_COLUMNS`` (NaN for the subgoal columns), ``summary.json`` and ``DONE``, so
   ``asrd summarize`` and ``asrd plot curves`` read it. Members (seeds) train one after another;
-  ``wall_time_s`` counts each member's own seconds. An unfinished folder is trained again from the start.
+  ``wall_time_s`` counts each member's own seconds.
+- A killed run resumes where it stopped: every ``--checkpoint-every`` env steps a member writes
+  ``checkpoints/member_<i>.pkl`` (SAC's parameters and optimisers, the replay buffer, its counters,
+  metric rows, the evaluation env's and the global random states). Training in chunks between
+  checkpoints is bit-identical to training in one go. A resumed member is not bit-identical to an
+  uninterrupted one: SB3 keeps no state of the training env, so the training episode in progress at
+  the checkpoint ends there (in the replay buffer, as a truncation, and in the episode count, as a
+  failed episode) and a new one starts from a reset seeded by the member's seed and env step.
 """
 
 from __future__ import annotations
 
+import io
 import math
+import pickle
+import random
 import time
+import warnings
 from importlib import metadata
 from pathlib import Path
 from typing import Any, Optional
@@ -39,6 +50,8 @@ from asrd_cli.train_commands import parse_seeds
 
 ALGO = "sac_her"
 HER = {"n_sampled_goal": 4, "goal_selection_strategy": "future"}
+CHECKPOINT_EVERY = 20_000
+CHECKPOINT_FORMAT = 1
 
 
 def sac_settings(steps: int, episode_length: int) -> dict[str, Any]:
@@ -47,31 +60,60 @@ def sac_settings(steps: int, episode_length: int) -> dict[str, Any]:
             "batch_size": 256, "tau": 0.005, "gamma": 0.99, "train_freq": 1, "gradient_steps": 1, "ent_coef": "auto"}
 
 
+def checkpoint_path(out: Path, index: int) -> Path:
+    return out / "checkpoints" / f"member_{index}.pkl"
+
+
+def read_checkpoint(path: Path) -> dict[str, Any] | None:
+    """A member's checkpoint, or None if it has none; ``RunFolderError`` if it cannot be read."""
+    if not path.exists():
+        return None
+    try:
+        state = pickle.loads(path.read_bytes())
+    except Exception as err:  # a torn or foreign file: pickle raises many kinds
+        raise runs.RunFolderError(path, f"truncated or garbled: not a flat-baseline checkpoint ({type(err).__name__})")
+    if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+        raise runs.RunFolderError(path, f"not a flat-baseline checkpoint of format {CHECKPOINT_FORMAT}")
+    return state
+
+
 class Member:
     """One seed: its SAC agent, evaluation env and metric rows, on asrd's evaluation schedule."""
 
-    def __init__(self, cfg, index: int, seed: int, settings: dict[str, Any]) -> None:
+    def __init__(self, cfg, index: int, seed: int, settings: dict[str, Any], checkpoint: Path) -> None:
         from stable_baselines3 import SAC, HerReplayBuffer
-        from stable_baselines3.common.logger import Logger
 
-        env_cls = envs.env_class(cfg.env, cfg.env_settings)
-        self.cfg, self.index, self.seed = cfg, index, seed
-        self.model = SAC("MultiInputPolicy", env_cls(), replay_buffer_class=HerReplayBuffer,
+        self.env_cls = envs.env_class(cfg.env, cfg.env_settings)
+        self.cfg, self.index, self.seed, self.checkpoint = cfg, index, seed, checkpoint
+        self.model = SAC("MultiInputPolicy", self.env_cls(), replay_buffer_class=HerReplayBuffer,
                          replay_buffer_kwargs=HER, seed=seed, device="cpu", verbose=0, **settings)
-        # a logger with no outputs: SB3's default one makes an empty folder in the temp dir per learn call
-        self.model.set_logger(Logger(folder=None, output_formats=[]))
-        self.eval_env = env_cls()
+        self._quiet_logger()
+        self.eval_env = self.env_cls()
         self.eval_seed: int | None = int(np.random.SeedSequence((seed, 1)).generate_state(1)[0] % 2**31)
         self.train_episodes = 0
         self.mid_episode = False
         self.window_train: list[bool] = []
         self.rows: list[dict[str, Any]] = []
-        self.start = time.perf_counter()
+        self.start, self.cpu_start = time.perf_counter(), time.process_time()
         self.last_wall, self.last_steps = 0.0, 0
+
+    def _quiet_logger(self) -> None:
+        """A logger with no outputs: SB3's default one makes an empty folder in the temp dir per learn call."""
+        from stable_baselines3.common.logger import Logger
+
+        self.model.set_logger(Logger(folder=None, output_formats=[]))
+
+    @property
+    def wall_s(self) -> float:
+        return time.perf_counter() - self.start
+
+    @property
+    def cpu_s(self) -> float:
+        return time.process_time() - self.cpu_start
 
     def evaluate(self) -> None:
         results = [self._episode() for _ in range(self.cfg.n_test_episodes)]
-        wall, steps = time.perf_counter() - self.start, self.model.num_timesteps
+        wall, steps = self.wall_s, self.model.num_timesteps
         nan = float("nan")
         self.rows.append({
             "member": self.index, "round": self.train_episodes, "env_steps": steps,
@@ -93,7 +135,8 @@ class Member:
             success, ret, done = success or bool(info["is_success"]), ret + float(reward), terminated or truncated
         return success, ret
 
-    def train(self, on_eval) -> None:
+    def train(self, on_eval, checkpoint_every: int) -> None:
+        """Train to the budget in chunks of ``checkpoint_every`` env steps, writing a checkpoint after each."""
         from stable_baselines3.common.callbacks import BaseCallback
 
         member = self
@@ -109,16 +152,63 @@ class Member:
                         on_eval()
                 return True
 
-        self.model.learn(self.cfg.steps, callback=Schedule())
+        while self.model.num_timesteps < self.cfg.steps:
+            chunk = min(checkpoint_every, self.cfg.steps - self.model.num_timesteps)
+            self.model.learn(chunk, callback=Schedule(), reset_num_timesteps=False)
+            if self.model.num_timesteps < self.cfg.steps:
+                self.save()
         if self.mid_episode:
             self.train_episodes += 1  # the episode the budget cut short
             self.window_train.append(False)
         if not self.rows or self.rows[-1]["env_steps"] != self.cfg.steps:
             self.evaluate()
 
+    def save(self) -> None:
+        """Write the member's checkpoint (atomically: a kill leaves the previous one intact)."""
+        model_zip = io.BytesIO()
+        self.model.save(model_zip)
+        state = {
+            "format": CHECKPOINT_FORMAT, "env_steps": self.model.num_timesteps, "model_zip": model_zip.getvalue(),
+            "replay_buffer": self.model.replay_buffer, "train_episodes": self.train_episodes,
+            "mid_episode": self.mid_episode, "window_train": self.window_train, "rows": self.rows,
+            "eval_seed": self.eval_seed, "eval_rng": self.eval_env.unwrapped.np_random.bit_generator.state,
+            "wall_s": self.wall_s, "cpu_s": self.cpu_s, "last_wall": self.last_wall, "last_steps": self.last_steps,
+            "rng": {"numpy": np.random.get_state(), "torch": torch.get_rng_state(), "python": random.getstate()},
+        }
+        runs.atomic_write_bytes(self.checkpoint, pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL))
 
-def run(env_id: str, seeds: list[int], out: Path, steps: int | None, overrides: dict[str, Any]) -> dict[str, Any]:
-    """Train every seed into ``out``; returns the summary (also written to ``out/summary.json``)."""
+    def restore(self, state: dict[str, Any]) -> None:
+        """Continue from a checkpoint: the model, buffer, counters and random states it holds."""
+        from stable_baselines3 import SAC
+
+        self.model = SAC.load(io.BytesIO(state["model_zip"]), env=self.env_cls(), device="cpu")
+        self._quiet_logger()
+        buffer = state["replay_buffer"]
+        buffer.set_env(self.model.get_env())
+        if state["mid_episode"]:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # SB3 warns that it truncates the episode: we mean it to
+                buffer.truncate_last_trajectory()
+            state["train_episodes"] += 1  # the episode in progress ends here, unfinished
+            state["window_train"].append(False)
+        self.model.replay_buffer = buffer
+        self.model._last_obs = None  # the next learn call resets the training env ...
+        self.model.get_env().seed(int(np.random.SeedSequence((self.seed, 2, state["env_steps"])).generate_state(1)[0]
+                                      % 2**31))  # ... from a seed of the member and the step
+        self.eval_env.unwrapped.np_random.bit_generator.state = state["eval_rng"]
+        self.eval_seed, self.train_episodes = state["eval_seed"], state["train_episodes"]
+        self.mid_episode, self.window_train, self.rows = False, state["window_train"], state["rows"]
+        self.start, self.cpu_start = time.perf_counter() - state["wall_s"], time.process_time() - state["cpu_s"]
+        self.last_wall, self.last_steps = state["last_wall"], state["last_steps"]
+        np.random.set_state(state["rng"]["numpy"])
+        torch.set_rng_state(state["rng"]["torch"])
+        random.setstate(state["rng"]["python"])
+
+
+def run(env_id: str, seeds: list[int], out: Path, steps: int | None, overrides: dict[str, Any],
+        checkpoint_every: int = CHECKPOINT_EVERY, log=print) -> dict[str, Any]:
+    """Train every seed into ``out``, resuming from its checkpoints; returns the summary (also written
+    to ``out/summary.json``)."""
     torch.set_num_threads(1)
     cfg = resolve(env_id, "hits", {**overrides, **({} if steps is None else {"steps": steps})},
                   [{"seed": s} for s in seeds])
@@ -136,21 +226,32 @@ def run(env_id: str, seeds: list[int], out: Path, steps: int | None, overrides: 
         raise ConfigError(f"--out: {out} holds a run with another configuration; use a new --out")
     runs.write_config(out, config)
     rows: list[dict[str, Any]] = []
-    members, cpu_start = [], time.process_time()
+    finished: list[dict[str, Any]] = []  # per member: env_steps, wall_s, cpu_s
     for i, seed in enumerate(seeds):
-        member = Member(cfg, i, seed, settings)
-        member.train(lambda: runs.write_metrics(out, rows + member.rows, 0))
-        rows += member.rows
+        path = checkpoint_path(out, i)
+        state = read_checkpoint(path)
+        if state is not None and state.get("finished"):
+            member_rows = state["rows"]
+        else:
+            member = Member(cfg, i, seed, settings, path)
+            if state is not None:
+                member.restore(state)
+                log(f"member {i} (seed {seed}): resumed at env step {state['env_steps']}")
+            member.train(lambda: runs.write_metrics(out, rows + member.rows, 0), checkpoint_every)
+            member_rows = member.rows
+            state = {"format": CHECKPOINT_FORMAT, "finished": True, "rows": member_rows,
+                     "env_steps": member.model.num_timesteps, "wall_s": member.wall_s, "cpu_s": member.cpu_s}
+            runs.atomic_write_bytes(path, pickle.dumps(state))  # the finished member's rows, without its model
+        rows += member_rows
         runs.write_metrics(out, rows, 0)
-        members.append(member)
+        finished.append(state)
     summary = {
         "env": cfg.env, "algo": ALGO, "steps": cfg.steps,
         "final_success": [None if math.isnan(x) else x for x in (runs.final_success(rows, i, cfg.steps)
                                                                  for i in range(len(seeds)))],
-        "members": config["members"], "env_steps": [m.model.num_timesteps for m in members],
-        "wall_time_s": sum(m.rows[-1]["wall_time_s"] for m in members),
-        "cpu_time_s": time.process_time() - cpu_start, "peak_rss_mb": peak_rss_mb(),
-        "metric": "mean eval success over evaluations in the last 10% of training steps",
+        "members": config["members"], "env_steps": [s["env_steps"] for s in finished],
+        "wall_time_s": sum(s["wall_s"] for s in finished), "cpu_time_s": sum(s["cpu_s"] for s in finished),
+        "peak_rss_mb": peak_rss_mb(), "metric": "mean eval success over evaluations in the last 10% of training steps",
     }
     runs.write_summary(out, summary)
     runs.mark_done(out)
@@ -164,14 +265,16 @@ def main(
     steps: Optional[int] = typer.Option(None, help="Training env steps per member (default: the env's preset)."),
     out: Path = typer.Option(..., help="Run folder."),
     set_: list[str] = typer.Option([], "--set", help="Override a preset value, e.g. env_settings.epsilon0=0.1."),
+    checkpoint_every: int = typer.Option(CHECKPOINT_EVERY, min=1, help="Env steps between a member's checkpoints."),
 ) -> None:
     """Train SB3 SAC + HER on asrd's env, budget and evaluation schedule; write an asrd run folder."""
     if runs.is_done(out):
         typer.echo(f"{out} is already finished (DONE); nothing to do.")
         return
     try:
-        summary = run(env_id, parse_seeds(seed, seeds), out, steps, dict(parse_override(s) for s in set_))
-    except ConfigError as exc:
+        summary = run(env_id, parse_seeds(seed, seeds), out, steps, dict(parse_override(s) for s in set_),
+                      checkpoint_every, log=typer.echo)
+    except (ConfigError, runs.RunFolderError) as exc:
         fail(str(exc))
     typer.echo(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 from PIL import Image
 from typer.testing import CliRunner
 
@@ -226,3 +227,79 @@ def test_flat_baseline_writes_a_run_folder_that_summarize_and_plot_read(tmp_path
         assert (tmp_path / "curves.png").stat().st_size > 1000
     again = subprocess.run(cmd, cwd=Path(__file__).parent, capture_output=True, text=True, timeout=60)
     assert again.returncode == 0 and "already finished" in again.stdout
+
+
+def flat_baseline_module():
+    spec = importlib.util.spec_from_file_location("flat_baseline", ROOT / "benchmarks" / "flat_baseline.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+FLAT_SETTINGS = {"test_frequency": 2, "n_test_episodes": 2}
+
+
+def test_flat_baseline_trained_in_chunks_equals_one_go(tmp_path: Path) -> None:
+    pytest.importorskip("stable_baselines3")
+    flat = flat_baseline_module()
+    cfg = resolve("goal_envs:PointGoal-v0", "hits", {**FLAT_SETTINGS, "steps": 150}, [{"seed": 5}])
+    settings = flat.sac_settings(cfg.steps, envs.episode_length(cfg.env, cfg.env_settings))
+    params = []
+    for every in (1000, 30):
+        member = flat.Member(cfg, 0, 5, settings, tmp_path / f"every{every}.pkl")
+        member.train(lambda: None, every)
+        assert member.model.num_timesteps == 150 and member.model._n_updates == 130  # one per step from step 21
+        params.append({k: v.clone() for k, v in member.model.policy.state_dict().items()})
+        assert (tmp_path / f"every{every}.pkl").exists() == (every < 150)
+    assert params[0].keys() == params[1].keys()
+    assert all(torch.equal(params[0][k], params[1][k]) for k in params[0])
+
+
+def test_a_killed_flat_baseline_resumes_from_its_checkpoint(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("stable_baselines3")
+    flat = flat_baseline_module()
+    args = ("goal_envs:PointGoal-v0", [3], tmp_path / "whole", 150, FLAT_SETTINGS)
+    flat.run(*args, checkpoint_every=1000)
+    whole_rows = runs.read_metrics(tmp_path / "whole")
+
+    write = flat.Member.save
+
+    def save_then_die(self) -> None:  # a kill right after the first checkpoint is on disk
+        write(self)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(flat.Member, "save", save_then_die)
+    out = tmp_path / "killed"
+    with pytest.raises(KeyboardInterrupt):
+        flat.run(args[0], args[1], out, 150, FLAT_SETTINGS, checkpoint_every=50)
+    assert not runs.is_done(out)
+    monkeypatch.setattr(flat.Member, "save", write)
+    said: list[str] = []
+    summary = flat.run(args[0], args[1], out, 150, FLAT_SETTINGS, checkpoint_every=50, log=said.append)
+    assert said == ["member 0 (seed 3): resumed at env step 50"]
+    rows = runs.read_metrics(out)
+    # the evaluations before the checkpoint are kept as they were; training goes on to the budget
+    kept = [r for r in rows if r["env_steps"] <= 50]
+    assert [r["env_steps"] for r in kept] == [40] and kept[0]["eval_return"] == whole_rows[0]["eval_return"]
+    assert rows[-1]["env_steps"] == 150 and summary["env_steps"] == [150] and runs.is_done(out)
+    # episodes of 20 steps: the one in progress at step 50 ends there (the 3rd), and a new one starts,
+    # so episodes end at 70, 90, ..., 150 (the 8th) and every 2nd is followed by an evaluation
+    assert [(r["env_steps"], r["train_episodes"]) for r in rows] == [(40, 2), (70, 4), (110, 6), (150, 8)]
+    assert [(r["env_steps"], r["train_episodes"]) for r in whole_rows] == [(40, 2), (80, 4), (120, 6), (150, 8)]
+    assert summary["cpu_time_s"] > 0 and flat.read_checkpoint(out / "checkpoints" / "member_0.pkl")["finished"]
+
+
+def test_a_corrupt_flat_baseline_checkpoint_is_a_one_line_error(tmp_path: Path) -> None:
+    pytest.importorskip("stable_baselines3")
+    out = tmp_path / "sac"
+    cmd = [sys.executable, str(ROOT / "benchmarks" / "flat_baseline.py"), "--env-id", "goal_envs:PointGoal-v0",
+           "--seed", "0", "--steps", "70", "--set", "test_frequency=2", "--set", "n_test_episodes=2", "--out", str(out)]
+    first = subprocess.run(cmd, cwd=Path(__file__).parent, capture_output=True, text=True, timeout=600)
+    assert first.returncode == 0, first.stderr
+    (out / "DONE").unlink()
+    ckpt = out / "checkpoints" / "member_0.pkl"
+    ckpt.write_bytes(ckpt.read_bytes()[:40])
+    again = subprocess.run(cmd, cwd=Path(__file__).parent, capture_output=True, text=True, timeout=600)
+    assert again.returncode == 2
+    assert again.stderr.strip() == (f"error: {ckpt}: truncated or garbled: not a flat-baseline checkpoint "
+                                    "(UnpicklingError)")
