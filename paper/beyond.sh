@@ -9,9 +9,11 @@
 #    so Figure 4 must be committed first. Two processes at a time.
 # 2. `asrd tune-q` with candidates 0.05, 0.1, 0.25, 0.5, 0.75 and seeds 0-2 on Drawbridge HAC and
 #    Pendulum HAC (multiplier 1) and UR5Reacher HAC at goal tolerance × 0.25: one process each
-#    (every candidate × seed a member), two at a time. Before the Pendulum tuning, Table 1's Pendulum
-#    HAC cells at multiplier 1 (budget pendulum-hac-m1, 20 runs) are trained into OUT_DIR/sweep, so
-#    that the tuning's choice can be checked against the grid (the campaign lists them as not run).
+#    (every candidate × seed a member), two at a time. Beside them, Table 1's Pendulum HAC cells at
+#    multiplier 1 (budget pendulum-hac-m1, 20 runs, one process at a time) are trained into
+#    OUT_DIR/sweep, so that the Pendulum tuning's choice can be checked against the grid (the campaign
+#    lists them as not run). Lane 1: Drawbridge tuning, then the Pendulum grid (about 5.5 h);
+#    lane 2: UR5Reacher tuning, then Pendulum tuning (about 2.5 + 2.7 h).
 #
 # Everything resumes where it stopped when the script is run again; a finished item trains nothing.
 # Commit OUT_DIR/ablate-* to results/ablate/ and OUT_DIR/tune-* to results/tune/ without checkpoints,
@@ -35,7 +37,7 @@ tune() {  # tune ENV TOLERANCE_SCALE NAME
 step ablate-ur5reacher-precise "$asrd" ablate final-eps results/figure4/paper/sweep --where quantile=0.1 \
     --where goal_tolerance_scale=0.25,0.1 -j 2 --out "$out/ablate-ur5reacher-precise"
 ( tune drawbridge 1 tune-drawbridge-hac
-  step table1-pendulum-hac-m1 "$asrd" sweep paper/table1.yaml --budget pendulum-hac-m1 -j 1 --out "$out/sweep"
+  step table1-pendulum-hac-m1 "$asrd" sweep paper/table1.yaml --budget pendulum-hac-m1 -j 1 --out "$out/sweep" ) &
+( tune ur5reacher 0.25 tune-ur5reacher-hac-tol0.25
   tune pendulum 1 tune-pendulum-hac ) &
-( tune ur5reacher 0.25 tune-ur5reacher-hac-tol0.25 ) &
 wait
