@@ -52,6 +52,10 @@ def test_two_phases_by_hand(run_dir: Path) -> None:
     assert first.subgoals_reached == pytest.approx(100 / 3) and second.subgoals_reached == pytest.approx(100.0)
     assert first.steps_per_subgoal == pytest.approx(500 / 3) and second.steps_per_subgoal == pytest.approx(250.0)
     assert first.epsilon == pytest.approx((0.1, 0.2, 0.3)) and second.epsilon == pytest.approx((0.3, 0.2, 0.1))
+    # |delta| < ε per dimension: (3, 4, 0), (0, 0, 0), (1, 0, 0) against (0.1, 0.2, 0.3); then
+    # (0, 6, 8), (0, 0, 2) against (0.3, 0.2, 0.1)
+    assert first.within_epsilon == pytest.approx((100 / 3, 200 / 3, 100.0))
+    assert second.within_epsilon == pytest.approx((100.0, 50.0, 0.0))
     assert first.distance == pytest.approx((5 + 0 + 1) / 3) and second.distance == pytest.approx((10 + 2) / 2)
     # only evaluations that failed in every episode: none in the first phase, the one at step 500 in the second
     assert math.isnan(first.failed_eval_return) and second.failed_eval_return == pytest.approx(-500.0)
@@ -71,6 +75,7 @@ def test_cell_phases_average_the_members(run_dir: Path) -> None:
     # subgoal statistics: only member 0 has records, and the mean skips the member without
     assert both[0].subgoals_reached == pytest.approx(100 / 3)
     assert both[0].epsilon == pytest.approx((0.1, 0.2, 0.3))
+    assert both[1].within_epsilon == pytest.approx((100.0, 50.0, 0.0))
     assert both[1].failed_eval_return == pytest.approx((-500 + (-500 - 750 - 1000) / 3) / 2)
 
 
@@ -86,4 +91,16 @@ def test_the_phase_table_has_one_row_per_phase_and_the_header_s_columns(run_dir:
     lines = diagnose.phase_table(diagnose.member_phases(ref(run_dir, 0), phases=2))
     n_columns = diagnose.PHASE_TABLE_HEADER[0].count("|")
     assert len(lines) == 2 and all(line.count("|") == n_columns for line in lines)
-    assert lines[0].startswith("| 0–500 | 100.0 (1) | 50.0 | 33.3 | 166.7 | 2.00 | — | 0.100, 0.200, 0.300 | 2.000 |")
+    assert lines[0] == "| 0–500 | 100.0 (1) | 50.0 | 33.3 | 33.3, 66.7, 100.0 | 166.7 | 2.00 | — | 0.100, 0.200, 0.300 | 2.000 |"
+
+
+def test_within_epsilon_is_left_out_where_an_epsilon_group_spans_dimensions(tmp_path: Path) -> None:
+    runs.write_metrics(tmp_path, [{"member": 0, "round": 1, "env_steps": 1000, "train_episodes": 1, "eval_success": 1.0,
+                                   "train_success": 1.0, "eval_return": -1.0, "n_subgoals": 1.0,
+                                   "mean_subgoal_distance": 0.0, "steps_per_s": 1.0, "wall_time_s": 1.0}], 0)
+    runs.write_subgoal_part(tmp_path, 1, {  # a 3-dim subgoal, ε for the groups (0, 1) and (2,)
+        "member": np.zeros(2, np.int16), "env_step": np.array([100, 900], np.int64), "achieved": np.array([True, False]),
+        "delta": np.array([(0.1, 0.1, 0.0), (1.0, 0.0, 0.0)], np.float32), "epsilon": np.full((2, 2), 0.5, np.float32)})
+    [phase] = diagnose.member_phases(ref(tmp_path, 0), phases=1)
+    assert phase.within_epsilon == () and phase.subgoals_reached == pytest.approx(50.0)
+    assert diagnose.within_text(phase) == "—"

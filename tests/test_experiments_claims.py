@@ -167,5 +167,9 @@ def test_final_success_beside_the_lower_level_s_subgoals_per_cell(synthetic) -> 
     rows = [ln for ln in lines if ln.startswith("| Drawbridge HAC")]
     assert [ln.split("|")[2].strip() for ln in rows] == ["32.0", "50.0"]  # fixed SRD, q = 0.1: mean final success
     assert all(ln.split("|")[3].strip() == "0.0" for ln in rows)
+    # every member's record: 30 random deltas in [0, 1) at steps linspace(0, 999), ε = 0.1 in each dimension
+    delta, steps = np.random.default_rng(0).random((30, 3)), np.linspace(0, 999, 30).astype(int)
+    within = 100 * (delta[steps >= 800] < 0.1).mean(axis=0)
+    assert all(ln.split("|")[4].strip() == ", ".join(f"{w:.1f}" for w in within) for ln in rows)
     # 30 ended subgoals per member over 1000 steps: 6 in the last fifth, 200 / 6 steps each
-    assert all(ln.split("|")[4].strip() == f"{200 / 6:.0f}" for ln in rows)
+    assert all(ln.split("|")[5].strip() == f"{200 / 6:.0f}" for ln in rows)

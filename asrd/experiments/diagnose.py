@@ -5,7 +5,8 @@ steps): how often the deterministic policy succeeded in evaluation and the stoch
 training, how often the lower level reached its subgoal, how long a subgoal lasted, how many
 subgoals an evaluation episode used, what a failed evaluation episode returned (in the four
 built-in envs, −1 per step until success: minus its length), and the lower level's threshold ε
-per goal dimension. All of
+per goal dimension, with the share of ended high-level actions that were within it in each
+dimension (a subgoal is reached only when it is within ε in every dimension at once). All of
 it comes from a run folder's ``metrics.csv`` (one row per evaluation) and its subgoal record (one
 row per ended high-level action of a training episode).
 """
@@ -40,6 +41,8 @@ class PhaseStats:
     subgoals_per_eval_episode: float
     failed_eval_return: float    # mean return of the evaluations that failed in every episode
     epsilon: tuple[float, ...]   # mean ε per goal dimension at the ended high-level actions
+    within_epsilon: tuple[float, ...]  # per goal dimension, ended high-level actions within its ε (where each
+                                       # ε group is one dimension; else empty)
     distance: float              # mean l2 distance achieved − subgoal at the ended high-level actions
 
 
@@ -60,6 +63,7 @@ def member_phases(ref: MemberRef, phases: int = PHASES) -> list[PhaseStats]:
     if len(sub_steps) == 0:
         delta = eps = np.zeros((0, 0))
     reached = np.asarray(sub["achieved"], dtype=float)
+    within = np.abs(delta) < eps if delta.shape[1:] == eps.shape[1:] else np.zeros((len(sub_steps), 0), bool)
     out = []
     for k in range(phases):
         in_rows = [r for r, p in zip(rows, row_phase) if p == k]
@@ -75,6 +79,7 @@ def member_phases(ref: MemberRef, phases: int = PHASES) -> list[PhaseStats]:
             subgoals_per_eval_episode=_mean([r["n_subgoals"] for r in in_rows]),
             failed_eval_return=_mean([r["eval_return"] for r in in_rows if r["eval_success"] == 0.0]),
             epsilon=tuple(float(e) for e in eps[mask].mean(axis=0)) if n_sub else (),
+            within_epsilon=tuple(100.0 * float(w) for w in within[mask].mean(axis=0)) if n_sub else (),
             distance=float(np.linalg.norm(delta[mask], axis=1).mean()) if n_sub else math.nan,
         ))
     return out
@@ -88,6 +93,9 @@ def cell_phases(members: Sequence[MemberRef], phases: int = PHASES) -> list[Phas
         ps = [pm[k] for pm in per_member]
         dims = max((len(p.epsilon) for p in ps), default=0)
         eps = tuple(_mean([p.epsilon[d] for p in ps if len(p.epsilon) == dims]) for d in range(dims))
+        w_dims = max((len(p.within_epsilon) for p in ps), default=0)
+        within = tuple(_mean([p.within_epsilon[d] for p in ps if len(p.within_epsilon) == w_dims])
+                       for d in range(w_dims))
         out.append(PhaseStats(
             lo=ps[0].lo, hi=ps[0].hi, evaluations=int(sum(p.evaluations for p in ps)),
             eval_success=_mean([p.eval_success for p in ps]), train_success=_mean([p.train_success for p in ps]),
@@ -95,7 +103,7 @@ def cell_phases(members: Sequence[MemberRef], phases: int = PHASES) -> list[Phas
             steps_per_subgoal=_mean([p.steps_per_subgoal for p in ps]),
             subgoals_per_eval_episode=_mean([p.subgoals_per_eval_episode for p in ps]),
             failed_eval_return=_mean([p.failed_eval_return for p in ps]),
-            epsilon=eps, distance=_mean([p.distance for p in ps])))
+            epsilon=eps, within_epsilon=within, distance=_mean([p.distance for p in ps])))
     return out
 
 
@@ -123,19 +131,25 @@ def _steps(x: float) -> str:
     return f"{x / 1000:,.0f}k" if x >= 10_000 else f"{x:,.0f}"
 
 
+def within_text(p: PhaseStats) -> str:
+    """The within-ε shares of one phase, one per goal dimension (—  where ε groups span dimensions)."""
+    return ", ".join(f"{w:.1f}" for w in p.within_epsilon) or "—"
+
+
 def phase_table(stats: Sequence[PhaseStats]) -> list[str]:
     """Markdown rows of ``phase_table_header`` for the phases of one member or cell."""
     lines = []
     for p in stats:
         eps = ", ".join(f"{e:.3f}" for e in p.epsilon) or "—"
         lines.append(f"| {_steps(p.lo)}–{_steps(p.hi)} | {_f(p.eval_success)} ({p.evaluations}) | "
-                     f"{_f(p.train_success)} | {_f(p.subgoals_reached)} | {_f(p.steps_per_subgoal)} | "
-                     f"{_f(p.subgoals_per_eval_episode, 2)} | {_f(p.failed_eval_return)} | {eps} | {_f(p.distance, 3)} |")
+                     f"{_f(p.train_success)} | {_f(p.subgoals_reached)} | {within_text(p)} | "
+                     f"{_f(p.steps_per_subgoal)} | {_f(p.subgoals_per_eval_episode, 2)} | {_f(p.failed_eval_return)} | "
+                     f"{eps} | {_f(p.distance, 3)} |")
     return lines
 
 
 PHASE_TABLE_HEADER = [
     "| env steps | eval success % (evaluations) | training-episode success % | subgoals reached % | "
-    "env steps per subgoal | subgoals per eval episode | return of failed evaluations | ε per goal dim | "
-    "distance to subgoal |",
-    "|---|---|---|---|---|---|---|---|---|"]
+    "within ε per goal dim % | env steps per subgoal | subgoals per eval episode | return of failed evaluations | "
+    "ε per goal dim | distance to subgoal |",
+    "|---|---|---|---|---|---|---|---|---|---|"]

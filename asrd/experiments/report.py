@@ -291,9 +291,10 @@ def reach_section(blocks: Sequence[TableBlock], min_cells: int = 5) -> list[str]
     lines = ["## Final success and the lower level's subgoals, cell by cell", "",
              f"For every table with at least {min_cells} cells with results: each cell's final success beside the "
              f"last of {diagnose.PHASES} training phases of its lower level (mean over seeds): the share of "
-             "high-level actions whose subgoal it reached, the env steps a subgoal lasted, and the return of "
-             "failed evaluations (minus their length in the built-in envs). ρ is Spearman's rank correlation "
-             "across cells of final success with the share of subgoals reached.", ""]
+             "high-level actions whose subgoal it reached, the share within ε in each goal dimension (a subgoal "
+             "is reached only when it is within ε in all of them at once), the env steps a subgoal lasted, and "
+             "the return of failed evaluations (minus their length in the built-in envs). ρ is Spearman's rank "
+             "correlation across cells of final success with the share of subgoals reached.", ""]
     n_tables = 0
     seen: set[frozenset[tuple[Path, int]]] = set()
     for block in blocks:
@@ -311,11 +312,12 @@ def reach_section(blocks: Sequence[TableBlock], min_cells: int = 5) -> list[str]
         else:
             corr = f"ρ undefined: one of the two is the same in all {len(cells)} cells"
         lines += [f"### {block.artefact}, budget `{block.budget}`: {corr}", "",
-                  "| cell | final success % | subgoals reached % | env steps per subgoal | return of failed evaluations |",
-                  "|---|---|---|---|---|"]
+                  "| cell | final success % | subgoals reached % | within ε per goal dim % | env steps per subgoal | "
+                  "return of failed evaluations |",
+                  "|---|---|---|---|---|---|"]
         for r, p in zip(cells, last):
             lines.append(f"| {cell_label(block.plan.spec, r.cell)} | {_fmt(r.stats.mean)} | {_fmt(p.subgoals_reached)} | "
-                         f"{_fmt(p.steps_per_subgoal, 0)} | {_fmt(p.failed_eval_return, 0)} |")
+                         f"{diagnose.within_text(p)} | {_fmt(p.steps_per_subgoal, 0)} | {_fmt(p.failed_eval_return, 0)} |")
         lines.append("")
     if n_tables == 0:
         lines += [f"No table has {min_cells} cells with results yet.", ""]
