@@ -92,9 +92,12 @@ def _hours(h: float | None) -> str:
 def print_coverage(cov: committed.Coverage, jobs: int, benchmark: cost.Speeds, measured: cost.Speeds) -> None:
     """Which runs of a plan the results hold, per env and algorithm, and what the missing ones cost.
 
-    Costs use ``measured`` (whole committed runs) where an env and algorithm have it, else the benchmark.
+    Costs use ``measured`` (whole committed runs) where an env and algorithm have it, else the benchmark
+    scaled by the ratio of whole-run to benchmark speed where both are known (``cost.combined``).
     """
     speeds = cost.combined(benchmark, measured)
+    factor = cost.calibration(benchmark, measured)
+    scaled = "benchmark" if factor is None else f"benchmark × {factor:.2f}"
     plan = cov.plan
     out_console.print(f"[bold]{plan.spec.artefact}[/]: {plan.budget.describe()}")
     done_ids = {r.run_id for r in cov.done}
@@ -114,14 +117,16 @@ def print_coverage(cov: committed.Coverage, jobs: int, benchmark: cost.Speeds, m
         t.add_row(env, algo, f"{sum(all(v) for v in cells.values())}/{len(cells)}",
                   f"{len(pair_runs) - len(missing)}/{len(pair_runs)}", f"{sum(r.steps for r in missing):,}",
                   _hours(here), _hours(cluster),
-                  "committed runs" if (env, algo) in measured else "benchmark" if (env, algo) in benchmark else "—")
+                  "committed runs" if (env, algo) in measured else scaled if (env, algo) in benchmark else "—")
     out_console.print(t)
     here, cluster = cost.estimate(cov.missing_processes, jobs, speeds)
     out_console.print(f"{len(cov.done)} of {len(plan.runs)} runs done; {len(cov.missing)} missing "
                       f"({cov.missing_agent_env_steps:,} agent-env-steps): about {_hours(here)} here on {jobs} "
                       f"core(s), {_hours(cluster)} on a cluster with one core per process "
                       "(from the CPU time of committed runs of the same env and algorithm, else from "
-                      "results/benchmarks/throughput.md)")
+                      "results/benchmarks/throughput.md"
+                      + ("" if factor is None else f", times {factor:.2f}: the median ratio of whole-run speed to "
+                         "benchmark speed where both are measured") + ")")
 
 
 def _check_backend(backend: str) -> None:

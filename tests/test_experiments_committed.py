@@ -105,7 +105,12 @@ def test_speeds_of_committed_runs_pool_steps_and_cpu_time_and_replace_the_benchm
     benchmark = cost.measured_speeds(THROUGHPUT)
     both = cost.combined(benchmark, speeds)
     assert both[("drawbridge", "hac")] == speeds[("drawbridge", "hac")]
-    assert both[("drawbridge", "hits")] == benchmark[("drawbridge", "hits")]
+    # the benchmark measured K = 1, 5, 25: K = 2 is nearest to 1 on a log scale; every other env and
+    # algorithm gets the benchmark's speeds times the whole-run / benchmark ratio of Drawbridge HAC
+    ratio = 10.0 / benchmark[("drawbridge", "hac")][1]
+    assert cost.calibration(benchmark, speeds) == pytest.approx(ratio)
+    assert both[("drawbridge", "hits")] == pytest.approx({k: v * ratio for k, v in benchmark[("drawbridge", "hits")].items()})
+    assert cost.combined(benchmark, {}) == benchmark and cost.calibration(benchmark, {}) is None
     assert cost.process_seconds(procs[0], both) == pytest.approx(2 * 500 / 10.0)
 
 

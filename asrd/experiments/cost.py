@@ -10,7 +10,8 @@ one torch thread, per env and algorithm. Two sources give it:
   For Drawbridge HAC it is 5.5x faster than whole runs at the paper's budget.
 
 ``combined`` takes the committed runs' speeds where an env and algorithm have them and the
-benchmark's otherwise. A process of K members and S steps each is estimated at K·S / speed(K),
+benchmark's otherwise, scaled by ``calibration``: the median ratio of whole-run speed to benchmark
+speed over the envs and algorithms that have both. A process of K members and S steps each is estimated at K·S / speed(K),
 with speed(K) taken at the measured K nearest on a log scale.
 """
 
@@ -19,6 +20,7 @@ from __future__ import annotations
 import heapq
 import json
 import math
+import statistics
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -121,9 +123,25 @@ def run_speeds(sweep_dirs: Iterable[Path]) -> Speeds:
     return {pair: {k: steps / seconds for k, (steps, seconds) in by_k.items()} for pair, by_k in pooled.items()}
 
 
+def nearest_k(measured: dict[int, float], k: int) -> int:
+    """The measured member count nearest to ``k`` on a log scale (the smaller one on a tie)."""
+    return min(measured, key=lambda m: (abs(math.log(m / k)), m))
+
+
+def calibration(benchmark: Speeds, runs: Speeds) -> float | None:
+    """Whole-run speed over benchmark speed: the median over every (env, algo, K) of the committed runs
+    whose env and algorithm the benchmark measured (at its nearest K); None where there is none."""
+    ratios = [speed / benchmark[pair][nearest_k(benchmark[pair], k)]
+              for pair, by_k in runs.items() if benchmark.get(pair) for k, speed in by_k.items()]
+    return statistics.median(ratios) if ratios else None
+
+
 def combined(benchmark: Speeds, runs: Speeds) -> Speeds:
-    """The committed runs' speeds for every env and algorithm that has them, the benchmark's for the rest."""
-    return {**benchmark, **runs}
+    """The committed runs' speeds for every env and algorithm that has them; for the rest the benchmark's,
+    scaled by ``calibration`` where it is known."""
+    factor = calibration(benchmark, runs) or 1.0
+    scaled = {pair: {k: speed * factor for k, speed in by_k.items()} for pair, by_k in benchmark.items()}
+    return {**scaled, **runs}
 
 
 def process_seconds(process: grid.Process, speeds: Speeds) -> float | None:
@@ -132,8 +150,7 @@ def process_seconds(process: grid.Process, speeds: Speeds) -> float | None:
     if not measured:
         return None
     k = len(process.runs)
-    nearest = min(measured, key=lambda m: (abs(math.log(m / k)), m))
-    return k * process.steps / measured[nearest]
+    return k * process.steps / measured[nearest_k(measured, k)]
 
 
 def schedule_seconds(durations: Sequence[float], jobs: int) -> float:
