@@ -161,7 +161,7 @@ def register(app: typer.Typer) -> None:
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes (one torch thread each); "
                                  "with --backend slurm, the tasks of each job array that run at once."),
         backend: str = typer.Option("local", "--backend", help="local (process pool) or slurm (submitit job arrays)."),
-        out: Optional[Path] = typer.Option(None, "--out", help="Sweep folder [default: sweeps/<artefact>]."),
+        out: Optional[Path] = typer.Option(None, "--out", help="Sweep folder.", show_default="sweeps/<artefact>"),
         dry_run: bool = typer.Option(False, "--dry-run", help="Print the expanded grid and its cost; run nothing."),
         list_runs: bool = typer.Option(False, "--list-runs", help="With --dry-run: one line per run."),
         retry_failed: bool = typer.Option(False, "--retry-failed", help="Rerun processes recorded as failed."),
@@ -202,7 +202,7 @@ def register(app: typer.Typer) -> None:
         budget: str = typer.Option("paper", "--budget", "-b", help="Named budget: paper, short, smoke or the spec's own."),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes."),
         backend: str = typer.Option("local", "--backend", help="local or slurm (slurm submits the missing runs)."),
-        sweep_dir: Optional[Path] = typer.Option(None, "--sweep-dir", help="Where missing runs train [default: sweeps/<artefact>]."),
+        sweep_dir: Optional[Path] = typer.Option(None, "--sweep-dir", help="Where missing runs train.", show_default="sweeps/<artefact>"),
         results_dir: Path = typer.Option(Path("results"), "--results-dir", help="Committed results; outputs go to <dir>/<artefact>/<budget>/."),
         yes: bool = typer.Option(False, "--yes", "-y", help="Train the missing runs here without asking."),
         retry_failed: bool = typer.Option(False, "--retry-failed", help="Rerun processes recorded as failed."),
@@ -249,7 +249,7 @@ def register(app: typer.Typer) -> None:
     def report_cmd(
         out: Path = typer.Option(Path("results") / "REPORT.md", "--out", "-o", help="The report file."),
         results_dir: Path = typer.Option(Path("results"), "--results-dir", help="Committed results (results/<artefact>/<budget>/sweep)."),
-        claims_file: Optional[Path] = typer.Option(None, "--claims", help="Claims and criteria [default: paper/claims.yaml]."),
+        claims_file: Optional[Path] = typer.Option(None, "--claims", help="Claims and criteria.", show_default="paper/claims.yaml"),
     ) -> None:
         """Write REPORT.md: each claim of the paper, ours beside it, and its verdict (no training)."""
         from asrd.experiments import report
@@ -266,13 +266,13 @@ def register(app: typer.Typer) -> None:
     @plot_app.command("curves")
     @one_line_errors
     def plot_curves_cmd(
-        paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders [default: Figure 4 from the committed results]."),
-        out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf is written next to it [default: curves.png, or beside the committed runs]."),
+        paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders.", show_default="Figure 4 from the committed results"),
+        out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf is written next to it.", show_default="curves.png, or beside the committed runs"),
         title: str = typer.Option("Success rate vs env steps", "--title"),
-        budget_text: str = typer.Option("", "--budget-text", help="Budget line for the title [default: from the runs]."),
+        budget_text: str = typer.Option("", "--budget-text", help="Budget line for the title.", show_default="from the runs"),
         x: str = typer.Option("env_steps", "--x", help="x axis: env_steps | wall_time_s."),
         panels: Optional[str] = typer.Option(None, "--panels", help="Axes that split the panels, comma separated, "
-                                             "or 'none' for one panel [default: env and algo where they vary]."),
+                                             "or 'none' for one panel.", show_default="env and algo where they vary"),
     ) -> None:
         """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant; Figure 4
         rendered from the committed runs carries the paper's final success of each reported cell, dashed."""
@@ -292,8 +292,8 @@ def register(app: typer.Typer) -> None:
     @plot_app.command("histograms")
     @one_line_errors
     def plot_histograms_cmd(
-        paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders [default: Figure 5 from the committed results]."),
-        out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf and the statistics table <name>_stats.md/.csv are written next to it [default: histograms.png, or beside the committed runs]."),
+        paths: Optional[list[Path]] = typer.Argument(None, help="Run folders and/or sweep folders.", show_default="Figure 5 from the committed results"),
+        out: Optional[Path] = typer.Option(None, "--out", "-o", help="Output file; a .pdf and the statistics table <name>_stats.md/.csv are written next to it.", show_default="histograms.png, or beside the committed runs"),
         compare: str = typer.Option("quantile", "--compare", help="Member axis to overlay (baseline vs ASRD)."),
         phases: int = typer.Option(3, "--phases", min=1, help="Equal training phases (by env steps)."),
         title: str = typer.Option("Distance to the subgoal at the end of HL actions", "--title"),
@@ -314,9 +314,10 @@ def register(app: typer.Typer) -> None:
     @plot_app.command("table")
     @one_line_errors
     def plot_table_cmd(
-        sweep_dir: Optional[Path] = typer.Argument(None, help="A sweep folder (with spec.yaml) [default: Table 1 from the committed results]."),
-        budget: Optional[str] = typer.Option(None, "--budget", "-b", help="[default: the last budget swept there]"),
-        out: Optional[Path] = typer.Option(None, "--out", help="Output folder [default: SWEEP_DIR/results/<budget>]."),
+        sweep_dir: Optional[Path] = typer.Argument(None, help="A sweep folder (with spec.yaml).", show_default="Table 1 from the committed results"),
+        budget: Optional[str] = typer.Option(None, "--budget", "-b", help="The budget to render.",
+                                              show_default="the last budget swept there"),
+        out: Optional[Path] = typer.Option(None, "--out", help="Output folder.", show_default="SWEEP_DIR/results/<budget>"),
     ) -> None:
         """Aggregate a sweep folder into the artefact's tables and figures (no training)."""
         if sweep_dir is None:

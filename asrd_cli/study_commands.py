@@ -64,10 +64,8 @@ def register(app: typer.Typer) -> None:
     @one_line_errors
     def final_eps(
         run_dir: Path = typer.Argument(..., help="A run folder or a sweep folder with ASRD members."),
-        steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Env steps of each control "
-                                            "[default: its ASRD run's]."),
-        out: Optional[Path] = typer.Option(None, "--out", help="Controls (OUT/sweep) and the table "
-                                           "[default: results/final-eps/<source>]."),
+        steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Env steps of each control.", show_default="its ASRD run's"),
+        out: Optional[Path] = typer.Option(None, "--out", help="Controls (OUT/sweep) and the table.", show_default="results/final-eps/<source>"),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes."),
         dry_run: bool = typer.Option(False, "--dry-run", help="Print the controls and their cost; train nothing."),
         where: list[str] = typer.Option([], "--where", help="Only the ASRD members with AXIS in the values, e.g. "
@@ -109,8 +107,8 @@ def register(app: typer.Typer) -> None:
         quantiles: str = typer.Option("0.05,0.1,0.25,0.5,0.75", help="Candidate quantile orders in (0, 1)."),
         seeds: str = typer.Option("0-2", help="Seeds of every candidate, e.g. 0-2 or 0,3,7."),
         rungs: str = typer.Option("0.4,0.7", help="Rungs: fractions of the steps, increasing in (0, 1)."),
-        steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Env steps per member [default: the original's]."),
-        out: Optional[Path] = typer.Option(None, "--out", help="Output folder [default: runs/tune-q-<env>-<algo>]."),
+        steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Env steps per member.", show_default="the original's"),
+        out: Optional[Path] = typer.Option(None, "--out", help="Output folder.", show_default="runs/tune-q-<env>-<algo>"),
         window: int = typer.Option(1000, help="ASRD window N (ended subgoals)."),
         srd_multiplier: float = typer.Option(1.0, help="Multiplier of the default SRD ε0."),
         goal_tolerance_scale: float = typer.Option(1.0, help="Multiplier of the env's success tolerance."),

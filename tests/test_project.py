@@ -80,3 +80,23 @@ def test_every_campaign_item_and_beyond_sweep_names_a_budget_of_its_spec() -> No
     assert sweeps
     for artefact, budget in sweeps:
         load_spec(ROOT / "paper" / f"{artefact}.yaml").budget(budget)
+
+
+def test_no_help_text_holds_what_rich_would_swallow_as_markup() -> None:
+    """Typer renders help with rich, which drops "[default: ...]" (any "[" then a lowercase letter) as
+    an unknown markup tag; a default is shown with ``show_default`` instead."""
+    import typer.main
+
+    from asrd_cli.main import app
+
+    def walk(command, path):
+        yield path, command
+        for name, sub in getattr(command, "commands", {}).items():
+            yield from walk(sub, f"{path} {name}")
+
+    markup = re.compile(r"\[[a-z#/@]")
+    texts = [(path, "(command)", command.help or "") for path, command in walk(typer.main.get_command(app), "asrd")]
+    texts += [(path, param.name, getattr(param, "help", None) or "")
+              for path, command in walk(typer.main.get_command(app), "asrd") for param in command.params]
+    assert len(texts) > 100
+    assert [(path, name) for path, name, text in texts if markup.search(text)] == []
