@@ -93,8 +93,9 @@ def test_summarize_by_phases_reads_the_metrics_and_the_subgoal_record(tmp_path: 
     result = CliRunner().invoke(app, ["summarize", str(tmp_path), "--phases", "2"])
     assert result.exit_code == 0, result.output
     assert "member 0 (seed 3, quantile 0.1" in result.output
-    assert "| 0–500 | 100.0 (1) | 50.0 | 50.0 | 250.0 | 5.00 | — | 0.050, 0.050, 0.050 | 0.000 |" in result.output
-    assert "| 500–1,000 | 0.0 (1) | 25.0 | 0.0 | 250.0 | 5.00 | -1.0 |" in result.output
+    assert ("| 0–500 | 100.0 (1) | 50.0 | 50.0 | 100.0, 100.0, 100.0 | 250.0 | 5.00 | — | 0.050, 0.050, 0.050 | "
+            "0.000 |") in result.output
+    assert "| 500–1,000 | 0.0 (1) | 25.0 | 0.0 | 100.0, 100.0, 100.0 | 250.0 | 5.00 | -1.0 |" in result.output
     both = CliRunner().invoke(app, ["summarize", str(tmp_path), "--phases", "2", "--from-step", "10"])
     assert both.exit_code != 0 and "--phases" in both.output and "Traceback" not in both.output
 
