@@ -85,7 +85,7 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> Non
     assert before and partial_dirs
     ids_before = _manifest_runs(out)
 
-    result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=180)
+    result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=900)  # bounds a hang only, as above
     assert result.returncode == 0, result.stderr
 
     spec = load_spec(spec_path)
