@@ -11,8 +11,8 @@ one torch thread, per env and algorithm. Two sources give it:
 
 ``combined`` takes the committed runs' speeds where an env and algorithm have them and the
 benchmark's otherwise, scaled by ``calibration``: the median ratio of whole-run speed to benchmark
-speed over the envs and algorithms that have both. A process of K members and S steps each is estimated at K·S / speed(K),
-with speed(K) taken at the measured K nearest on a log scale.
+speed over the envs and algorithms that have both. A process of K members and S steps each is
+estimated at K·S / speed(K), with speed(K) taken at the measured K nearest on a log scale.
 """
 
 from __future__ import annotations

@@ -132,7 +132,7 @@ def _steps(x: float) -> str:
 
 
 def within_text(p: PhaseStats) -> str:
-    """The within-ε shares of one phase, one per goal dimension (—  where ε groups span dimensions)."""
+    """The within-ε shares of one phase, one per goal dimension (— where ε groups span dimensions)."""
     return ", ".join(f"{w:.1f}" for w in p.within_epsilon) or "—"
 
 
