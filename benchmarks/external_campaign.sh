@@ -6,9 +6,13 @@
 # PointMaze_UMaze-v3: HAC and HiTS, each with fixed SRD and ASRD (q = 0.1), 5 seeds as the 5 members
 # of one process, and SAC + HER, one process per seed. AntMaze_UMaze-v5: HiTS fixed vs ASRD (q = 0.1)
 # and SAC + HER, 3 seeds. Two lanes of one core each; a flat agent costs about 20x an asrd agent per
-# env step, so lane 1 runs the asrd runs and AntMaze's flat runs, lane 2 PointMaze's flat runs.
+# env step (about 30 env steps per CPU second here), so the lanes split the flat runs: lane 1 runs the
+# asrd runs, two AntMaze flat seeds and one PointMaze flat seed, lane 2 the other flat seeds (about
+# 11-12 h each at the default budgets on this machine).
 # Every run resumes where it stopped (rerun the script): an asrd run bit-identically, a flat-baseline
 # run from its last checkpoint (every 20k env steps). Needs the extras: pip install -e '.[robotics,baselines]'.
+# Commit OUT_DIR/runs (without checkpoints), the tables and the curves to results/external/;
+# `asrd report` then writes REPORT.md's section on envs outside the paper from them.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: benchmarks/external_campaign.sh OUT_DIR [POINTMAZE_STEPS] [ANTMAZE_STEPS]}
@@ -40,10 +44,12 @@ flat() {  # flat ENV SEED STEPS NAME
     hier $pm hits 0-4 "$pm_steps" pointmaze-hits-q0.1 --quantile 0.1
     hier $am hits 0-2 "$am_steps" antmaze-hits-fixed
     hier $am hits 0-2 "$am_steps" antmaze-hits-q0.1 --quantile 0.1
-    for seed in 0 1 2; do flat $am $seed "$am_steps" "antmaze-sac_her-s$seed"; done
+    for seed in 0 1; do flat $am $seed "$am_steps" "antmaze-sac_her-s$seed"; done
+    flat $pm 4 "$pm_steps" pointmaze-sac_her-s4
 ) &
 (
-    for seed in 0 1 2 3 4; do flat $pm $seed "$pm_steps" "pointmaze-sac_her-s$seed"; done
+    for seed in 0 1 2 3; do flat $pm $seed "$pm_steps" "pointmaze-sac_her-s$seed"; done
+    flat $am 2 "$am_steps" antmaze-sac_her-s2
 ) &
 wait
 

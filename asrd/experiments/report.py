@@ -18,7 +18,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from asrd import runs as asrd_runs
-from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, cost, diagnose, grid, store
+from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, cost, diagnose, grid, other_envs, store
 from asrd.experiments import tune as tune_mod
 from asrd.experiments.aggregate import CellResult, MemberRef
 from asrd.experiments.budgets import AXES
@@ -278,6 +278,7 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
     lines += reach_section(blocks)
     lines += final_eps_section(blocks, sources, cl.alpha)
     lines += tune_section(blocks, results_dir)
+    lines += other_envs.section(results_dir, findings.get(OTHER_ENVS_FINDINGS))
     lines += outside_section(blocks, cl.cell_slack)
     lines += compute_section(cl, plan_of, sources, results_dir)
     return "\n".join(lines) + "\n"
@@ -479,6 +480,7 @@ def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
 
 
 FINDINGS = "findings.md"
+OTHER_ENVS_FINDINGS = "Other envs"  # the findings heading printed under the section on envs outside the paper
 
 
 def read_findings(path: Path) -> dict[str, str]:

@@ -1,0 +1,86 @@
+"""REPORT.md's section on envs outside the paper: asrd through ``--env-id`` beside a flat agent.
+
+The runs are those of ``benchmarks/external_campaign.sh``, committed (without checkpoints) as
+``results/external/runs/<name>`` run folders: HAC and HiTS with fixed SRD and ASRD, and the flat
+baseline (SB3's SAC + HER, ``algo: sac_her``), on the same env steps, seeds and evaluation schedule.
+Per env: the methods' final success and speed (``methods.markdown``), ASRD against fixed SRD of the
+same algorithm (one-sided permutation test over seeds, as the paper's claims are tested), the
+curves written beside the runs, and what is still unfinished.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from asrd import runs
+from asrd.experiments import claims as claims_mod
+from asrd.experiments import methods as methods_mod
+
+FOLDER = "external"
+FLAT_ALGO = "sac_her"
+
+
+def run_folders(results_dir: Path) -> dict[str, tuple[list[Path], list[Path]]]:
+    """env -> (finished, unfinished) run folders under ``results/external/runs``, envs in name order."""
+    out: dict[str, tuple[list[Path], list[Path]]] = {}
+    for run_dir in sorted((Path(results_dir) / FOLDER / "runs").glob("*/config.yaml")):
+        folder = run_dir.parent
+        env = str(runs.read_config(folder)["env"])
+        done, unfinished = out.setdefault(env, ([], []))
+        (done if runs.is_done(folder) else unfinished).append(folder)
+    return dict(sorted(out.items()))
+
+
+def asrd_vs_fixed(methods: list[methods_mod.Method]) -> list[str]:
+    """Rows of each ASRD method against fixed SRD with the same algorithm, multiplier and tolerance."""
+    rows = []
+    for m in methods:
+        quantile, multiplier, _, tolerance = m.fields
+        if m.algo == FLAT_ALGO or quantile is None or not m.finals:
+            continue
+        fixed = next((f for f in methods if f.algo == m.algo and f.fields[0] is None and f.finals
+                      and (f.fields[1], f.fields[3]) == (multiplier, tolerance)), None)
+        if fixed is None:
+            continue
+        a, b = np.array(m.finals), np.array(fixed.finals)
+        rows.append(f"| {m.label()} vs {fixed.label()} | {a.mean():.1f} vs {b.mean():.1f} "
+                    f"(n = {len(a)}, {len(b)}) | {claims_mod.permutation_p(a, b):.3f} |")
+    return rows
+
+
+def section(results_dir: Path, findings: str | None = None) -> list[str]:
+    """The section's Markdown lines; every env without committed runs says so."""
+    lines = ["## ASRD on envs outside the paper", "",
+             "Beyond the paper. Gymnasium-Robotics' mazes through `asrd train --env-id`: HAC and HiTS with fixed "
+             "SRD and ASRD, beside the flat agent a user would run instead (Stable-Baselines3's SAC with HER, "
+             "`benchmarks/flat_baseline.py`), on the same env steps, seeds and evaluation schedule. Trained by "
+             "`benchmarks/external_campaign.sh`; the run folders are in `results/external/runs/`, and "
+             "`asrd summarize results/external/runs/<env>-* --by-method` rebuilds each table.", ""]
+    found = run_folders(results_dir)
+    if not found:
+        return lines + ["Not run yet: no run folder is committed under `results/external/runs/`.", ""]
+    for env, (done, unfinished) in found.items():
+        steps = sorted({int(runs.read_config(d)["steps"]) for d in done + unfinished})
+        cpu_h = sum(float(runs.read_summary(d).get("cpu_time_s") or 0.0) for d in done) / 3600
+        lines += [f"### {env}", "",
+                  f"{len(done)} finished run folders ({cpu_h:.1f} CPU hours), env steps per seed: "
+                  f"{', '.join(f'{s:,}' for s in steps)}.", ""]
+        if unfinished:
+            lines += [f"Unfinished, not in the table: {', '.join(d.name for d in unfinished)}.", ""]
+        if not done:
+            continue
+        methods = methods_mod.collect(done)
+        lines += methods_mod.markdown(methods).rstrip("\n").splitlines() + [""]
+        rows = asrd_vs_fixed(methods)
+        if rows:
+            lines += ["| ASRD vs fixed SRD | final success (mean over seeds) | one-sided p (ASRD higher) |",
+                      "|---|---|---|", *rows, ""]
+    curves = sorted((Path(results_dir) / FOLDER).glob("*curves*.png"))
+    if curves:
+        lines += ["Curves of eval success against env steps and wall-clock seconds: "
+                  + ", ".join(f"`{FOLDER}/{c.name}`" for c in curves) + ".", ""]
+    if findings:
+        lines += ["*What we found* (written after the results came in; not a criterion):", "", findings, ""]
+    return lines

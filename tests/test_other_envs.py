@@ -1,0 +1,61 @@
+"""REPORT.md's section on envs outside the paper, on real run folders of a small goal env."""
+
+from __future__ import annotations
+
+import importlib.util
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from asrd import runs
+from asrd.config import resolve
+from asrd.experiments import claims, other_envs, report
+from asrd.trainer import train
+
+ROOT = Path(__file__).resolve().parents[1]
+ENV = "goal_envs:PointGoal-v0"
+TINY = {"steps": 120, "test_frequency": 1, "n_test_episodes": 2, "checkpoint_every": 2, "low.batch_size": 32,
+        "top.batch_size": 16, "low.grad_steps_per_env_step": 0.1, "top.grad_steps_per_env_step": 0.1}
+
+
+def test_no_committed_run_says_not_run(tmp_path: Path) -> None:
+    lines = other_envs.section(tmp_path)
+    assert lines[0] == "## ASRD on envs outside the paper" and lines[-2].startswith("Not run yet")
+
+
+def test_the_section_tabulates_each_method_and_tests_asrd_against_fixed_srd(tmp_path: Path) -> None:
+    pytest.importorskip("stable_baselines3")
+    folder = tmp_path / "results" / other_envs.FOLDER
+    members = {"hits-fixed": [{"seed": 0}, {"seed": 1}],
+               "hits-q0.3": [{"seed": 0, "quantile": 0.3, "window": 3}, {"seed": 1, "quantile": 0.3, "window": 3}]}
+    for name, member_list in members.items():
+        train(resolve(ENV, "hits", TINY, member_list), folder / "runs" / name)
+    spec = importlib.util.spec_from_file_location("flat_baseline", ROOT / "benchmarks" / "flat_baseline.py")
+    flat = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(flat)
+    flat.run(ENV, [0], folder / "runs" / "sac_her-s0", 60, {"test_frequency": 2, "n_test_episodes": 2})
+    shutil.copytree(folder / "runs" / "hits-fixed", folder / "runs" / "hits-more")
+    (folder / "runs" / "hits-more" / "DONE").unlink()  # a run still training
+    (folder / "pointgoal-curves-steps.png").write_bytes(b"png")
+
+    lines = other_envs.section(tmp_path / "results", findings="What ASRD did.")
+    text = "\n".join(lines)
+    assert f"### {ENV}" in lines
+    assert "3 finished run folders" in text and "env steps per seed: 60, 120." in text
+    assert "Unfinished, not in the table: hits-more." in lines
+    rows = {ln.split("|")[1].strip(): ln for ln in lines if ln.startswith(f"| {ENV}") and " vs " not in ln}
+    assert set(rows) == {f"{ENV} HiTS fixed SRD", f"{ENV} HiTS ASRD q = 0.3, N 3", f"{ENV} SAC+HER (flat)"}
+    finals = {name: 100 * np.array(runs.read_summary(folder / "runs" / name)["final_success"], dtype=float)
+              for name in members}
+    [vs] = [ln for ln in lines if " vs " in ln and ln.startswith(f"| {ENV} HiTS ASRD")]
+    p = claims.permutation_p(finals["hits-q0.3"], finals["hits-fixed"])
+    assert vs.endswith(f"| {finals['hits-q0.3'].mean():.1f} vs {finals['hits-fixed'].mean():.1f} (n = 2, 2) | {p:.3f} |")
+    assert "`external/pointgoal-curves-steps.png`" in text
+    assert lines[-2] == "What ASRD did."
+
+
+def test_the_findings_heading_of_the_section(tmp_path: Path) -> None:
+    (tmp_path / "findings.md").write_text("## H0\n\nabout H0\n\n## Other envs\n\nabout the mazes\n")
+    assert report.read_findings(tmp_path / "findings.md")[report.OTHER_ENVS_FINDINGS] == "about the mazes"
