@@ -80,15 +80,22 @@ def read_checkpoint(path: Path) -> dict[str, Any] | None:
 class Member:
     """One seed: its SAC agent, evaluation env and metric rows, on asrd's evaluation schedule."""
 
-    def __init__(self, cfg, index: int, seed: int, settings: dict[str, Any], checkpoint: Path) -> None:
+    def __init__(self, cfg, index: int, seed: int, settings: dict[str, Any], checkpoint: Path,
+                 state: dict[str, Any] | None = None) -> None:
+        """A new member, or (with ``state``, a checkpoint) one that continues where it stopped."""
         from stable_baselines3 import SAC, HerReplayBuffer
+        from stable_baselines3.common.logger import Logger
 
-        self.env_cls = envs.env_class(cfg.env, cfg.env_settings)
+        env_cls = envs.env_class(cfg.env, cfg.env_settings)
         self.cfg, self.index, self.seed, self.checkpoint = cfg, index, seed, checkpoint
-        self.model = SAC("MultiInputPolicy", self.env_cls(), replay_buffer_class=HerReplayBuffer,
-                         replay_buffer_kwargs=HER, seed=seed, device="cpu", verbose=0, **settings)
-        self._quiet_logger()
-        self.eval_env = self.env_cls()
+        if state is None:
+            self.model = SAC("MultiInputPolicy", env_cls(), replay_buffer_class=HerReplayBuffer,
+                             replay_buffer_kwargs=HER, seed=seed, device="cpu", verbose=0, **settings)
+        else:
+            self.model = SAC.load(io.BytesIO(state["model_zip"]), env=env_cls(), device="cpu")
+        # a logger with no outputs: SB3's default one makes an empty folder in the temp dir per learn call
+        self.model.set_logger(Logger(folder=None, output_formats=[]))
+        self.eval_env = env_cls()
         self.eval_seed: int | None = int(np.random.SeedSequence((seed, 1)).generate_state(1)[0] % 2**31)
         self.train_episodes = 0
         self.mid_episode = False
@@ -96,12 +103,8 @@ class Member:
         self.rows: list[dict[str, Any]] = []
         self.start, self.cpu_start = time.perf_counter(), time.process_time()
         self.last_wall, self.last_steps = 0.0, 0
-
-    def _quiet_logger(self) -> None:
-        """A logger with no outputs: SB3's default one makes an empty folder in the temp dir per learn call."""
-        from stable_baselines3.common.logger import Logger
-
-        self.model.set_logger(Logger(folder=None, output_formats=[]))
+        if state is not None:
+            self._restore(state)
 
     @property
     def wall_s(self) -> float:
@@ -177,12 +180,8 @@ class Member:
         }
         runs.atomic_write_bytes(self.checkpoint, pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL))
 
-    def restore(self, state: dict[str, Any]) -> None:
-        """Continue from a checkpoint: the model, buffer, counters and random states it holds."""
-        from stable_baselines3 import SAC
-
-        self.model = SAC.load(io.BytesIO(state["model_zip"]), env=self.env_cls(), device="cpu")
-        self._quiet_logger()
+    def _restore(self, state: dict[str, Any]) -> None:
+        """Continue from a checkpoint (its model already loaded): its buffer, counters and random states."""
         buffer = state["replay_buffer"]
         buffer.set_env(self.model.get_env())
         if state["mid_episode"]:
@@ -233,9 +232,8 @@ def run(env_id: str, seeds: list[int], out: Path, steps: int | None, overrides: 
         if state is not None and state.get("finished"):
             member_rows = state["rows"]
         else:
-            member = Member(cfg, i, seed, settings, path)
+            member = Member(cfg, i, seed, settings, path, state)
             if state is not None:
-                member.restore(state)
                 log(f"member {i} (seed {seed}): resumed at env step {state['env_steps']}")
             member.train(lambda: runs.write_metrics(out, rows + member.rows, 0), checkpoint_every)
             member_rows = member.rows
