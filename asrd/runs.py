@@ -3,6 +3,9 @@
 Layout of ``RUN/``:
 - ``config.yaml``: the fully resolved ``RunConfig`` plus library and dependency versions;
 - ``metrics.csv``: one row per evaluation and member (columns ``METRIC_COLUMNS`` then ``eps_<j>``);
+- ``learner.csv``: one row per evaluation, member and level: the gradient steps since the
+  previous row and their means of α, Q(s, a), the target y, the RMS TD error and log π(ã|s)
+  (a run written before this file existed has none);
 - ``subgoals/part_<round>.npz``: every ended subgoal of training (member, env step, |Δ| vector,
   achieved flag, ε at the time), appended at each checkpoint;
 - ``checkpoints/round_<round>.pt``: full training state; the two newest are kept, and the
@@ -45,6 +48,9 @@ import yaml
 
 from asrd.config import ConfigError, from_dict
 from envs import UnknownEnvError
+
+# learner.csv: per evaluation, member and level, the means over the gradient steps since the previous row
+LEARNER_COLUMNS = ("member", "env_steps", "level", "grad_steps", "alpha", "q", "target", "td_rms", "log_prob")
 
 METRIC_COLUMNS = (
     "member", "round", "env_steps", "train_episodes", "eval_success", "train_success",
@@ -218,37 +224,79 @@ def write_metrics(run_dir: Path, rows: list[dict[str, Any]], n_groups: int) -> N
     atomic_write_text(run_dir / "metrics.csv", metrics_csv_text(rows, n_groups))
 
 
+def _csv_lines(path: Path) -> list[list[str]]:
+    text = _ended_text(path)
+    try:
+        return list(csv.reader(io.StringIO(text)))
+    except csv.Error as err:
+        raise RunFolderError(path, f"garbled: {err}") from None
+
+
+def _typed_rows(path: Path, lines: list[list[str]], ints: tuple[str, ...] = ("member", "round"),
+                texts: tuple[str, ...] = ()) -> list[dict[str, Any]]:
+    """The rows after the header line as dicts: ``texts`` columns as strings, the others as floats,
+    ``ints`` among them as non-negative integers."""
+    header = lines[0]
+    rows = []
+    for number, fields in enumerate(lines[1:], start=2):
+        if len(fields) != len(header):
+            raise RunFolderError(path, f"line {number}: expected {len(header)} fields, got {len(fields)}")
+        row: dict[str, Any] = {}
+        for key, value in zip(header, fields):
+            if key in texts:
+                row[key] = value
+                continue
+            try:
+                row[key] = float(value)
+            except ValueError:
+                raise RunFolderError(path, f"line {number}: {key}: expected a number, got {shown(value)}") from None
+        for key in ints:
+            if not (row[key] >= 0 and float(row[key]).is_integer()):
+                raise RunFolderError(path, f"line {number}: {key}: expected a non-negative integer, got {row[key]:g}")
+            row[key] = int(row[key])
+        rows.append(row)
+    return rows
+
+
 def read_metrics(run_dir: Path) -> list[dict[str, float]]:
     """All metric rows as dicts of floats (``member`` and ``round`` as ints); none before the first checkpoint."""
     path = Path(run_dir) / "metrics.csv"
     if not path.exists():
         return []
-    text = _ended_text(path)
-    try:
-        lines = list(csv.reader(io.StringIO(text)))
-    except csv.Error as err:
-        raise RunFolderError(path, f"garbled: {err}") from None
+    lines = _csv_lines(path)
     header = lines[0]
     n_eps = len(header) - len(METRIC_COLUMNS)
     if tuple(header[:len(METRIC_COLUMNS)]) != METRIC_COLUMNS or header[len(METRIC_COLUMNS):] != [
             f"eps_{j}" for j in range(max(n_eps, 0))]:
         raise RunFolderError(path, f"line 1: expected the header {','.join(METRIC_COLUMNS)},eps_0,..., "
                                    f"got {shown(','.join(header))}")
-    rows = []
-    for number, fields in enumerate(lines[1:], start=2):
-        if len(fields) != len(header):
-            raise RunFolderError(path, f"line {number}: expected {len(header)} fields, got {len(fields)}")
-        row: dict[str, float] = {}
-        for key, value in zip(header, fields):
-            try:
-                row[key] = float(value)
-            except ValueError:
-                raise RunFolderError(path, f"line {number}: {key}: expected a number, got {shown(value)}") from None
-        for key in ("member", "round"):
-            if not (row[key] >= 0 and float(row[key]).is_integer()):
-                raise RunFolderError(path, f"line {number}: {key}: expected a non-negative integer, got {row[key]:g}")
-            row[key] = int(row[key])
-        rows.append(row)
+    return _typed_rows(path, lines)
+
+
+def write_learner(run_dir: Path, rows: list[dict[str, Any]]) -> None:
+    """``learner.csv``: one row per evaluation, member and level (``LEARNER_COLUMNS``)."""
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(LEARNER_COLUMNS))
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: row[k] for k in LEARNER_COLUMNS})
+    atomic_write_text(run_dir / "learner.csv", buf.getvalue())
+
+
+def read_learner(run_dir: Path) -> list[dict[str, Any]]:
+    """All rows of ``learner.csv`` (``level`` a string, ``member``, ``env_steps`` and ``grad_steps``
+    ints, the rest floats); none where the run has no such file (written before it existed)."""
+    path = Path(run_dir) / "learner.csv"
+    if not path.exists():
+        return []
+    lines = _csv_lines(path)
+    if tuple(lines[0]) != LEARNER_COLUMNS:
+        raise RunFolderError(path, f"line 1: expected the header {','.join(LEARNER_COLUMNS)}, "
+                                   f"got {shown(','.join(lines[0]))}")
+    rows = _typed_rows(path, lines, ints=("member", "env_steps", "grad_steps"), texts=("level",))
+    for number, row in enumerate(rows, start=2):
+        if row["level"] not in ("top", "low"):
+            raise RunFolderError(path, f"line {number}: level: expected top or low, got {shown(row['level'])}")
     return rows
 
 
@@ -412,6 +460,10 @@ def check_run_folder(run_dir: Path) -> None:
     for row in rows:
         if row["member"] >= n_members:
             raise RunFolderError(run_dir / "metrics.csv", f"member: expected an index below {n_members} "
+                                                          f"(the members of config.yaml), got {row['member']}")
+    for row in read_learner(run_dir):
+        if row["member"] >= n_members:
+            raise RunFolderError(run_dir / "learner.csv", f"member: expected an index below {n_members} "
                                                           f"(the members of config.yaml), got {row['member']}")
     subgoal_members = read_subgoals(run_dir)["member"]
     outside = subgoal_members[(subgoal_members < 0) | (subgoal_members >= n_members)]

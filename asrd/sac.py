@@ -18,6 +18,12 @@ step for a subset of the members gathers their rows, steps them and writes them 
 parameters *and* optimiser state are never touched, and the step costs only what the active
 members need. After each step, ``nonfinite`` names the members whose values are no longer finite
 (the learner stops them).
+
+Each step also adds, per member, what the learner diagnostics report (``LEARNER_STATS``): the α it
+used, the mean Q(s, a) of both critics on the batch, the mean target y, the mean squared TD error
+and the mean log π(ã|s) of the actor-loss actions. ``take_stats`` returns their means over the
+steps since the last call. They are read from values the step computes anyway and change nothing
+it computes.
 """
 
 from __future__ import annotations
@@ -36,6 +42,8 @@ MU_CLAMP = 3.0
 SIGMA_MIN, SIGMA_MAX = 1e-3, 6.0
 TANH_EPS = float(np.finfo(np.float32).eps)
 LOG_SQRT_2PI = 0.5 * math.log(2 * math.pi)
+# per member, summed over gradient steps: α used, mean Q(s, a), mean target y, mean (Q − y)², mean log π(ã|s)
+LEARNER_STATS = ("alpha", "q", "target", "td_sq", "log_prob")
 
 
 ROW_ALIGN = 64
@@ -164,6 +172,8 @@ class BatchedSAC:
             self.log_alpha = torch.full((n_members, 1), math.log(max(float(cfg.alpha), 1e-300)))
             self.alpha_opt = None
             self.alpha = torch.full((n_members, 1), float(cfg.alpha))
+        self.stat_sums = torch.zeros(n_members, len(LEARNER_STATS), dtype=torch.float64)
+        self.stat_steps = torch.zeros(n_members, dtype=torch.int64)
         self._numpy_actor: list[np.ndarray] | None = None
 
     # ----- forward passes -----
@@ -277,6 +287,7 @@ class BatchedSAC:
                 opt.m[rows], opt.v[rows], opt.step_count[rows] = 0.0, 0.0, 0.0
         if self.alpha_opt is not None:
             self.alpha = self.log_alpha.exp()
+        self.stat_sums[idx], self.stat_steps[idx] = 0.0, 0
         self._numpy_actor = None
 
     @staticmethod
@@ -298,6 +309,7 @@ class BatchedSAC:
         sub.log_alpha = self.log_alpha[idx]
         sub.alpha = self.alpha[idx]
         sub.alpha_opt = None if self.alpha_opt is None else self.alpha_opt.rows(idx, sub.log_alpha)
+        sub.stat_sums, sub.stat_steps = self.stat_sums[idx], self.stat_steps[idx]
         sub._numpy_actor = None
         return sub
 
@@ -310,12 +322,15 @@ class BatchedSAC:
         if self.alpha_opt is not None and sub.alpha_opt is not None:
             self.alpha_opt.set_rows(idx, sub.alpha_opt)
             self.alpha = self.log_alpha.exp()
+        self.stat_sums[idx], self.stat_steps[idx] = sub.stat_sums, sub.stat_steps
 
     def _step(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor, noise_now: torch.Tensor) -> None:
         """The gradient step of every member of this batch (see ``update``), in the original order:
         the critics, the actor with the just-updated critics, α, then the Polyak update of the
         target critics."""
-        self.critic_opt.step(self.critic_grad(batch, noise_next))
+        alpha_used = self.alpha
+        grad_critic, q, target = self.critic_grad(batch, noise_next)
+        self.critic_opt.step(grad_critic)
         grad_actor, log_prob = self.actor_grad(batch["obs"], noise_now)
         self.actor_opt.step(grad_actor)
         self._numpy_actor = None
@@ -323,13 +338,36 @@ class BatchedSAC:
             self.alpha_opt.step(self.alpha_grad(log_prob))
             self.alpha = self.log_alpha.exp()
         self.critic_target.lerp_(self.critic.flat, self.cfg.tau)
+        self._add_stats(alpha_used, q, target, log_prob)
+
+    def _add_stats(self, alpha: torch.Tensor, q: torch.Tensor, target: torch.Tensor, log_prob: torch.Tensor) -> None:
+        """Add one step's ``LEARNER_STATS`` per member: ``q`` is ``(2K, B)``, ``target`` and ``log_prob`` ``(K, B)``."""
+        with torch.no_grad():
+            qk = q.view(self.k, 2, -1).double()
+            td = qk - target.double().unsqueeze(1)
+            self.stat_sums += torch.stack([alpha.double().view(self.k), qk.mean(dim=(1, 2)), target.double().mean(dim=1),
+                                           (td * td).mean(dim=(1, 2)), log_prob.double().mean(dim=1)], dim=1)
+        self.stat_steps += 1
+
+    def take_stats(self, members: Sequence[int]) -> list[dict[str, float]]:
+        """For each of ``members``: ``grad_steps`` since the last call and the mean of each of
+        ``LEARNER_STATS`` over them (NaN where it took none); their sums start again from zero."""
+        out = []
+        for i in members:
+            n = int(self.stat_steps[i])
+            means = (self.stat_sums[i] / n).tolist() if n else [math.nan] * len(LEARNER_STATS)
+            out.append({"grad_steps": n, **dict(zip(LEARNER_STATS, means))})
+            self.stat_sums[i], self.stat_steps[i] = 0.0, 0
+        return out
 
     # The three gradients, by a hand-written backward pass (``nets.mlp_backward``) that gives the
     # same values as autograd on these losses with far fewer operations. Each loss is a sum over
     # members of the member's own batch mean, so each member's rows get only its own gradient.
 
-    def critic_grad(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor) -> torch.Tensor:
-        """∂/∂θ of Σ_c mean_b (Q_c(s, a) − y)² for both critics of every member, ``(2K, P)``.
+    def critic_grad(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor
+                    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """∂/∂θ of Σ_c mean_b (Q_c(s, a) − y)² for both critics of every member, ``(2K, P)``, with
+        the Q values ``(2K, B)`` and the targets y ``(K, B)`` it came from.
 
         y = r + γ(1 − done)(min_c Q′_c(s′, a′) − α log π(a′|s′)), a′ sampled from the current
         actor, is a constant. ∂L/∂Q_c = 2(Q_c − y)/B; with ``force_negative``, Q = log sigmoid(z)
@@ -346,11 +384,12 @@ class BatchedSAC:
         dz = (2.0 / obs.shape[1]) * (q - target.repeat_interleave(2, dim=0))
         if cfg.force_negative:
             dz = dz * torch.sigmoid(-z)
-        return self.critic.flatten_grads(mlp_backward(self.critic.transposed_weights(), inputs, dz.unsqueeze(-1))[0])
+        grad = self.critic.flatten_grads(mlp_backward(self.critic.transposed_weights(), inputs, dz.unsqueeze(-1))[0])
+        return grad, q, target
 
-    def actor_grad(self, obs: torch.Tensor, noise_now: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor | None]:
+    def actor_grad(self, obs: torch.Tensor, noise_now: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """∂/∂φ of mean_b(α log π(ã|s) − min_c Q_c(s, ã)) for every member's actor, ``(K, P)``, and
-        log π(ã|s) where α is tuned (else None).
+        log π(ã|s) ``(K, B)``.
 
         ã = tanh(x) with x = μ + σ·ε, ε the given noise (reparameterised). With t = tanh(x):
         ∂L/∂t = −∂Q_min/∂a / B + (α/B) · 2t / (1 − t² + ε_f32), the second term from
@@ -384,8 +423,6 @@ class BatchedSAC:
         d_s = d_sigma * s_exp * ((s_exp >= SIGMA_MIN) & (s_exp <= SIGMA_MAX))
         grad = self.actor.flatten_grads(mlp_backward(self.actor.transposed_weights(), actor_inputs,
                                                       torch.cat([d_mu, d_s], dim=-1))[0])
-        if self.alpha_opt is None:
-            return grad, None
         log_prob = (-0.5 * noise_now * noise_now - sigma.log() - LOG_SQRT_2PI).sum(-1) - one_minus.log().sum(-1)
         return grad, log_prob
 
@@ -403,6 +440,7 @@ class BatchedSAC:
             "actor_opt": self.actor_opt.state_dict(),
             "critic_opt": self.critic_opt.state_dict(),
             "log_alpha": self.log_alpha.detach().clone(),
+            "stat_sums": self.stat_sums.clone(), "stat_steps": self.stat_steps.clone(),
         }
         if self.alpha_opt is not None:
             state["alpha_opt"] = self.alpha_opt.state_dict()
@@ -420,4 +458,7 @@ class BatchedSAC:
                 self.log_alpha.copy_(state["log_alpha"])
             self.alpha_opt.load_state_dict(state["alpha_opt"])
             self.alpha = self.log_alpha.exp()
+        # a checkpoint written before the learner statistics existed starts them from zero
+        self.stat_sums = state.get("stat_sums", torch.zeros_like(self.stat_sums)).clone()
+        self.stat_steps = state.get("stat_steps", torch.zeros_like(self.stat_steps)).clone()
         self._numpy_actor = None

@@ -16,6 +16,8 @@ every ``test_frequency`` episodes, an evaluation.
 
 from __future__ import annotations
 
+import math
+
 import pickle
 import platform
 import resource
@@ -70,6 +72,14 @@ def upgraded_checkpoint(state: dict[str, Any]) -> dict[str, Any]:
                for i, ms in enumerate(state["members"])]
     rest = {k: v for k, v in state.items() if k not in _FIRST_LAYOUT_MEMBER_LISTS}
     return {**rest, "layout": CHECKPOINT_LAYOUT, "members": members}
+
+
+def learner_row(member: int, env_steps: int, level: str, stats: dict[str, float]) -> dict[str, Any]:
+    """A ``learner.csv`` row from ``BatchedSAC.take_stats``: the mean squared TD error as its root."""
+    return {"member": member, "env_steps": env_steps, "level": level, "grad_steps": stats["grad_steps"],
+            "alpha": stats["alpha"], "q": stats["q"], "target": stats["target"],
+            "td_rms": math.nan if math.isnan(stats["td_sq"]) else math.sqrt(stats["td_sq"]),
+            "log_prob": stats["log_prob"]}
 
 
 def _git_commit() -> str:
@@ -173,6 +183,7 @@ class Trainer:
         self.collector = Collector(cfg, lv, self.criterion, self.top, self.low)
         self.round = 0
         self.metrics: list[dict[str, Any]] = []
+        self.learner_rows: list[dict[str, Any]] = []  # learner.csv: one row per metric row and level
         self.wall_time = 0.0
         self.cpu_time = 0.0  # CPU seconds of this run's processes, summed over resumes
         self.peak_rss_mb = 0.0  # the largest peak RSS of any of them
@@ -246,6 +257,9 @@ class Trainer:
             for j, eps in enumerate(m.srd.epsilon()):
                 row[f"eps_{j}"] = float(eps)
             rows.append(row)
+            for level, sac in (("top", self.top), ("low", self.low)):
+                (stats,) = sac.take_stats([idx])
+                self.learner_rows.append(learner_row(idx, m.total_step, level, stats))
             m.window_train = []
             m.last_eval_wall = self.wall_time
             m.last_eval_steps = m.total_step
@@ -345,6 +359,7 @@ class Trainer:
     def state_dict(self) -> dict[str, Any]:
         return {
             "layout": CHECKPOINT_LAYOUT, "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
+            "learner_rows": self.learner_rows,
             "cpu_time": self.cpu_time, "peak_rss_mb": self.peak_rss_mb,
             "top": self.top.state_dict(), "low": self.low.state_dict(),
             "members": [m.state_dict() for m in self.members],
@@ -354,6 +369,7 @@ class Trainer:
         state = upgraded_checkpoint(state)
         self.round, self.wall_time, self.metrics = state["round"], state["wall_time"], state["metrics"]
         self.cpu_time, self.peak_rss_mb = state.get("cpu_time", 0.0), state.get("peak_rss_mb", 0.0)
+        self.learner_rows = state.get("learner_rows", [])  # none in a checkpoint written before learner.csv
         self.top.load_state_dict(state["top"])
         self.low.load_state_dict(state["low"])
         for m, ms in zip(self.members, state["members"]):
@@ -365,6 +381,7 @@ class Trainer:
         assert self.run_dir is not None
         self._flush_subgoals()
         runs.write_metrics(self.run_dir, self.metrics, self.criterion.n_groups)
+        runs.write_learner(self.run_dir, self.learner_rows)
         # streamed to the file: the replay goes out of its own memory, with no copy in between
         runs.atomic_write(runs.checkpoint_path(self.run_dir, self.round), lambda f: torch.save(self.state_dict(), f))
         self.last_checkpoint = self.round

@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.table import Table
 
 from asrd.experiments import aggregate, committed, cost, grid, memory, plots, reproduce as reproduce_mod, store, sweep as sweep_mod
+from asrd.config import ALGOS
 from asrd.experiments.budgets import MEMBER_AXES, replace
 from asrd.experiments.spec import cell_key, load_spec
 from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
@@ -309,6 +310,33 @@ def register(app: typer.Typer) -> None:
         refs, out = found
         text = budget_text or _budget_text_of(refs)
         for f in plots.plot_histograms(refs, out.with_suffix(""), title, text, compare=compare, phases=phases):
+            out_console.print(f"wrote {f}")
+
+    @plot_app.command("learner")
+    @one_line_errors
+    def plot_learner_cmd(
+        paths: list[Path] = typer.Argument(..., help="Run folders and/or sweep folders."),
+        where: list[str] = typer.Option([], "--where", help="Only the members with AXIS in the values, e.g. "
+                                        "--where quantile=0.1,none --where goal_tolerance_scale=0.1 (repeatable)."),
+        out: Path = typer.Option(Path("learner.png"), "--out", "-o", help="Output file; a .pdf is written next to it."),
+        title: str = typer.Option("Learner diagnostics", "--title"),
+        budget_text: str = typer.Option("", "--budget-text", help="Budget line for the title.", show_default="from the runs"),
+    ) -> None:
+        """Per level, each member's α, mean Q(s, a), RMS TD error and −log π(ã|s) between evaluations
+        (learner.csv), beside its eval success: where a run collapses, and what its learner did then."""
+        from asrd.experiments import ablate
+        from asrd_cli.study_commands import parse_where
+
+        _check_figure_file(out, False)
+        refs = aggregate.discover(paths)
+        for axis, values in (parse_where(w) for w in where):
+            refs = [r for r in refs if ablate.cell_of(r)[axis] in values]
+        refs = [r for r in refs if r.algo in ALGOS]  # a flat baseline has no learner.csv
+        if not refs:
+            fail(f"{paths[0]}: runs: expected at least one asrd run" + (" matching --where" if where else "") + ", got none")
+        if not any(r.learner() for r in refs):
+            fail(f"{paths[0]}: learner.csv: expected learner records, got none (the runs were trained before asrd wrote them)")
+        for f in plots.plot_learner(refs, out.with_suffix(""), title, budget_text or _budget_text_of(refs)):
             out_console.print(f"wrote {f}")
 
     @plot_app.command("table")

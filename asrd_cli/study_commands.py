@@ -30,14 +30,15 @@ def _floats(text: str, option: str) -> list[float]:
         fail(f"{option}: expected a comma list of numbers, got '{text}'")
 
 
-def _where(text: str) -> tuple[str, list[Any]]:
-    """``AXIS=V1,V2`` -> (axis, values), numbers for the member axes."""
+def parse_where(text: str) -> tuple[str, list[Any]]:
+    """``AXIS=V1,V2`` -> (axis, values): numbers for the member axes, where ``none`` is the unset
+    value (a fixed-SRD member's quantile)."""
     axis, _, raw = text.partition("=")
     if axis not in ablate.CELL_AXES or not raw:
         fail(f"--where: expected AXIS=V1,V2 with AXIS one of {', '.join(ablate.CELL_AXES)}, got '{text}'")
     if axis in ("env", "algo"):
         return axis, raw.split(",")
-    return axis, _floats(raw, "--where")
+    return axis, [None if v == "none" else _floats(v, "--where")[0] for v in raw.split(",")]
 
 
 def default_ablation_out(source: Path) -> Path:
@@ -73,7 +74,7 @@ def register(app: typer.Typer) -> None:
                                         "srd_multiplier, window, goal_tolerance_scale)."),
     ) -> None:
         """For every ASRD member, train a fixed-SRD member at its final ε; tabulate ASRD, fixed at ε0, fixed at final ε."""
-        found, refs = ablate.sources_of(run_dir, steps, dict(_where(w) for w in where))
+        found, refs = ablate.sources_of(run_dir, steps, dict(parse_where(w) for w in where))
         out_dir = out or default_ablation_out(run_dir)
         check_output_folder(out_dir, "--out", _is_ablation_folder, "final-eps folder")
         sweep_dir = out_dir / ablate.SWEEP

@@ -5,8 +5,8 @@
 RUN_DIR is a trainer run folder (e.g. a tune-q folder's ``run/``); each OTHER is a run folder or a
 sweep folder. For every member of RUN_DIR, every member of an OTHER run with the same run
 configuration (all but the member list) and the same member fields is compared with it: the rows of
-``metrics.csv`` (all columns but the timing ones) over the evaluations both have, and the ended-subgoal
-records over the env steps both reached. A member of another process, at another position and
+``metrics.csv`` (all columns but the timing ones) and of ``learner.csv`` over the evaluations both
+have, and the ended-subgoal records over the env steps both reached. A member of another process, at another position and
 beside other members, must give identical values: members share no data and no random stream.
 """
 
@@ -34,6 +34,14 @@ def rows_of(run_dir: Path, member: int) -> list[dict[str, float]]:
     return [{k: v for k, v in r.items() if k not in TIMING} for r in runs.read_metrics(run_dir) if r["member"] == member]
 
 
+def learner_of(run_dir: Path, member: int, up_to: float) -> list[dict[str, float]] | None:
+    """The member's ``learner.csv`` rows to env step ``up_to``; None for a run written before the file existed."""
+    if not (run_dir / "learner.csv").exists():
+        return None
+    return [{k: v for k, v in r.items() if k != "member"} for r in runs.read_learner(run_dir)
+            if r["member"] == member and r["env_steps"] <= up_to]
+
+
 def subgoals_of(run_dir: Path, member: int, up_to: float) -> dict[str, np.ndarray]:
     record = runs.read_subgoals(run_dir)
     keep = (record["member"] == member) & (record["env_step"] <= up_to)
@@ -58,10 +66,21 @@ def compare(run_dir: Path, others: list[Path]) -> list[str]:
                 same_rows = n > 0 and mine[:n] == theirs[:n]
                 a, b = subgoals_of(run_dir, i, up_to), subgoals_of(other, j, up_to)
                 same_subgoals = all(np.array_equal(a[k], b[k]) for k in a)
-                verdict = "identical" if same_rows and same_subgoals else "DIFFERENT"
+                same_learner = _same_learner(learner_of(run_dir, i, up_to), learner_of(other, j, up_to))
+                verdict = "identical" if same_rows and same_subgoals and same_learner else "DIFFERENT"
                 lines.append(f"| {member.quantile} | {member.seed} | {i} | {other.name} member {j} | {n} evaluations "
                              f"to env step {up_to:,.0f}, {len(a['env_step']):,} ended subgoals | {verdict} |")
     return lines
+
+
+def _same_learner(mine: list[dict[str, float]] | None, theirs: list[dict[str, float]] | None) -> bool:
+    """Equal rows, NaN equal to NaN (a row of a level that took no gradient step); a run written
+    before ``learner.csv`` existed is compared on the other records only."""
+    if mine is None or theirs is None:
+        return True
+    return len(mine) == len(theirs) and all(
+        a.keys() == b.keys() and all(a[k] == b[k] or (a[k] != a[k] and b[k] != b[k]) for k in a)
+        for a, b in zip(mine, theirs))
 
 
 def main(argv: list[str] | None = None) -> int:

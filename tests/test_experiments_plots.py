@@ -1,10 +1,11 @@
 """Figure numbers: the subgoal-distance statistics of the histogram panels and the table beside
-them, and the paper's final success drawn on learning curves."""
+them, the paper's final success drawn on learning curves, and the learner diagnostics of a real run."""
 
 from __future__ import annotations
 
 import csv
 import math
+import shutil
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -126,3 +127,49 @@ def test_paper_references_of_figures_come_from_the_tables(synthetic: tuple[grid.
     data = yaml.safe_load(figure5.path.read_text())
     data["overrides"] = {"deterministic_subgoal_tests": True}
     assert reproduce.paper_references(parse_spec(data, figure5.path)) == {}
+
+
+TINY_RUN = {"steps": 6000, "test_frequency": 2, "n_test_episodes": 1, "low.batch_size": 64, "top.batch_size": 32,
+            "low.learning_starts": 0, "top.learning_starts": 0}
+
+
+@pytest.fixture(scope="module")
+def learner_runs(tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
+    """Two real Drawbridge HAC runs of one member each: ASRD, then fixed SRD."""
+    root = tmp_path_factory.mktemp("learner")
+    for quantile in ("0.25", None):
+        args = ["train", "--env", "drawbridge", "--algo", "hac", "--seeds", "0", "--quiet", "--out", str(root / str(quantile))]
+        result = CliRunner().invoke(app, args + (["--quantile", quantile] if quantile else [])
+                                    + [f"--set={k}={v}" for k, v in TINY_RUN.items()])
+        assert result.exit_code == 0, result.output
+    return [root / "0.25", root / "None"]
+
+
+def test_the_learner_figure_draws_each_members_learner_rows(learner_runs: list[Path]) -> None:
+    refs = aggregate.discover(learner_runs)
+    fig = plots.learner_figure(refs)
+    by_title = {ax.get_title(): ax for ax in fig.axes}
+    top_alpha, low_q = by_title["top level: α (log scale)"], by_title["low level: mean Q(s, a)"]
+    for ax, level, column in ((top_alpha, "top", "alpha"), (low_q, "low", "q")):
+        lines = sorted((tuple(line.get_ydata()) for line in ax.get_lines()))
+        expected = sorted(tuple(r[column] for r in ref.learner() if r["level"] == level and r["grad_steps"] > 0)
+                          for ref in refs)
+        assert len(lines) == 2 and lines == expected and all(len(y) >= 2 for y in lines)
+    plt.close(fig)
+
+
+def test_plot_learner_filters_members_and_refuses_runs_without_records(learner_runs: list[Path], tmp_path: Path) -> None:
+    out = tmp_path / "learner.png"
+    paths = [str(p) for p in learner_runs]
+    only_fixed = CliRunner().invoke(app, ["plot", "learner", *paths, "--where", "quantile=none", "--out", str(out)])
+    assert only_fixed.exit_code == 0, only_fixed.output
+    assert out.exists() and out.with_suffix(".pdf").exists()
+    none = CliRunner().invoke(app, ["plot", "learner", *paths, "--where", "quantile=0.5", "--out", str(out)])
+    assert none.exit_code != 0 and "matching --where" in none.output
+    bad = CliRunner().invoke(app, ["plot", "learner", *paths, "--where", "quantile=high", "--out", str(out)])
+    assert bad.exit_code != 0 and "--where" in bad.output and len(bad.output.strip().splitlines()) == 1
+    old = tmp_path / "old"
+    shutil.copytree(learner_runs[1], old)
+    (old / "learner.csv").unlink()  # a run trained before asrd wrote learner.csv
+    missing = CliRunner().invoke(app, ["plot", "learner", str(old), "--out", str(out)])
+    assert missing.exit_code != 0 and "learner.csv: expected learner records" in missing.output

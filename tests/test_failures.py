@@ -142,6 +142,8 @@ RUN_CORRUPTIONS: dict[str, tuple[Callable[[Path], Path], str]] = {
     "metrics-truncated": (lambda d: _truncate(d / "metrics.csv"), "truncated"),
     "metrics-lost-rows": (lambda d: _drop_last_lines(d / "metrics.csv"), "has no evaluation at env step"),
     "metrics-garbled": (lambda d: _replace(d / "metrics.csv", "\n0,1,", "\nzero,1,"), "line 2: member: expected a number"),
+    "learner-truncated": (lambda d: _truncate(d / "learner.csv"), "truncated"),
+    "learner-garbled": (lambda d: _replace(d / "learner.csv", ",top,", ",middle,"), "level: expected top or low"),
     "summary-truncated": (lambda d: _truncate(d / "summary.json"), "not valid JSON"),
     "summary-garbled": (lambda d: _replace(d / "summary.json", '"final_success"', '"final_succes"'),
                         "final_success: expected a list"),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -35,12 +36,15 @@ def test_a_member_of_two_processes_is_identical_and_a_changed_record_is_found(tm
     assert same.returncode == 0, same.stdout + same.stderr
     rows = [line for line in same.stdout.splitlines() if line.startswith("| 0.25 |")]
     assert len(rows) == 1 and rows[0].startswith("| 0.25 | 5 | 1 | alone member 0 |") and rows[0].endswith("| identical |")
-    metrics = alone / "metrics.csv"
-    lines = metrics.read_text().splitlines()
-    header = lines[0].split(",")
-    last = lines[-1].split(",")
-    column = header.index("mean_subgoal_distance")
-    last[column] = repr(float(last[column]) + 1e-9)
-    metrics.write_text("\n".join(lines[:-1] + [",".join(last)]) + "\n")
-    changed = _check(pair, alone)
-    assert changed.returncode == 1 and "| DIFFERENT |" in changed.stdout
+    for record, column in (("metrics.csv", "mean_subgoal_distance"), ("learner.csv", "q")):
+        path = alone / record
+        original = path.read_text()
+        lines = original.splitlines()
+        at = lines[0].split(",").index(column)
+        n = max(i for i, line in enumerate(lines[1:], start=1) if math.isfinite(float(line.split(",")[at])))
+        fields = lines[n].split(",")
+        fields[at] = repr(float(fields[at]) + 1e-9)
+        path.write_text("\n".join(lines[:n] + [",".join(fields)] + lines[n + 1:]) + "\n")
+        changed = _check(pair, alone)
+        assert changed.returncode == 1 and "| DIFFERENT |" in changed.stdout, record
+        path.write_text(original)

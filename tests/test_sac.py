@@ -21,7 +21,7 @@ from asrd.learner import burst_sizes, grad_steps
 from asrd.replay import ReplayBuffer
 from asrd.member import Member
 from asrd.nets import init_mlp, mlp_backward, mlp_forward_cached
-from asrd.sac import BatchedSAC, FlatParams, RowAdam
+from asrd.sac import LEARNER_STATS, BatchedSAC, FlatParams, RowAdam
 from asrd.srd import SubgoalThreshold
 
 OBS_DIM, ACT_DIM, BATCH = 5, 2, 16
@@ -340,7 +340,7 @@ def test_critic_grad_equals_autograd(force_negative: bool) -> None:
         y = batch["rew"] + 0.97 * (1 - batch["done"]) * (q_next.min(dim=1).values - sac.alpha * logp_next)
     q = _q_both(critic, batch["obs"], batch["act"], force_negative)
     loss = ((q - y[:, None]) ** 2).mean(dim=-1).sum()
-    _assert_grads(sac.critic, sac.critic_grad(batch, noise_next), list(torch.autograd.grad(loss, critic)))
+    _assert_grads(sac.critic, sac.critic_grad(batch, noise_next)[0], list(torch.autograd.grad(loss, critic)))
 
 
 @pytest.mark.parametrize("force_negative", [True, False])
@@ -522,3 +522,31 @@ def test_log_prob_saturated_action_uses_float32_eps() -> None:
     _, logp = sac._sample(torch.zeros(1, 1, OBS_DIM), torch.full((1, 1, ACT_DIM), 3.0), sac.actor.views())
     per_dim = -0.5 * 9.0 - math.log(6.0) - 0.5 * math.log(2 * math.pi) - math.log(2.0 ** -23)
     assert logp.item() == pytest.approx(ACT_DIM * per_dim, abs=1e-3)
+
+
+def test_learner_stats_are_the_means_of_the_step_values_for_the_members_that_stepped() -> None:
+    """Two steps: all members, then members 0 and 2. Each member's stats are its steps' mean α used,
+    Q(s, a) and target y before the step, squared TD error and log π(ã|s) of the actor loss; member 1
+    counts one step; taking the stats starts them again."""
+    sac = _clamping_sac(True)
+    expected: dict[int, list[list[float]]] = {k: [] for k in range(K3)}
+    for seed, mask in ((30, [True, True, True]), (40, [True, False, True])):
+        batch, noise_next, noise_now = _batch_k3(seed)
+        with torch.no_grad():
+            a_next, logp_next = _policy(list(sac.actor.views()), batch["obs_next"], noise_next)
+            q_next = _q_both(list(sac.critic.views(sac.critic_target)), batch["obs_next"], a_next, True)
+            y = batch["rew"] + 0.97 * (1 - batch["done"]) * (q_next.min(dim=1).values - sac.alpha * logp_next)
+            q = _q_both(list(sac.critic.views()), batch["obs"], batch["act"], True)
+            _, logp = _policy(list(sac.actor.views()), batch["obs"], noise_now)
+        for k in np.flatnonzero(mask):
+            expected[k].append([float(sac.alpha[k]), float(q[k].mean()), float(y[k].mean()),
+                                float(((q[k] - y[k]) ** 2).mean()), float(logp[k].mean())])
+        sac.update(batch, noise_next, noise_now, np.array(mask))
+    stats = sac.take_stats(range(K3))
+    for k in range(K3):
+        assert stats[k]["grad_steps"] == len(expected[k]) == (1 if k == 1 else 2)
+        want = np.mean(expected[k], axis=0)
+        got = [stats[k][name] for name in LEARNER_STATS]
+        np.testing.assert_allclose(got, want, rtol=1e-4, atol=1e-5)
+    again = sac.take_stats([0])[0]
+    assert again["grad_steps"] == 0 and all(math.isnan(again[name]) for name in LEARNER_STATS)

@@ -81,6 +81,8 @@ def _final_state(run_dir: Path) -> dict[str, np.ndarray]:
         "table": state["members"][0]["replay_low"]["table"]["data"]["obs"],
         "subgoal_delta": subgoals["delta"], "subgoal_step": subgoals["env_step"],
         "metrics": np.array([list(r.values()) for r in metrics]),
+        "learner": np.array([[v for k, v in r.items() if k != "level"] for r in runs.read_learner(run_dir)]),
+        "learner_levels": np.array([r["level"] for r in runs.read_learner(run_dir)]),
     }
 
 

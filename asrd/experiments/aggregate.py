@@ -105,6 +105,10 @@ class MemberRef:
         """The paper's metric for this member, as a fraction in [0, 1] (NaN before its first evaluation)."""
         return asrd_runs.final_success(_metrics(self.run_dir), self.index, self.steps)
 
+    def learner(self) -> list[dict[str, Any]]:
+        """This member's ``learner.csv`` rows (none for a run written before the file existed)."""
+        return [r for r in asrd_runs.read_learner(self.run_dir) if r["member"] == self.index]
+
     def subgoals(self) -> dict[str, np.ndarray]:
         data = _subgoals(self.run_dir)
         mask = data["member"] == self.index

@@ -1,6 +1,6 @@
 """Figures: learning curves (Figure 4 style, with the paper's final success where it is reported),
-subgoal-distance histograms (Figure 5 style, with a table of their statistics) and a plot of a
-table's cells. Each figure is saved as PNG and PDF; every title states the budget and the number of
+learner diagnostics (α, Q, TD error and entropy per level), subgoal-distance histograms (Figure 5
+style, with a table of their statistics) and a plot of a table's cells. Each figure is saved as PNG and PDF; every title states the budget and the number of
 seeds.
 """
 
@@ -206,6 +206,66 @@ def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success
                 x: str = "env_steps", references: Mapping[CellValues, Reported] | None = None) -> list[Path]:
     """``curves_figure`` saved as ``out_base``.png and .pdf."""
     return _save(curves_figure(refs, title, budget_text, panels, lines, x, references), out_base)
+
+
+# learner panels: (column, y label); "entropy" is −log π(ã|s)
+LEARNER_PANELS = (("eval_success", "eval success rate (%)"), ("alpha", "α (log scale)"), ("q", "mean Q(s, a)"),
+                  ("td_rms", "RMS TD error"), ("entropy", "−mean log π(ã|s)"))
+
+
+def _learner_series(ref: MemberRef, level: str, column: str) -> tuple[np.ndarray, np.ndarray]:
+    """(env steps, values) of one member: eval success (%) from metrics.csv, the others from learner.csv
+    (rows of a level that took no gradient step are left out)."""
+    if column == "eval_success":
+        rows = ref.metrics()
+        return (np.array([r["env_steps"] for r in rows]), 100.0 * np.array([r["eval_success"] for r in rows]))
+    rows = [r for r in ref.learner() if r["level"] == level and r["grad_steps"] > 0]
+    values = [-r["log_prob"] if column == "entropy" else r[column] for r in rows]
+    return np.array([r["env_steps"] for r in rows]), np.array(values)
+
+
+def learner_figure(refs: Sequence[MemberRef], title: str = "Learner diagnostics", budget_text: str = "") -> plt.Figure:
+    """Per level (rows: top, low), each member's eval success and the means of its gradient steps
+    between evaluations (``learner.csv``): α, Q(s, a), RMS TD error and −log π(ã|s). One thin line per
+    member, one colour per variant, so a collapse shows at the env step where it happens in each seed."""
+    if not refs:
+        raise ValueError("no runs to plot")
+    if not any(r.learner() for r in refs):
+        raise ValueError("the runs have no learner.csv (written by asrd runs trained after it existed)")
+    line_axes = varying_axes(refs)
+    groups = _group(refs, line_axes)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, axs = plt.subplots(2, len(LEARNER_PANELS), figsize=(4.2 * len(LEARNER_PANELS), 6.6), squeeze=False)
+    for row, level in enumerate(("top", "low")):
+        for col, (column, ylabel) in enumerate(LEARNER_PANELS):
+            ax = axs[row, col]
+            if column == "eval_success" and row == 1:
+                ax.set_visible(False)
+                continue
+            for g, (key, members) in enumerate(groups.items()):
+                colour = colours[g % len(colours)]
+                for n, ref in enumerate(members):
+                    x, y = _learner_series(ref, level, column)
+                    if len(x):
+                        ax.plot(x, y, color=colour, linewidth=0.8, alpha=0.8,
+                                label=f"{_line_label(line_axes, key, (), ())} (n={len(members)})" if n == 0 else None)
+            if column == "alpha":
+                ax.set_yscale("log")
+            ax.set_title(f"{'both levels' if column == 'eval_success' else level + ' level'}: {ylabel}", fontsize=9)
+            ax.set_xlabel(X_AXES["env_steps"], fontsize=8)
+            ax.grid(alpha=0.3)
+    axs[0, 0].legend(fontsize=7, loc="best")
+    fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; one line per "
+                       f"member; learner values are means over the gradient steps between two evaluations", 200),
+                 fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def plot_learner(refs: Sequence[MemberRef], out_base: Path, title: str = "Learner diagnostics",
+                 budget_text: str = "") -> list[Path]:
+    """``learner_figure`` saved as ``out_base``.png and .pdf."""
+    return _save(learner_figure(refs, title, budget_text), out_base)
 
 
 def subgoal_distances(ref: MemberRef) -> tuple[np.ndarray, np.ndarray]:
