@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import re
 from pathlib import Path
 
@@ -141,6 +143,42 @@ def test_checkpoint_of_the_first_layout_resumes_bit_identical(tmp_path: Path) ->
     torch.save(old, ref.path)
     train(cfg, tmp_path / "resumed")
     assert_same(_final_state(tmp_path / "straight"), _final_state(tmp_path / "resumed"))
+
+
+def test_checkpoint_from_before_learner_records_resumes_bit_identical(tmp_path: Path) -> None:
+    """A checkpoint written before asrd kept learner statistics resumes to the same training results;
+    learner.csv then holds the evaluations after the resume, and from the second of them per member
+    and level (the first also counts gradient steps taken before the checkpoint) the same rows as an
+    uninterrupted run."""
+    cfg = resolve("drawbridge", "hac", {**SMALL, "steps": 5000, "checkpoint_every": 3}, [{"seed": 1}, {"seed": 2}])
+    train(cfg, tmp_path / "straight")
+    interrupted = Trainer(cfg, tmp_path / "resumed")
+    runs.write_config(tmp_path / "resumed", cfg.to_dict())
+    interrupted.run(stop_after_rounds=4)
+    ref = runs.list_checkpoints(tmp_path / "resumed")[0]
+    state = torch.load(ref.path, weights_only=False)
+    resumed_at = {m: row["env_steps"] for row in state["metrics"] for m in [row["member"]]}
+    del state["learner_rows"]
+    for level in ("top", "low"):
+        del state[level]["stat_sums"], state[level]["stat_steps"]
+    torch.save(state, ref.path)
+    train(cfg, tmp_path / "resumed")
+    straight, resumed = _final_state(tmp_path / "straight"), _final_state(tmp_path / "resumed")
+    assert_same({k: v for k, v in straight.items() if not k.startswith("learner")},
+                {k: v for k, v in resumed.items() if not k.startswith("learner")})
+    rows = runs.read_learner(tmp_path / "resumed")
+    assert rows and all(r["env_steps"] > resumed_at[r["member"]] for r in rows)
+    later = {(r["member"], r["level"], r["env_steps"]): r for r in runs.read_learner(tmp_path / "straight")}
+    for member in (0, 1):
+        for level in ("top", "low"):
+            mine = [r for r in rows if r["member"] == member and r["level"] == level][1:]
+            assert mine and all(_same_row(later[(member, level, r["env_steps"])], r) for r in mine)
+
+
+def _same_row(a: dict, b: dict) -> bool:
+    """Equal rows, NaN equal to NaN (a level that took no gradient step since the previous row)."""
+    return a.keys() == b.keys() and all(a[k] == b[k] or (isinstance(a[k], float) and math.isnan(a[k]) and math.isnan(b[k]))
+                                        for k in a)
 
 
 def test_corrupt_latest_checkpoint_falls_back_to_previous(tmp_path: Path) -> None:
