@@ -207,7 +207,8 @@ def register(app: typer.Typer) -> None:
         out: Optional[Path] = typer.Option(None, help="Also write the table as Markdown here."),
         phases: Optional[int] = typer.Option(
             None, min=1, max=100, help="Instead: per member, N equal training phases (eval and train success, "
-                                       "subgoals reached, steps per subgoal, ε, distance to the subgoal)."),
+                                       "subgoals reached, steps per subgoal, ε, distance to the subgoal; "
+                                       "and each level's α, Q, TD error and log π where the run has learner.csv)."),
         by_method: bool = typer.Option(
             False, "--by-method", help="Instead: per method (all but the seed) across the finished run folders, "
                                        "final success with its 95% CI and training speed."),
@@ -266,4 +267,7 @@ def _phase_tables(run_dir: Path, config: dict[str, Any], phases: int) -> list[st
         lines += [f"{run_dir.name}, member {i} (seed {member['seed']}, quantile {member['quantile']}, "
                   f"SRD multiplier {member.get('srd_multiplier', 1.0)}):", ""]
         lines += diagnose.PHASE_TABLE_HEADER + diagnose.phase_table(diagnose.member_phases(ref, phases)) + [""]
+        learner = diagnose.learner_phases(ref, phases)
+        if learner:
+            lines += ["Its learner (learner.csv):", ""] + diagnose.LEARNER_TABLE_HEADER + diagnose.learner_table(learner) + [""]
     return lines

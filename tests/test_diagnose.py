@@ -104,3 +104,30 @@ def test_within_epsilon_is_left_out_where_an_epsilon_group_spans_dimensions(tmp_
     [phase] = diagnose.member_phases(ref(tmp_path, 0), phases=1)
     assert phase.within_epsilon == () and phase.subgoals_reached == pytest.approx(50.0)
     assert diagnose.within_text(phase) == "—"
+
+
+# learner.csv of member 0: (env_steps, level, grad_steps, alpha, q, target, td_rms, log_prob)
+LEARNER = [(250, "top", 0, math.nan, math.nan, math.nan, math.nan, math.nan), (250, "low", 10, 0.5, -2.0, -2.5, 1.0, 3.0),
+           (500, "top", 30, 0.2, -8.0, -9.0, 2.0, 1.0), (500, "low", 30, 0.5, -6.0, -6.5, 3.0, 5.0),
+           (750, "top", 10, 0.6, -4.0, -5.0, 4.0, 2.0), (1000, "low", 20, 0.4, -1.0, -1.0, 0.0, -1.0)]
+
+
+def test_learner_phases_weight_each_row_by_its_gradient_steps(run_dir: Path) -> None:
+    columns = runs.LEARNER_COLUMNS[1:]
+    runs.write_learner(run_dir, [{"member": 0, **dict(zip(columns, row))} for row in LEARNER]
+                       + [{"member": 1, **dict(zip(columns, (250, "low", 99, 9.0, 9.0, 9.0, 9.0, 9.0)))}])
+    top0, low0, top1, low1 = diagnose.learner_phases(ref(run_dir, 0), phases=2)
+    assert [(p.level, p.lo, p.grad_steps) for p in (top0, low0, top1, low1)] == [
+        ("top", 0, 0), ("low", 0, 10), ("top", 500, 40), ("low", 500, 50)]
+    assert math.isnan(top0.q) and math.isnan(top0.td_rms)  # a level without gradient steps in the phase
+    assert (low0.alpha, low0.q, low0.target, low0.td_rms, low0.log_prob) == pytest.approx((0.5, -2.0, -2.5, 1.0, 3.0))
+    # rows at steps 500 and 750: weights 30 and 10
+    assert top1.q == pytest.approx((30 * -8.0 + 10 * -4.0) / 40) and top1.alpha == pytest.approx((30 * 0.2 + 10 * 0.6) / 40)
+    assert top1.td_rms == pytest.approx(math.sqrt((30 * 4.0 + 10 * 16.0) / 40))
+    assert low1.log_prob == pytest.approx((30 * 5.0 + 20 * -1.0) / 50) and low1.target == pytest.approx((30 * -6.5 + 20 * -1.0) / 50)
+    table = diagnose.learner_table([top0, top1])
+    assert table[0].startswith("| 0–500 | top | 0 | — | — |") and "| -7.00 |" in table[1]
+
+
+def test_a_run_without_learner_records_has_no_learner_phases(run_dir: Path) -> None:
+    assert diagnose.learner_phases(ref(run_dir, 0)) == []

@@ -8,7 +8,9 @@ built-in envs, −1 per step until success: minus its length), and the lower lev
 per goal dimension, with the share of ended high-level actions that were within it in each
 dimension (a subgoal is reached only when it is within ε in every dimension at once). All of
 it comes from a run folder's ``metrics.csv`` (one row per evaluation) and its subgoal record (one
-row per ended high-level action of a training episode).
+row per ended high-level action of a training episode). Where the run has ``learner.csv``, a second
+table gives each level's learner per phase: gradient steps, α, mean Q(s, a), the mean target, the
+RMS TD error and the mean log π(ã|s), each the mean over the phase's gradient steps.
 """
 
 from __future__ import annotations
@@ -83,6 +85,55 @@ def member_phases(ref: MemberRef, phases: int = PHASES) -> list[PhaseStats]:
             distance=float(np.linalg.norm(delta[mask], axis=1).mean()) if n_sub else math.nan,
         ))
     return out
+
+
+@dataclass(frozen=True)
+class LearnerPhase:
+    """One level of one member in one training phase: means over the phase's gradient steps."""
+
+    lo: float
+    hi: float
+    level: str
+    grad_steps: int
+    alpha: float
+    q: float
+    target: float
+    td_rms: float      # root of the mean squared TD error over the phase's gradient steps
+    log_prob: float
+
+
+LEARNER_MEANS = ("alpha", "q", "target", "log_prob")
+
+
+def learner_phases(ref: MemberRef, phases: int = PHASES) -> list[LearnerPhase]:
+    """Per phase and level (top first), the member's ``learner.csv`` rows weighted by their gradient
+    steps; empty for a run without ``learner.csv``. A row belongs to the phase of its evaluation's env step."""
+    recorded = ref.learner()
+    if not recorded:
+        return []
+    rows = [r for r in recorded if r["grad_steps"] > 0]
+    phase = phase_of(np.array([r["env_steps"] for r in rows], dtype=float), ref.steps, phases)
+    out = []
+    for k in range(phases):
+        lo, hi = k * ref.steps / phases, (k + 1) * ref.steps / phases
+        for level in ("top", "low"):
+            mine = [r for r, p in zip(rows, phase) if p == k and r["level"] == level]
+            n = sum(r["grad_steps"] for r in mine)
+            mean = {key: sum(r[key] * r["grad_steps"] for r in mine) / n if n else math.nan for key in LEARNER_MEANS}
+            td = math.sqrt(sum(r["td_rms"] ** 2 * r["grad_steps"] for r in mine) / n) if n else math.nan
+            out.append(LearnerPhase(lo=lo, hi=hi, level=level, grad_steps=n, td_rms=td, **mean))
+    return out
+
+
+LEARNER_TABLE_HEADER = [
+    "| env steps | level | gradient steps | α | mean Q(s, a) | mean target | RMS TD error | mean log π(ã\\|s) |",
+    "|---|---|---|---|---|---|---|---|"]
+
+
+def learner_table(stats: Sequence[LearnerPhase]) -> list[str]:
+    """Markdown rows of ``LEARNER_TABLE_HEADER``."""
+    return [f"| {_steps(p.lo)}–{_steps(p.hi)} | {p.level} | {p.grad_steps:,} | {_f(p.alpha, 3)} | {_f(p.q, 2)} | "
+            f"{_f(p.target, 2)} | {_f(p.td_rms, 2)} | {_f(p.log_prob, 2)} |" for p in stats]
 
 
 def cell_phases(members: Sequence[MemberRef], phases: int = PHASES) -> list[PhaseStats]:
