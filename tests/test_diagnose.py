@@ -131,3 +131,13 @@ def test_learner_phases_weight_each_row_by_its_gradient_steps(run_dir: Path) -> 
 
 def test_a_run_without_learner_records_has_no_learner_phases(run_dir: Path) -> None:
     assert diagnose.learner_phases(ref(run_dir, 0)) == []
+
+
+def test_cell_learner_phases_average_the_members_that_have_records(run_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> None:
+    columns = runs.LEARNER_COLUMNS[1:]
+    runs.write_learner(run_dir, [{"member": m, **dict(zip(columns, (500, "top", n, 0.1, q, q, td, 1.0)))}
+                                 for m, n, q, td in ((0, 10, -2.0, 3.0), (1, 30, -4.0, 1.0))])
+    old = tmp_path_factory.mktemp("old")  # a member of a run without learner.csv is left out
+    top, _ = diagnose.cell_learner_phases([ref(run_dir, 0), ref(run_dir, 1), ref(old, 0)], phases=1)
+    assert top.grad_steps == 40 and top.q == pytest.approx(-3.0) and top.td_rms == pytest.approx(2.0)
+    assert diagnose.cell_learner_phases([ref(old, 0)]) == []

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from asrd import runs
 from asrd.experiments import aggregate, claims as claims_mod, grid, report
 from asrd.experiments.spec import cell_key, load_spec
 from asrd_cli.main import app
@@ -147,6 +148,23 @@ def test_cells_outside_the_ci_are_read_phase_by_phase_beside_their_fixed_srd_cel
     # the ASRD cell's phases, then its fixed-SRD counterpart's (5 seeds), five phases each
     assert "q = 0.1 (3 seeds):" in "\n".join(lines) and "fixed SRD (5 seeds):" in "\n".join(lines)
     assert sum(ln.startswith("| 0–200 |") for ln in lines) == 2
+    assert not any(ln.startswith("Its learner") for ln in lines)  # these runs have no learner.csv
+    # with learner records in the ASRD cell's runs, its learner table follows its phases: top and low per phase
+    asrd_runs = [m.run_dir for r in moved if r.cell["quantile"] == 0.1 for m in r.members]
+    try:
+        for run_dir in asrd_runs:
+            runs.write_learner(run_dir, [{"member": 0, "env_steps": 100, "level": level, "grad_steps": 5, "alpha": 0.5,
+                                          "q": -3.0, "target": -3.5, "td_rms": 1.0, "log_prob": 2.0}
+                                         for level in ("top", "low")])
+        lines = report.outside_section([report.TableBlock("synthetic", "tiny", plan, moved)], 1.0)
+        at = lines.index("Its learner (`learner.csv`, mean over seeds):")
+        assert any(ln.endswith("q = 0.1 (3 seeds):") for ln in lines[:at])
+        assert any(ln.endswith("fixed SRD (5 seeds):") for ln in lines[at:])
+        assert lines[at + 4].startswith("| 0–200 | top | 15 | 0.500 | -3.00 | -3.50 | 1.00 | 2.00 |")
+        assert sum(ln.startswith("Its learner") for ln in lines) == 1
+    finally:
+        for run_dir in asrd_runs:
+            (run_dir / "learner.csv").unlink(missing_ok=True)
 
 
 def test_findings_are_read_per_hypothesis(tmp_path: Path) -> None:

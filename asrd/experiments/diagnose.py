@@ -125,6 +125,19 @@ def learner_phases(ref: MemberRef, phases: int = PHASES) -> list[LearnerPhase]:
     return out
 
 
+def cell_learner_phases(members: Sequence[MemberRef], phases: int = PHASES) -> list[LearnerPhase]:
+    """Per phase and level, the mean over the members with ``learner.csv`` (empty if none has it):
+    gradient steps summed, the other values the members' unweighted mean."""
+    per_member = [lp for lp in (learner_phases(m, phases) for m in members) if lp]
+    out = []
+    for rows in zip(*per_member):
+        out.append(LearnerPhase(lo=rows[0].lo, hi=rows[0].hi, level=rows[0].level,
+                                grad_steps=sum(r.grad_steps for r in rows),
+                                td_rms=_mean([r.td_rms for r in rows]),
+                                **{key: _mean([getattr(r, key) for r in rows]) for key in LEARNER_MEANS}))
+    return out
+
+
 LEARNER_TABLE_HEADER = [
     "| env steps | level | gradient steps | α | mean Q(s, a) | mean target | RMS TD error | mean log π(ã\\|s) |",
     "|---|---|---|---|---|---|---|---|"]

@@ -474,6 +474,10 @@ def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
             for name, r in compared:
                 lines += [f"{name} ({len(r.members)} seeds):", ""] + diagnose.PHASE_TABLE_HEADER
                 lines += diagnose.phase_table(diagnose.cell_phases(r.members)) + [""]
+                learner = diagnose.cell_learner_phases(r.members)
+                if learner:
+                    lines += ["Its learner (`learner.csv`, mean over seeds):", ""] + diagnose.LEARNER_TABLE_HEADER
+                    lines += diagnose.learner_table(learner) + [""]
     if n_cells == 0:
         lines += ["No cell with committed runs has the paper's mean outside our CI.", ""]
     return lines
