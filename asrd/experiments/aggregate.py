@@ -19,7 +19,7 @@ import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 from scipy import stats
@@ -107,7 +107,7 @@ class MemberRef:
 
     def learner(self) -> list[dict[str, Any]]:
         """This member's ``learner.csv`` rows (none for a run written before the file existed)."""
-        return [r for r in asrd_runs.read_learner(self.run_dir) if r["member"] == self.index]
+        return [r for r in _cached_rows(self.run_dir, "learner.csv", asrd_runs.read_learner) if r["member"] == self.index]
 
     def subgoals(self) -> dict[str, np.ndarray]:
         data = _subgoals(self.run_dir)
@@ -115,19 +115,25 @@ class MemberRef:
         return {k: v[mask] for k, v in data.items()}
 
 
-_METRICS_CACHE: dict[tuple[Path, float], list[dict[str, float]]] = {}
+_ROWS_CACHE: dict[tuple[Path, float], list[dict[str, Any]]] = {}
 _SUBGOAL_CACHE: dict[Path, dict[str, np.ndarray]] = {}
 
 
-def _metrics(run_dir: Path) -> list[dict[str, float]]:
-    path = Path(run_dir) / "metrics.csv"
+def _cached_rows(run_dir: Path, name: str, read: Callable[[Path], list[dict[str, Any]]]) -> list[dict[str, Any]]:
+    """The rows of ``run_dir/name`` as ``read`` gives them, read once per version of the file (its
+    mtime); none where the file does not exist."""
+    path = Path(run_dir) / name
     try:
         key = (path, path.stat().st_mtime)
     except OSError:
         return []
-    if key not in _METRICS_CACHE:
-        _METRICS_CACHE[key] = asrd_runs.read_metrics(run_dir)
-    return _METRICS_CACHE[key]
+    if key not in _ROWS_CACHE:
+        _ROWS_CACHE[key] = read(run_dir)
+    return _ROWS_CACHE[key]
+
+
+def _metrics(run_dir: Path) -> list[dict[str, float]]:
+    return _cached_rows(run_dir, "metrics.csv", asrd_runs.read_metrics)
 
 
 def _subgoals(run_dir: Path) -> dict[str, np.ndarray]:
