@@ -273,6 +273,14 @@ def read_metrics(run_dir: Path) -> list[dict[str, float]]:
     return _typed_rows(path, lines)
 
 
+def same_rows(mine: list[dict[str, Any]], theirs: list[dict[str, Any]]) -> bool:
+    """Rows of ``metrics.csv`` or ``learner.csv`` equal key by key, NaN equal to NaN (a subgoal column
+    of the flat baseline, a level that took no gradient step since the previous row)."""
+    return len(mine) == len(theirs) and all(
+        a.keys() == b.keys() and all(a[k] == b[k] or (a[k] != a[k] and b[k] != b[k]) for k in a)
+        for a, b in zip(mine, theirs))
+
+
 def write_learner(run_dir: Path, rows: list[dict[str, Any]]) -> None:
     """``learner.csv``: one row per evaluation, member and level (``LEARNER_COLUMNS``)."""
     buf = io.StringIO()

@@ -9,8 +9,8 @@
 # env step (about 30 env steps per CPU second here), so the lanes split the flat runs: lane 1 runs the
 # asrd runs, two AntMaze flat seeds and one PointMaze flat seed, lane 2 the other flat seeds (about
 # 11-12 h each at the default budgets on this machine).
-# Every run resumes where it stopped (rerun the script): an asrd run bit-identically, a flat-baseline
-# run from its last checkpoint (every 20k env steps). Needs the extras: pip install -e '.[robotics,baselines]'.
+# Every run resumes bit-identically where it stopped (rerun the script), a flat-baseline run from its
+# last checkpoint (every 20k env steps). Needs the extras: pip install -e '.[robotics,baselines]'.
 # Commit OUT_DIR/runs (without checkpoints), the tables and the curves to results/external/;
 # `asrd report` then writes REPORT.md's section on envs outside the paper from them.
 set -uo pipefail

@@ -16,27 +16,28 @@ evaluation schedule of an asrd run, written as an asrd run folder.
   ``METRIC_COLUMNS`` (NaN for the subgoal columns), ``summary.json`` and ``DONE``, so
   ``asrd summarize`` and ``asrd plot curves`` read it. Members (seeds) train one after another;
   ``wall_time_s`` counts each member's own seconds.
-- A killed run resumes where it stopped: every ``--checkpoint-every`` env steps a member writes
-  ``checkpoints/member_<i>.pkl`` (SAC's parameters and optimisers, the replay buffer, its counters,
-  metric rows, the evaluation env's and the global random states). Training in chunks between
-  checkpoints is bit-identical to training in one go. A resumed member is not bit-identical to an
-  uninterrupted one: SB3 keeps no state of the training env, so the training episode in progress at
-  the checkpoint ends there (in the replay buffer, as a truncation, and in the episode count, as a
-  failed episode) and a new one starts from a reset seeded by the member's seed and env step.
+- A killed run resumes where it stopped, bit-identically: every ``--checkpoint-every`` env steps a
+  member writes ``checkpoints/member_<i>.pkl`` (SAC's parameters and optimisers, the replay buffer,
+  its counters, metric rows, the evaluation env's and the global random states, and the training
+  episode in progress). SB3 keeps no state of the training env, so ``EpisodeRecorder`` keeps what
+  rebuilds it: the env's state before the episode's reset (its random generators, and whatever
+  else carries over between episodes) and the actions since. A resumed member resets a fresh env
+  from that state and replays the actions, then goes on as if never stopped.
 """
 
 from __future__ import annotations
 
+import copy
 import io
 import math
 import pickle
 import random
 import time
-import warnings
 from importlib import metadata
 from pathlib import Path
 from typing import Any, Optional
 
+import gymnasium
 import numpy as np
 import torch
 import typer
@@ -51,7 +52,8 @@ from asrd_cli.train_commands import parse_seeds
 ALGO = "sac_her"
 HER = {"n_sampled_goal": 4, "goal_selection_strategy": "future"}
 CHECKPOINT_EVERY = 20_000
-CHECKPOINT_FORMAT = 1
+MONITOR_FIELDS = ("rewards", "needs_reset", "episode_returns", "episode_lengths", "episode_times", "total_steps")
+CHECKPOINT_FORMAT = 2  # 2: the training episode in progress is replayed on resume
 
 
 def sac_settings(steps: int, episode_length: int) -> dict[str, Any]:
@@ -77,6 +79,31 @@ def read_checkpoint(path: Path) -> dict[str, Any] | None:
     return state
 
 
+class EpisodeRecorder(gymnasium.Wrapper):
+    """Keeps what rebuilds the training env mid-episode: its state before the last reset, the reset's
+    arguments and the actions since. The env is deterministic given these (as asrd's checkpoints
+    between episodes also rely on), so ``replay`` on a fresh env reaches the same state."""
+
+    def __init__(self, env: gymnasium.Env) -> None:
+        super().__init__(env)
+        self.episode: dict[str, Any] | None = None
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        self.episode = {"state": copy.deepcopy(self.env.get_state()), "seed": seed, "options": options, "actions": []}
+        return self.env.reset(seed=seed, options=options)
+
+    def step(self, action):
+        self.episode["actions"].append(np.array(action, copy=True))
+        return self.env.step(action)
+
+    def replay(self, episode: dict[str, Any]) -> None:
+        """Bring a fresh env to where ``episode`` (a recorded ``self.episode``) left its env."""
+        self.env.set_state(copy.deepcopy(episode["state"]))
+        self.reset(seed=episode["seed"], options=episode["options"])
+        for action in episode["actions"]:
+            self.step(action)
+
+
 class Member:
     """One seed: its SAC agent, evaluation env and metric rows, on asrd's evaluation schedule."""
 
@@ -88,17 +115,18 @@ class Member:
 
         env_cls = envs.env_class(cfg.env, cfg.env_settings)
         self.cfg, self.index, self.seed, self.checkpoint = cfg, index, seed, checkpoint
+        self.recorder = EpisodeRecorder(env_cls())
         if state is None:
-            self.model = SAC("MultiInputPolicy", env_cls(), replay_buffer_class=HerReplayBuffer,
+            self.model = SAC("MultiInputPolicy", self.recorder, replay_buffer_class=HerReplayBuffer,
                              replay_buffer_kwargs=HER, seed=seed, device="cpu", verbose=0, **settings)
         else:
-            self.model = SAC.load(io.BytesIO(state["model_zip"]), env=env_cls(), device="cpu")
+            self.model = SAC.load(io.BytesIO(state["model_zip"]), env=self.recorder, device="cpu")
         # a logger with no outputs: SB3's default one makes an empty folder in the temp dir per learn call
         self.model.set_logger(Logger(folder=None, output_formats=[]))
         self.eval_env = env_cls()
         self.eval_seed: int | None = int(np.random.SeedSequence((seed, 1)).generate_state(1)[0] % 2**31)
         self.train_episodes = 0
-        self.mid_episode = False
+        self.mid_episode = False  # the training episode in progress has begun (the budget may cut it short)
         self.window_train: list[bool] = []
         self.rows: list[dict[str, Any]] = []
         self.start, self.cpu_start = time.perf_counter(), time.process_time()
@@ -170,33 +198,43 @@ class Member:
         """Write the member's checkpoint (atomically: a kill leaves the previous one intact)."""
         model_zip = io.BytesIO()
         self.model.save(model_zip)
+        model = self.model
         state = {
-            "format": CHECKPOINT_FORMAT, "env_steps": self.model.num_timesteps, "model_zip": model_zip.getvalue(),
-            "replay_buffer": self.model.replay_buffer, "train_episodes": self.train_episodes,
+            "format": CHECKPOINT_FORMAT, "env_steps": model.num_timesteps, "model_zip": model_zip.getvalue(),
+            "replay_buffer": model.replay_buffer, "train_episodes": self.train_episodes,
             "mid_episode": self.mid_episode, "window_train": self.window_train, "rows": self.rows,
             "eval_seed": self.eval_seed, "eval_rng": self.eval_env.unwrapped.np_random.bit_generator.state,
             "wall_s": self.wall_s, "cpu_s": self.cpu_s, "last_wall": self.last_wall, "last_steps": self.last_steps,
             "rng": {"numpy": np.random.get_state(), "torch": torch.get_rng_state(), "python": random.getstate()},
+            # the training env and SB3's view of it: the episode in progress, the last observation, the
+            # episode's rewards so far (SB3's Monitor) and the action space's generator (SB3 reseeds it on load)
+            "episode": self.recorder.episode, "last_obs": model._last_obs,
+            "last_original_obs": model._last_original_obs, "last_episode_starts": model._last_episode_starts,
+            "monitor": {k: getattr(self._monitor, k) for k in MONITOR_FIELDS},
+            "action_space_rng": model.action_space.np_random.bit_generator.state,
         }
         runs.atomic_write_bytes(self.checkpoint, pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL))
 
+    @property
+    def _monitor(self):
+        """The Monitor wrapper SB3 put around the recorder (it counts the episode's rewards)."""
+        return self.model.get_env().envs[0]
+
     def _restore(self, state: dict[str, Any]) -> None:
-        """Continue from a checkpoint (its model already loaded): its buffer, counters and random states."""
-        buffer = state["replay_buffer"]
-        buffer.set_env(self.model.get_env())
-        if state["mid_episode"]:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")  # SB3 warns that it truncates the episode: we mean it to
-                buffer.truncate_last_trajectory()
-            state["train_episodes"] += 1  # the episode in progress ends here, unfinished
-            state["window_train"].append(False)
-        self.model.replay_buffer = buffer
-        self.model._last_obs = None  # the next learn call resets the training env ...
-        self.model.get_env().seed(int(np.random.SeedSequence((self.seed, 2, state["env_steps"])).generate_state(1)[0]
-                                      % 2**31))  # ... from a seed of the member and the step
+        """Continue from a checkpoint (its model already loaded): its buffer, counters, training env and
+        random states."""
+        model = self.model
+        state["replay_buffer"].set_env(model.get_env())
+        model.replay_buffer = state["replay_buffer"]
+        self.recorder.replay(state["episode"])
+        model._last_obs, model._last_original_obs = state["last_obs"], state["last_original_obs"]
+        model._last_episode_starts = state["last_episode_starts"]
+        for key, value in state["monitor"].items():
+            setattr(self._monitor, key, value)
+        model.action_space.np_random.bit_generator.state = state["action_space_rng"]
         self.eval_env.unwrapped.np_random.bit_generator.state = state["eval_rng"]
         self.eval_seed, self.train_episodes = state["eval_seed"], state["train_episodes"]
-        self.mid_episode, self.window_train, self.rows = False, state["window_train"], state["rows"]
+        self.mid_episode, self.window_train, self.rows = state["mid_episode"], state["window_train"], state["rows"]
         self.start, self.cpu_start = time.perf_counter() - state["wall_s"], time.process_time() - state["cpu_s"]
         self.last_wall, self.last_steps = state["last_wall"], state["last_steps"]
         np.random.set_state(state["rng"]["numpy"])

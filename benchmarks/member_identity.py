@@ -74,13 +74,9 @@ def compare(run_dir: Path, others: list[Path]) -> list[str]:
 
 
 def _same_learner(mine: list[dict[str, float]] | None, theirs: list[dict[str, float]] | None) -> bool:
-    """Equal rows, NaN equal to NaN (a row of a level that took no gradient step); a run written
-    before ``learner.csv`` existed is compared on the other records only."""
-    if mine is None or theirs is None:
-        return True
-    return len(mine) == len(theirs) and all(
-        a.keys() == b.keys() and all(a[k] == b[k] or (a[k] != a[k] and b[k] != b[k]) for k in a)
-        for a, b in zip(mine, theirs))
+    """Equal rows (``runs.same_rows``); a run written before ``learner.csv`` existed is compared on
+    the other records only."""
+    return mine is None or theirs is None or runs.same_rows(mine, theirs)
 
 
 def main(argv: list[str] | None = None) -> int:

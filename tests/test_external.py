@@ -255,7 +255,14 @@ def test_flat_baseline_trained_in_chunks_equals_one_go(tmp_path: Path) -> None:
     assert all(torch.equal(params[0][k], params[1][k]) for k in params[0])
 
 
-def test_a_killed_flat_baseline_resumes_from_its_checkpoint(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+TIME_COLUMNS = ("steps_per_s", "wall_time_s")
+
+
+def _without_time(rows: list[dict]) -> list[dict]:
+    return [{k: v for k, v in r.items() if k not in TIME_COLUMNS} for r in rows]
+
+
+def test_a_killed_flat_baseline_resumes_bit_identically(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     pytest.importorskip("stable_baselines3")
     flat = flat_baseline_module()
     args = ("goal_envs:PointGoal-v0", [3], tmp_path / "whole", 150, FLAT_SETTINGS)
@@ -271,22 +278,56 @@ def test_a_killed_flat_baseline_resumes_from_its_checkpoint(tmp_path: Path, monk
     monkeypatch.setattr(flat.Member, "save", save_then_die)
     out = tmp_path / "killed"
     with pytest.raises(KeyboardInterrupt):
-        flat.run(args[0], args[1], out, 150, FLAT_SETTINGS, checkpoint_every=50)
+        flat.run(args[0], args[1], out, 150, FLAT_SETTINGS, checkpoint_every=50)  # episodes of 20: mid-episode
     assert not runs.is_done(out)
     monkeypatch.setattr(flat.Member, "save", write)
     said: list[str] = []
     summary = flat.run(args[0], args[1], out, 150, FLAT_SETTINGS, checkpoint_every=50, log=said.append)
     assert said == ["member 0 (seed 3): resumed at env step 50"]
     rows = runs.read_metrics(out)
-    # the evaluations before the checkpoint are kept as they were; training goes on to the budget
-    kept = [r for r in rows if r["env_steps"] <= 50]
-    assert [r["env_steps"] for r in kept] == [40] and kept[0]["eval_return"] == whole_rows[0]["eval_return"]
-    assert rows[-1]["env_steps"] == 150 and summary["env_steps"] == [150] and runs.is_done(out)
-    # episodes of 20 steps: the one in progress at step 50 ends there (the 3rd), and a new one starts,
-    # so episodes end at 70, 90, ..., 150 (the 8th) and every 2nd is followed by an evaluation
-    assert [(r["env_steps"], r["train_episodes"]) for r in rows] == [(40, 2), (70, 4), (110, 6), (150, 8)]
+    # every evaluation, before the checkpoint and after it, is the uninterrupted run's
     assert [(r["env_steps"], r["train_episodes"]) for r in whole_rows] == [(40, 2), (80, 4), (120, 6), (150, 8)]
+    assert runs.same_rows(_without_time(rows), _without_time(whole_rows))
+    assert summary["env_steps"] == [150] and runs.is_done(out)
     assert summary["cpu_time_s"] > 0 and flat.read_checkpoint(out / "checkpoints" / "member_0.pkl")["finished"]
+
+
+@pytest.mark.parametrize("env_id, steps, stop_at", [("goal_envs:PointGoal-v0", 150, 50),
+                                                    ("PointMaze_UMaze-v3", 420, 350)])
+def test_a_resumed_flat_member_equals_the_uninterrupted_one(env_id: str, steps: int, stop_at: int,
+                                                           tmp_path: Path) -> None:
+    """Parameters, optimiser steps and replay contents: the episode in progress at the checkpoint is
+    rebuilt by replaying its actions (the mazes' MuJoCo state and both of their generators included)."""
+    pytest.importorskip("stable_baselines3")
+    if env_id.startswith("PointMaze"):
+        pytest.importorskip("gymnasium_robotics")
+    flat = flat_baseline_module()
+    cfg = resolve(env_id, "hits", {**FLAT_SETTINGS, "steps": steps}, [{"seed": 1}])
+    settings = flat.sac_settings(cfg.steps, envs.episode_length(cfg.env, cfg.env_settings))
+
+    class KilledAfterSaving(flat.Member):
+        def save(self) -> None:
+            super().save()
+            raise KeyboardInterrupt
+
+    whole = flat.Member(cfg, 0, 1, settings, tmp_path / "whole.pkl")
+    whole.train(lambda: None, stop_at)
+    with pytest.raises(KeyboardInterrupt):
+        KilledAfterSaving(cfg, 0, 1, settings, tmp_path / "part.pkl").train(lambda: None, stop_at)
+    state = flat.read_checkpoint(tmp_path / "part.pkl")
+    assert state["env_steps"] == stop_at
+    assert 0 < len(state["episode"]["actions"]) < envs.episode_length(cfg.env, cfg.env_settings)  # mid-episode
+    resumed = flat.Member(cfg, 0, 1, settings, tmp_path / "part.pkl", state)
+    resumed.train(lambda: None, stop_at)
+    a, b = whole.model, resumed.model
+    assert a.num_timesteps == b.num_timesteps == steps and a._n_updates == b._n_updates > 0
+    pa, pb = a.policy.state_dict(), b.policy.state_dict()
+    assert pa.keys() == pb.keys() and all(torch.equal(pa[k], pb[k]) for k in pa)
+    assert torch.equal(a.log_ent_coef, b.log_ent_coef)
+    ra, rb = a.replay_buffer, b.replay_buffer
+    assert ra.pos == rb.pos and all(np.array_equal(ra.observations[k], rb.observations[k]) for k in ra.observations)
+    assert np.array_equal(ra.actions, rb.actions) and np.array_equal(ra.ep_length, rb.ep_length)
+    assert runs.same_rows(_without_time(whole.rows), _without_time(resumed.rows)) and whole.rows
 
 
 def test_a_corrupt_flat_baseline_checkpoint_is_a_one_line_error(tmp_path: Path) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 
 import re
 from pathlib import Path
@@ -172,13 +171,7 @@ def test_checkpoint_from_before_learner_records_resumes_bit_identical(tmp_path: 
     for member in (0, 1):
         for level in ("top", "low"):
             mine = [r for r in rows if r["member"] == member and r["level"] == level][1:]
-            assert mine and all(_same_row(later[(member, level, r["env_steps"])], r) for r in mine)
-
-
-def _same_row(a: dict, b: dict) -> bool:
-    """Equal rows, NaN equal to NaN (a level that took no gradient step since the previous row)."""
-    return a.keys() == b.keys() and all(a[k] == b[k] or (isinstance(a[k], float) and math.isnan(a[k]) and math.isnan(b[k]))
-                                        for k in a)
+            assert mine and runs.same_rows([later[(member, level, r["env_steps"])] for r in mine], mine)
 
 
 def test_corrupt_latest_checkpoint_falls_back_to_previous(tmp_path: Path) -> None:
@@ -254,3 +247,12 @@ def test_eval_first_evaluates_the_untrained_members_and_progress_reports_each_me
     latest = seen[-1]["eval_success"]
     for i in range(2):
         assert latest[i] == [r for r in trainer.metrics if r["member"] == i][-1]["eval_success"]
+
+
+def test_same_rows_takes_nan_as_equal_to_nan_and_nothing_else() -> None:
+    nan = float("nan")
+    row = {"member": 0, "q": nan, "td": 1.5}
+    assert runs.same_rows([row], [dict(row)])
+    assert not runs.same_rows([row], [{**row, "td": 1.25}])
+    assert not runs.same_rows([row], [{**row, "q": 0.0}]) and not runs.same_rows([{**row, "q": 0.0}], [row])
+    assert not runs.same_rows([row], [row, row]) and not runs.same_rows([row], [{"member": 0, "q": nan}])
