@@ -126,7 +126,7 @@ class Member:
         self.eval_env = env_cls()
         self.eval_seed: int | None = int(np.random.SeedSequence((seed, 1)).generate_state(1)[0] % 2**31)
         self.train_episodes = 0
-        self.mid_episode = False  # the training episode in progress has begun (the budget may cut it short)
+        self.mid_episode = False  # the last training step left its episode unfinished (the budget may cut it short)
         self.window_train: list[bool] = []
         self.rows: list[dict[str, Any]] = []
         self.start, self.cpu_start = time.perf_counter(), time.process_time()
