@@ -114,6 +114,9 @@ def register(app: typer.Typer) -> None:
         srd_multiplier: float = typer.Option(1.0, help="Multiplier of the default SRD ε0."),
         goal_tolerance_scale: float = typer.Option(1.0, help="Multiplier of the env's success tolerance."),
         set_: list[str] = typer.Option([], "--set", help="Override any preset value: key=value."),
+        confirm_seeds: Optional[str] = typer.Option(
+            None, help="Then train the chosen q to the end on these seeds (OUT/confirm), e.g. 0-9.",
+            show_default="no confirmation"),
     ) -> None:
         """Choose ASRD's q by successive halving: every candidate × seed is a member of one process."""
         plan = tune.TunePlan(env=env, algo=algo, quantiles=tune.check_quantiles(_floats(quantiles, "--quantiles")),
@@ -121,6 +124,9 @@ def register(app: typer.Typer) -> None:
                              steps=steps, overrides=dict(parse_override(s) for s in set_),
                              member_fields={"window": window, "srd_multiplier": srd_multiplier,
                                             "goal_tolerance_scale": goal_tolerance_scale})
+        if confirm_seeds is not None and not confirm_seeds.strip():
+            fail("--confirm-seeds: expected a range like 0-4 or a list like 0,3,7, got ''")
+        confirm = None if confirm_seeds is None else parse_seeds(0, confirm_seeds, "--confirm-seeds")
         cfg = plan.config()
         scale = "" if goal_tolerance_scale == 1 else f"-tol{goal_tolerance_scale:g}"
         out_dir = out or Path("runs") / f"tune-q-{cfg.env}-{algo}{scale}"
@@ -130,5 +136,5 @@ def register(app: typer.Typer) -> None:
         console.print(f"tune-q {cfg.env} {algo}: {len(plan.quantiles)} orders × {len(plan.seeds)} seeds, "
                       f"{cfg.steps:,} steps, rungs {list(plan.rungs)} -> {out_dir}")
         configure_training_process()
-        res = tune.tune(plan, out_dir)
+        res = tune.tune(plan, out_dir, confirm_seeds=confirm)
         console.print(tune.markdown(res))

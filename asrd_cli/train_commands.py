@@ -22,8 +22,8 @@ from asrd_cli.errors import check_output_file, check_output_folder, fail, one_li
 console = Console()
 
 
-def parse_seeds(seed: int, seeds: str | None) -> list[int]:
-    """``--seeds 0-4`` or ``--seeds 0,3,7``; otherwise the single ``--seed``."""
+def parse_seeds(seed: int, seeds: str | None, option: str = "--seeds") -> list[int]:
+    """``--seeds 0-4`` or ``--seeds 0,3,7`` (or another ``option`` of that form); otherwise the single ``--seed``."""
     if not seeds:
         return [seed]
     out: list[int] = []
@@ -35,9 +35,9 @@ def parse_seeds(seed: int, seeds: str | None) -> list[int]:
             else:
                 out.append(int(part))
     except ValueError:
-        fail(f"--seeds: expected a range like 0-4 or a list like 0,3,7, got '{seeds}'")
+        fail(f"{option}: expected a range like 0-4 or a list like 0,3,7, got '{seeds}'")
     if not out or min(out) < 0:
-        fail(f"--seeds: expected non-negative seeds, got '{seeds}'")
+        fail(f"{option}: expected non-negative seeds, got '{seeds}'")
     return out
 
 

@@ -13,7 +13,9 @@
 #    multiplier 1 (budget pendulum-hac-m1, 20 runs, one process at a time) are trained into
 #    OUT_DIR/sweep, so that the Pendulum tuning's choice can be checked against the grid (the campaign
 #    lists them as not run). Lane 1: Drawbridge tuning, then the Pendulum grid (about 5.5 h);
-#    lane 2: UR5Reacher tuning, then Pendulum tuning (about 2.5 + 2.7 h).
+#    lane 2: UR5Reacher tuning, then Pendulum tuning (about 2.5 + 2.7 h). A tuning whose chosen q
+#    the campaign's grid of that setting did not run is confirmed (`--confirm-seeds 3-7`: the chosen
+#    q trained to the end on five seeds the tuning did not use) before its lane goes on.
 #
 # Everything resumes where it stopped when the script is run again; a finished item trains nothing.
 # Commit OUT_DIR/ablate-* to results/ablate/ and OUT_DIR/tune-* to results/tune/ without checkpoints,
@@ -29,15 +31,24 @@ step() {  # step NAME COMMAND...
     echo "$(date -Is) end $1 (exit $?)"
 }
 
-tune() {  # tune ENV TOLERANCE_SCALE NAME
+tune() {  # tune ENV TOLERANCE_SCALE NAME GRID_QUANTILES
     step "$3" "$asrd" tune-q --env "$1" --algo hac --quantiles 0.05,0.1,0.25,0.5,0.75 --seeds 0-2 \
         --goal-tolerance-scale "$2" --out "$out/$3"
+    # a chosen q the campaign's grid (GRID_QUANTILES) did not run: confirm it on 5 seeds the tuning did not use
+    local chosen
+    chosen=$("${PYTHON:-python}" -c "import json, sys; print(json.load(open(sys.argv[1]))['chosen_quantile'])" \
+        "$out/$3/tune.json") || return
+    case ",$4," in
+        *",$chosen,"*) ;;
+        *) step "$3-confirm" "$asrd" tune-q --env "$1" --algo hac --quantiles 0.05,0.1,0.25,0.5,0.75 --seeds 0-2 \
+               --goal-tolerance-scale "$2" --confirm-seeds 3-7 --out "$out/$3" ;;
+    esac
 }
 
 step ablate-ur5reacher-precise "$asrd" ablate final-eps results/figure4/paper/sweep --where quantile=0.1 \
     --where goal_tolerance_scale=0.25,0.1 -j 2 --out "$out/ablate-ur5reacher-precise"
-( tune drawbridge 1 tune-drawbridge-hac
+( tune drawbridge 1 tune-drawbridge-hac 0.1,0.25,0.5
   step table1-pendulum-hac-m1 "$asrd" sweep paper/table1.yaml --budget pendulum-hac-m1 -j 1 --out "$out/sweep" ) &
-( tune ur5reacher 0.25 tune-ur5reacher-hac-tol0.25
-  tune pendulum 1 tune-pendulum-hac ) &
+( tune ur5reacher 0.25 tune-ur5reacher-hac-tol0.25 0.1
+  tune pendulum 1 tune-pendulum-hac 0.1,0.25,0.5 ) &
 wait

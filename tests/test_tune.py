@@ -148,6 +148,49 @@ def test_a_finished_tuning_rebuilds_its_tables_from_the_run_folder_without_check
                                 f"{info['quantiles'][rejected]:g} ran to the end")
 
 
+def test_the_confirmation_trains_the_chosen_q_on_its_seeds_and_is_read_back(tmp_path: Path) -> None:
+    from asrd import runs
+
+    out = tmp_path / "tune"
+    args = ["tune-q", "--env", "drawbridge", "--algo", "hac", "--quantiles", "0.1,0.5", "--seeds", "0",
+            "--rungs", "0.5", "--out", str(out)] + [f"--set={k}={v}" for k, v in TINY.items()]
+    assert CliRunner().invoke(app, args).exit_code == 0
+    assert "confirmation" not in (out / "tune.md").read_text() and not (out / tune.CONFIRM).exists()
+    tuned = json.loads((out / "tune.json").read_text())
+    assert tuned["confirmation"] is None
+    result = CliRunner().invoke(app, args + ["--confirm-seeds", "0,2"])  # the tuning is done: only the confirmation trains
+    assert result.exit_code == 0, result.output
+    info = json.loads((out / "tune.json").read_text())
+    q = info["chosen_quantile"]
+    conf = info["confirmation"]
+    assert conf["quantile"] == q and conf["seeds"] == [0, 2] and conf["agent_env_steps"] == 2 * TINY["steps"]
+    cfg = tune.read_run_config(out / tune.CONFIRM)
+    assert [(m.seed, m.quantile) for m in cfg.members] == [(0, q), (2, q)] and cfg.steps == TINY["steps"]
+    # seed 0 is the tuning's own chosen member trained again: member independence makes it the same run
+    chosen = info["quantiles"].index(q)
+    assert _learned_rows_of(out / "run", chosen) == _learned_rows_of(out / tune.CONFIRM, 0)
+    assert conf["final_success"][0] == info["final_success"][0]
+    assert f"confirmation (`confirm/`): q = {q:g} trained to the end on seeds 0, 2" in (out / "tune.md").read_text()
+    # read back without the option, and from tune.json's folder alone, with the confirmation
+    metrics = (out / tune.CONFIRM / "metrics.csv").read_text()
+    assert CliRunner().invoke(app, args).exit_code == 0
+    assert json.loads((out / "tune.json").read_text()) == info
+    assert tune.load_result(out).confirmation == tune.read_confirmation(out / tune.CONFIRM, q)
+    assert (out / tune.CONFIRM / "metrics.csv").read_text() == metrics  # nothing trained again
+    # other seeds than the finished confirmation's: one line naming the option and the folder
+    again = CliRunner().invoke(app, args + ["--confirm-seeds", "0-3"])
+    errors = [line for line in again.output.splitlines() if line.startswith("error: ")]
+    assert again.exit_code == 2 and len(errors) == 1 and "Traceback" not in again.output
+    assert errors[0].startswith(f"error: --confirm-seeds: {out / tune.CONFIRM} holds a confirmation of another q")
+    bad = CliRunner().invoke(app, args + ["--confirm-seeds", "x"])
+    assert bad.exit_code == 2 and bad.output.strip() == "error: --confirm-seeds: expected a range like 0-4 or a list like 0,3,7, got 'x'"
+    assert runs.is_done(out / tune.CONFIRM)
+
+
+def _learned_rows_of(run_dir: Path, member: int) -> list[dict[str, float]]:
+    return [{k: v for k, v in r.items() if k != "member"} for r in _learned_rows(run_dir) if r["member"] == member]
+
+
 @pytest.mark.parametrize("option,value,message", [
     ("--quantiles", "0,0.5", "--quantiles: expected a quantile order strictly between 0 and 1"),
     ("--quantiles", "0.5,1.5", "--quantiles: expected a quantile order strictly between 0 and 1"),
@@ -194,6 +237,15 @@ def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path)
     worse = row([_cell(chosen, [0.0, 10.0, 0.0]), _cell(other, [85.0, 95.0, 100.0])])
     assert worse[7] == "3.3 ± 4.7 (3 seeds)" and worse[8] == "**worse**"
     assert row([_cell(other, [85.0, 95.0])])[7:] == ["not run", "**not in the grid**"]
+    # the chosen q outside the campaign's grid: its confirmation run stands in for the campaign's cell
+    assert CliRunner().invoke(app, args + ["--confirm-seeds", "0,1"]).exit_code == 0
+    finals = json.loads((out / "tune.json").read_text())["confirmation"]["final_success"]
+    confirmed = aggregate.summarise([100 * v for v in finals], [0, 1])
+    outside = row([_cell(other, [85.0, 95.0])])
+    assert outside[7].startswith(f"{confirmed.text()} (2 seeds, confirmation `{(out / 'confirm').as_posix()}`")
+    assert outside[8] == ("**agrees**" if confirmed.mean >= aggregate.summarise([85.0, 95.0], [0, 1]).ci_low
+                          else "**worse**")
+    assert row([_cell(chosen, [0.0, 10.0, 0.0]), _cell(other, [85.0, 95.0, 100.0])])[7] == "3.3 ± 4.7 (3 seeds)"
     # the compute section charges the tuning what its process cost
     proc, steps = cost.process_cost(out / "run")
     summary = json.loads((out / "run" / "summary.json").read_text())

@@ -372,7 +372,10 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
              "best goes on). Criterion, fixed before the result of any tuning was seen: the choice **agrees** with the grid when "
              "the campaign's mean for the chosen q lies inside the 95 % CI of the campaign's best ASRD cell (the "
              "one with the highest mean) of the same setting, it is **worse** when it lies below, and **not in "
-             "the grid** when the campaign did not run the chosen q. Compute: agent-env-steps of the tuning "
+             "the grid** when the campaign did not run the chosen q. Where it did not, the tuning's confirmation run "
+             "(`asrd tune-q --confirm-seeds`: the chosen q trained to the end on the campaign's seeds) stands in for "
+             "the campaign's cell, by the same rule (this rule was added after the Drawbridge tuning chose a q outside "
+             "the grid, before its confirmation ran). Compute: agent-env-steps of the tuning "
              "against its own full grid (every candidate × seed to the end). The campaign's best cell is also shown over the "
              "tuning's own seeds, the like-for-like comparison where the two share seeds.", "",
              "| tuning | candidates | chosen q | its final success (tuning seeds) | compute | campaign's best q | "
@@ -408,12 +411,18 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
         best_text += (f" | {_mean_std(same_seeds)} (seeds {', '.join(str(x) for x in best.stats.seeds if x in plan.seeds)})"
                       if same_seeds else " | —")
         mine = cells.get(res.chosen_q)
-        if mine is None:
+        conf = res.confirmation
+        if mine is not None:
+            stats, source = mine.stats, f"{mine.stats.n} seeds"
+        elif conf is not None:
+            stats = aggregate.summarise([100 * v for v in conf.final_success], list(conf.seeds))
+            source = (f"{stats.n} seeds, confirmation `{_relative(folder / tune_mod.CONFIRM)}`; "
+                      f"[{_fmt(stats.ci_low)}, {_fmt(stats.ci_high)}]")
+        else:
             lines.append(head + f"{best_text} | not run | **not in the grid** |")
             continue
-        agrees = mine is best or mine.stats.mean >= best.stats.ci_low
-        lines.append(head + f"{best_text} | {mine.stats.text()} ({mine.stats.n} seeds) | "
-                            f"**{'agrees' if agrees else 'worse'}** |")
+        agrees = mine is best or stats.mean >= best.stats.ci_low
+        lines.append(head + f"{best_text} | {stats.text()} ({source}) | **{'agrees' if agrees else 'worse'}** |")
     if not folders:
         lines.append("| not run: no committed tuning yet | | | | | | | | |")
     return lines + [""]

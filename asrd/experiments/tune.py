@@ -22,6 +22,11 @@ its final success, and the agent-env-steps used against those of the full grid (
 × seed to S). A finished tuning's tables are rebuilt from ``run/`` alone (``read_back``): a rung's
 score reads only evaluations up to the rung, so deciding the rungs again from the final
 ``metrics.csv`` gives the decisions taken while it trained.
+
+Confirmation (``--confirm-seeds``): a choice made on a few seeds and part of the budget is a
+guess until the chosen q has run to the end on the seeds a grid would use. ``confirm`` trains it
+there, as its own run folder ``OUT/confirm`` (one member per seed, the tuning's steps, overrides
+and member fields), and the tables give its final success beside the tuning's.
 """
 
 from __future__ import annotations
@@ -39,6 +44,7 @@ from asrd import runs as asrd_runs
 from asrd.trainer import ProgressHook, Trainer, open_run, read_run_config
 
 RUN = "run"
+CONFIRM = "confirm"
 FILES = ("tune.md", "tune.csv", "tune.json")
 
 
@@ -122,6 +128,16 @@ class RungResult:
     kept: list[int]
 
 
+@dataclass(frozen=True)
+class Confirmation:
+    """The chosen q trained to the end on other seeds (``OUT/confirm``)."""
+
+    quantile: float
+    seeds: tuple[int, ...]
+    final_success: list[float]  # per seed (fraction in [0, 1])
+    agent_env_steps: int
+
+
 @dataclass
 class TuneResult:
     plan: TunePlan
@@ -131,6 +147,7 @@ class TuneResult:
     final_success: list[float]  # per seed of the chosen candidate (fraction in [0, 1])
     agent_env_steps: int
     full_grid_agent_env_steps: int
+    confirmation: Confirmation | None = None
 
     @property
     def chosen_q(self) -> float:
@@ -190,12 +207,16 @@ class Tuner:
             full_grid_agent_env_steps=tr.cfg.steps * tr.cfg.n_members)
 
 
-def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None) -> TuneResult:
-    """Run (or resume) the successive halving into ``out_dir/run`` and write its tables beside it.
+def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None,
+         confirm_seeds: Sequence[int] | None = None) -> TuneResult:
+    """Run (or resume) the successive halving into ``out_dir/run``, then (with ``confirm_seeds``) the
+    confirmation of its choice into ``out_dir/confirm``, and write the tables beside them.
 
     A finished tuning trains nothing: its decisions are read back from its run folder alone
-    (``read_back``), so the tables can be rebuilt where the checkpoints have been deleted."""
-    run_dir = Path(out_dir) / RUN
+    (``read_back``), so the tables can be rebuilt where the checkpoints have been deleted. A
+    finished confirmation is read back likewise, with or without ``confirm_seeds``."""
+    out_dir = Path(out_dir)
+    run_dir = out_dir / RUN
     if asrd_runs.is_done(run_dir):
         if read_run_config(run_dir) != plan.config():
             raise asrd_config.ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
@@ -204,8 +225,57 @@ def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None) ->
         tuner = Tuner(plan, open_run(plan.config(), run_dir))
         tuner.run(progress)
         result = tuner.result()
-    write_outputs(result, Path(out_dir))
+    if confirm_seeds is not None:
+        result.confirmation = confirm(plan, result.chosen_q, confirm_seeds, out_dir / CONFIRM, progress)
+    else:
+        result.confirmation = read_confirmation(out_dir / CONFIRM, result.chosen_q)
+    write_outputs(result, out_dir)
     return result
+
+
+def confirm_config(plan: TunePlan, quantile: float, seeds: Sequence[int]) -> asrd_config.RunConfig:
+    """The tuning's configuration with one member per seed, all at ``quantile``."""
+    overrides = dict(plan.overrides) | ({} if plan.steps is None else {"steps": plan.steps})
+    return asrd_config.resolve(plan.env, plan.algo, overrides,
+                               [{**plan.member_fields, "seed": s, "quantile": quantile} for s in seeds])
+
+
+def confirm(plan: TunePlan, quantile: float, seeds: Sequence[int], run_dir: Path,
+            progress: ProgressHook | None = None) -> Confirmation:
+    """Train (or resume, or read back) the chosen q on ``seeds`` to the end in ``run_dir``."""
+    cfg = confirm_config(plan, quantile, seeds)
+    if asrd_runs.is_done(run_dir):
+        if read_run_config(run_dir) != cfg:
+            raise asrd_config.ConfigError(f"--confirm-seeds: {run_dir} holds a confirmation of another q, seeds or "
+                                          "configuration; use a new --out")
+    else:
+        open_run(cfg, run_dir).run(progress)
+    found = read_confirmation(run_dir, quantile)
+    assert found is not None  # the run above ended with DONE
+    return found
+
+
+def read_confirmation(run_dir: Path, quantile: float) -> Confirmation | None:
+    """The finished confirmation in ``run_dir`` (None where there is none yet); it must be of ``quantile``."""
+    if not asrd_runs.is_done(run_dir):
+        return None
+    cfg = read_run_config(run_dir)
+    if any(m.quantile != quantile for m in cfg.members):
+        raise asrd_runs.RunFolderError(run_dir / "config.yaml", f"members: expected the chosen q {quantile:g} in "
+                                       f"every member, got {sorted({str(m.quantile) for m in cfg.members})}")
+    summary = asrd_runs.read_summary(run_dir)
+    return Confirmation(quantile, tuple(m.seed for m in cfg.members),
+                        [math.nan if v is None else float(v) for v in summary["final_success"]],
+                        sum(_env_steps(run_dir, summary, cfg.n_members)))
+
+
+def _env_steps(run_dir: Path, summary: dict[str, Any], n_members: int) -> list[int]:
+    """``summary.json``'s env steps per member, checked."""
+    env_steps = summary.get("env_steps")
+    if not (isinstance(env_steps, list) and len(env_steps) == n_members and all(isinstance(v, int) for v in env_steps)):
+        raise asrd_runs.RunFolderError(Path(run_dir) / "summary.json", f"env_steps: expected a whole number per "
+                                       f"member, got {asrd_runs.shown(env_steps)}")
+    return env_steps
 
 
 def read_back(run_dir: Path, plan: TunePlan) -> TuneResult:
@@ -222,11 +292,7 @@ def read_back(run_dir: Path, plan: TunePlan) -> TuneResult:
                                        f"{[f'q {q:g} seed {s}' for q, s in expected]} in this order")
     rows = asrd_runs.read_metrics(run_dir)
     summary = asrd_runs.read_summary(run_dir)
-    env_steps = summary.get("env_steps")
-    if not (isinstance(env_steps, list) and len(env_steps) == cfg.n_members
-            and all(isinstance(v, int) for v in env_steps)):
-        raise asrd_runs.RunFolderError(run_dir / "summary.json", f"env_steps: expected a whole number per member, "
-                                       f"got {asrd_runs.shown(env_steps)}")
+    env_steps = _env_steps(run_dir, summary, cfg.n_members)
     rung_steps, alive, rungs = rung_steps_of(plan, cfg.steps), list(range(len(plan.quantiles))), []
     for r in range(len(rung_steps)):
         rungs.append(decide_rung(plan, rows, alive, r, rung_steps))
@@ -260,7 +326,9 @@ def load_result(out_dir: Path) -> TuneResult:
     plan = TunePlan(cfg.env, cfg.algo, quantiles, seeds, rungs, cfg.steps,
                     member_fields={"window": first.window, "srd_multiplier": first.srd_multiplier,
                                    "goal_tolerance_scale": first.goal_tolerance_scale})
-    return read_back(run_dir, plan)
+    result = read_back(run_dir, plan)
+    result.confirmation = read_confirmation(out_dir / CONFIRM, result.chosen_q)
+    return result
 
 
 # ----------------------------------------------------------------------------- outputs
@@ -296,6 +364,12 @@ def markdown(res: TuneResult) -> str:
               f"compute: {res.agent_env_steps:,} agent-env-steps against {res.full_grid_agent_env_steps:,} for the "
               f"full grid ({len(plan.quantiles)} orders × {len(plan.seeds)} seeds to the end): "
               f"{100 * res.agent_env_steps / res.full_grid_agent_env_steps:.0f} %"]
+    conf = res.confirmation
+    if conf is not None:
+        lines.append(f"confirmation (`{CONFIRM}/`): q = {conf.quantile:g} trained to the end on seeds "
+                     f"{', '.join(map(str, conf.seeds))}; final success per seed: "
+                     f"{', '.join(_pct(v) for v in conf.final_success)}, mean {_pct(_nanmean(conf.final_success))} % "
+                     f"({conf.agent_env_steps:,} more agent-env-steps)")
     return "\n".join(lines) + "\n"
 
 
@@ -319,7 +393,11 @@ def summary(res: TuneResult) -> dict[str, Any]:
             "agent_env_steps": res.agent_env_steps, "full_grid_agent_env_steps": res.full_grid_agent_env_steps,
             "rung_scores": [{"fraction": r.fraction, "step": r.step, "kept": [res.plan.quantiles[c] for c in r.kept],
                              "scores": {f"{res.plan.quantiles[c]:g}": [plain(s), plain(d)]
-                                        for c, (s, d) in sorted(r.scores.items())}} for r in res.rungs]}
+                                        for c, (s, d) in sorted(r.scores.items())}} for r in res.rungs],
+            "confirmation": None if res.confirmation is None else {
+                "quantile": res.confirmation.quantile, "seeds": list(res.confirmation.seeds),
+                "final_success": [plain(v) for v in res.confirmation.final_success],
+                "agent_env_steps": res.confirmation.agent_env_steps}}
 
 
 def write_outputs(res: TuneResult, out_dir: Path) -> list[Path]:
