@@ -250,9 +250,10 @@ def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path)
     proc, steps = cost.process_cost(out / "run")
     summary = json.loads((out / "run" / "summary.json").read_text())
     assert steps == TINY["steps"] and proc.members == 2 and proc.cpu_seconds == summary["cpu_time_s"] > 0
-    [compute] = report.beyond_compute(tmp_path / "results")
-    assert compute.startswith(f"| beyond the paper: `{out.as_posix()}` | 2 members in 1 process | "
-                              f"{json.loads((out / 'tune.json').read_text())['agent_env_steps']:,} | ")
+    [compute] = report.beyond_compute(tmp_path / "results")  # the tuning and its confirmation
+    info = json.loads((out / "tune.json").read_text())
+    assert compute.startswith(f"| beyond the paper: `{out.as_posix()}` | 4 members in 2 processes | "
+                              f"{info['agent_env_steps'] + info['confirmation']['agent_env_steps']:,} | ")
     elsewhere = _cell(chosen, [80.0])
     elsewhere.cell["srd_multiplier"] = 2.0  # another setting is not compared
     assert row([elsewhere])[5:] == ["— (no campaign cell of this setting yet)", "—", "—", "**not in the grid**"]

@@ -576,10 +576,10 @@ def _word(x: bool | None) -> str:
 
 def beyond_compute(results_dir: Path) -> list[str]:
     """Rows of the studies beyond the paper: each committed ``asrd ablate final-eps`` sweep and
-    ``asrd tune-q`` run, with what its finished processes cost."""
+    ``asrd tune-q`` run (with its confirmation), with what its finished processes cost."""
     studies = [(p.parent, [rec.path for rec in store.processes(p) if rec.done])
                for p in sorted((Path(results_dir) / ABLATE).glob("*/sweep"))]
-    studies += [(p.parent, [p] if asrd_runs.is_done(p) else [])
+    studies += [(p.parent, [d for d in (p, p.parent / tune_mod.CONFIRM) if asrd_runs.is_done(d)])
                 for p in sorted((Path(results_dir) / TUNE).glob(f"*/{tune_mod.RUN}"))]
     rows = []
     for folder, run_dirs in studies:

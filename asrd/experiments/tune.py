@@ -24,9 +24,10 @@ score reads only evaluations up to the rung, so deciding the rungs again from th
 ``metrics.csv`` gives the decisions taken while it trained.
 
 Confirmation (``--confirm-seeds``): a choice made on a few seeds and part of the budget is a
-guess until the chosen q has run to the end on the seeds a grid would use. ``confirm`` trains it
-there, as its own run folder ``OUT/confirm`` (one member per seed, the tuning's steps, overrides
-and member fields), and the tables give its final success beside the tuning's.
+guess until the chosen q has run to the end on more seeds, best on seeds the tuning did not use
+(the choice cannot have favoured them). ``confirm`` trains it there, as its own run folder
+``OUT/confirm`` (one member per seed, the tuning's steps, overrides and member fields), and the
+tables give its final success beside the tuning's.
 """
 
 from __future__ import annotations
