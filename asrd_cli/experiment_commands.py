@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.table import Table
 
 from asrd.experiments import aggregate, committed, cost, grid, memory, plots, reproduce as reproduce_mod, store, sweep as sweep_mod
+from asrd import runs
 from asrd.config import ALGOS
 from asrd.experiments.budgets import MEMBER_AXES, replace
 from asrd.experiments.spec import cell_key, load_spec
@@ -41,6 +42,26 @@ def _fmt_steps(n: int) -> str:
         if n >= size:
             return f"{n / size:.3g}{unit}"
     return str(n)
+
+
+def process_progress(run_dir: Path, steps: int, members: int) -> tuple[str, str, str]:
+    """An unfinished process's env steps per member (least to most), the share of the budget its
+    slowest member has trained, and its wall time, from its ``metrics.csv``."""
+    if not (run_dir / "config.yaml").exists():
+        return "not started", "0 %", "—"
+    try:
+        rows = runs.read_metrics(run_dir)
+    except runs.RunFolderError as err:
+        return f"unreadable: {err}", "", ""
+    last: dict[int, dict[str, float]] = {}
+    for row in rows:
+        last[row["member"]] = row
+    if not last:
+        return "no evaluation yet", "0 %", "—"
+    trained = [int(last[m]["env_steps"]) if m in last else 0 for m in range(max(members, len(last)))]
+    share = f"{100 * min(trained) / steps:.0f} %" if steps else "?"
+    wall = max(r["wall_time_s"] for r in last.values())
+    return f"{_fmt_steps(min(trained))}–{_fmt_steps(max(trained))}", share, f"{wall / 3600:.1f} h"
 
 
 def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
@@ -68,6 +89,14 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
         t.add_row(p.process_id, p.env, p.algo, str(len(p.runs)), _fmt_steps(p.steps), memory.format_size(peak),
                   " ".join(axes))
     out_console.print(t)
+    if state.to_run:
+        pt = Table(title="unfinished processes: training so far (from their metrics.csv, written at each checkpoint)")
+        for col in ("process", "members", "env steps per member", "of the budget", "wall time"):
+            pt.add_column(col)
+        for rec in state.to_run:
+            n = len(rec.run_ids)
+            pt.add_row(rec.process_id, str(n), *process_progress(rec.path, int(rec.manifest["steps"]), n))
+        out_console.print(pt)
     if list_runs:
         rt = Table(title="runs")
         for col in ("run id", "env", "algo", "seed") + MEMBER_AXES + ("steps",):

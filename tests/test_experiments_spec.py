@@ -201,6 +201,50 @@ def test_dry_run_prints_grid_and_costs(tmp_path: Path) -> None:
 
 
 
+PROGRESS_SPEC = """
+artefact: progress
+title: progress of a sweep
+seeds: [0, 1]
+overrides: {test_frequency: 1, n_test_episodes: 1, low.learning_starts: 100, top.learning_starts: 100}
+blocks:
+  - {env: drawbridge, algo: hac, quantile: [null, 0.25]}
+render: {kind: curves, panels: algo, lines: [quantile]}
+budgets:
+  tiny: {steps: 3000, members_per_process: 2}
+"""
+
+
+def test_dry_run_shows_how_far_each_unfinished_process_has_trained(tmp_path: Path) -> None:
+    from asrd import runs
+    from asrd.experiments import store
+    from asrd.trainer import open_run
+    from asrd_cli.experiment_commands import _fmt_steps
+
+    spec_path = tmp_path / "progress.yaml"
+    spec_path.write_text(PROGRESS_SPEC)
+    spec = load_spec(spec_path)
+    plan = grid.expand(spec, spec.budget("tiny"))
+    out = tmp_path / "sweep"
+    started, waiting = (store.write_manifest(out, p, "tiny") for p in plan.processes)
+    trainer = open_run(plan.processes[0].resolve(), started.path)  # a process stopped part-way
+    trainer.run(stop_after_rounds=2)
+    trainer.save_checkpoint()
+    trained = sorted(m.total_step for m in trainer.members)
+    assert 0 < trained[0] < 3000
+    result = CliRunner(env={"COLUMNS": "250"}).invoke(app, ["sweep", str(spec_path), "-b", "tiny", "--dry-run",
+                                                            "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    rows = {cells[0]: cells[1:] for line in result.output.splitlines() if line.startswith("│")
+            for cells in [[c.strip() for c in line.strip("│").split("│")]] if len(cells) == 5}
+    last = {r["member"]: r["env_steps"] for r in runs.read_metrics(started.path)}
+    assert sorted(last.values()) == trained  # metrics.csv written at the checkpoint, evaluated each round
+    share = f"{100 * trained[0] / 3000:.0f} %"
+    assert rows[started.process_id][:3] == ["2", f"{_fmt_steps(trained[0])}–{_fmt_steps(trained[1])}", share]
+    assert rows[started.process_id][3].endswith(" h")
+    assert rows[waiting.process_id] == ["2", "not started", "0 %", "—"]
+    assert "2 runs in 2 unfinished processes" not in result.output and "4 runs in 2 unfinished processes" in result.output
+
+
 def test_dry_run_lists_each_run_with_its_member_axes(tmp_path: Path) -> None:
     result = CliRunner(env={"COLUMNS": "250"}).invoke(
         app, ["sweep", str(PAPER / "table1.yaml"), "-b", "drawbridge-hac-m1", "--dry-run", "--list-runs",
