@@ -18,6 +18,9 @@
 #    q trained to the end on five seeds the tuning did not use) before its lane goes on.
 #
 # Everything resumes where it stopped when the script is run again; a finished item trains nothing.
+# An item already committed (results/ablate/ur5reacher-precise, results/tune/NAME) is not trained
+# again when OUT_DIR lost it: the ablation is skipped, and a tuning's folder is seeded from its
+# committed copy (a finished tuning needs no checkpoints), so only what is missing trains.
 # Commit OUT_DIR/ablate-* to results/ablate/ and OUT_DIR/tune-* to results/tune/ without checkpoints,
 # and the Pendulum cells with `asrd reproduce table1 --budget pendulum-hac-m1 --sweep-dir OUT_DIR/sweep`.
 set -uo pipefail
@@ -32,6 +35,10 @@ step() {  # step NAME COMMAND...
 }
 
 tune() {  # tune ENV TOLERANCE_SCALE NAME GRID_QUANTILES
+    local committed=results/tune/${3#tune-}
+    if [ ! -e "$out/$3" ] && [ -e "$committed/run/DONE" ]; then
+        mkdir -p "$out" && cp -r "$committed" "$out/$3"
+    fi
     step "$3" "$asrd" tune-q --env "$1" --algo hac --quantiles 0.05,0.1,0.25,0.5,0.75 --seeds 0-2 \
         --goal-tolerance-scale "$2" --out "$out/$3"
     # a chosen q the campaign's grid (GRID_QUANTILES) did not run: confirm it on 5 seeds the tuning did not use
@@ -45,7 +52,8 @@ tune() {  # tune ENV TOLERANCE_SCALE NAME GRID_QUANTILES
     esac
 }
 
-step ablate-ur5reacher-precise "$asrd" ablate final-eps results/figure4/paper/sweep --where quantile=0.1 \
+[ -e results/ablate/ur5reacher-precise/final_eps.md ] ||
+    step ablate-ur5reacher-precise "$asrd" ablate final-eps results/figure4/paper/sweep --where quantile=0.1 \
     --where goal_tolerance_scale=0.25,0.1 -j 2 --out "$out/ablate-ur5reacher-precise"
 ( tune drawbridge 1 tune-drawbridge-hac 0.1,0.25,0.5
   step table1-pendulum-hac-m1 "$asrd" sweep paper/table1.yaml --budget pendulum-hac-m1 -j 1 --out "$out/sweep" ) &

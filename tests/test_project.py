@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -63,8 +66,6 @@ SCRIPTS = sorted([*ROOT.glob("paper/*.sh"), *ROOT.glob("benchmarks/*.sh")])
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=[s.name for s in SCRIPTS])
 def test_campaign_scripts_parse(script: Path) -> None:
-    import subprocess
-
     checked = subprocess.run(["bash", "-n", str(script)], capture_output=True, text=True)
     assert checked.returncode == 0, checked.stderr
 
@@ -80,6 +81,31 @@ def test_every_campaign_item_and_beyond_sweep_names_a_budget_of_its_spec() -> No
     assert sweeps
     for artefact, budget in sweeps:
         load_spec(ROOT / "paper" / f"{artefact}.yaml").budget(budget)
+
+
+def test_beyond_sh_trains_nothing_already_committed_when_its_out_dir_is_lost(tmp_path: Path) -> None:
+    """Run against an empty OUT_DIR, ``paper/beyond.sh`` skips the committed ablation and seeds the
+    committed tuning from ``results/tune/``, so only what is missing trains. ``asrd`` is replaced by a
+    script that logs its arguments (each real item trains for hours); the rest is the real script."""
+    log = tmp_path / "calls.log"
+    fake_asrd = tmp_path / "asrd"
+    fake_asrd.write_text(f'#!/usr/bin/env bash\necho "$*" >> {log}\n')
+    fake_asrd.chmod(0o755)
+    out = tmp_path / "out"
+    env = {**os.environ, "ASRD": str(fake_asrd), "PYTHON": sys.executable}
+    done = subprocess.run(["bash", str(ROOT / "paper" / "beyond.sh"), str(out)], env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    calls = log.read_text().splitlines()
+    assert not [call for call in calls if call.startswith("ablate")]
+    seeded = out / "tune-drawbridge-hac"
+    assert (seeded / "run" / "DONE").exists()
+    assert (seeded / "tune.json").read_text() == (ROOT / "results/tune/drawbridge-hac/tune.json").read_text()
+    tunings = [call for call in calls if call.startswith("tune-q")]
+    # its chosen q (0.05) is outside the grid it is checked against, so it is confirmed
+    assert any("--env drawbridge" in call and "--confirm-seeds 3-7" in call for call in tunings)
+    assert any("--env ur5reacher" in call for call in tunings)
+    assert [call for call in calls if call.startswith("sweep paper/table1.yaml --budget pendulum-hac-m1")]
 
 
 def test_no_help_text_holds_what_rich_would_swallow_as_markup() -> None:
