@@ -373,7 +373,7 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
              "the campaign's mean for the chosen q lies inside the 95 % CI of the campaign's best ASRD cell (the "
              "one with the highest mean) of the same setting, it is **worse** when it lies below, and **not in "
              "the grid** when the campaign did not run the chosen q. Where it did not, the tuning's confirmation run "
-             "(`asrd tune-q --confirm-seeds`: the chosen q trained to the end on the campaign's seeds) stands in for "
+             "(`asrd tune-q --confirm-seeds`: the chosen q trained to the end on seeds the tuning did not use) stands in for "
              "the campaign's cell, by the same rule (this rule was added after the Drawbridge tuning chose a q outside "
              "the grid, before its confirmation ran). Compute: agent-env-steps of the tuning "
              "against its own full grid (every candidate × seed to the end). The campaign's best cell is also shown over the "
