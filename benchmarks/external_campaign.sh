@@ -12,7 +12,9 @@
 # Every run resumes bit-identically where it stopped (rerun the script), a flat-baseline run from its
 # last checkpoint (every 20k env steps). Needs the extras: pip install -e '.[robotics,baselines]'.
 # Commit OUT_DIR/runs (without checkpoints), the tables and the curves to results/external/;
-# `asrd report` then writes REPORT.md's section on envs outside the paper from them.
+# `asrd report` then writes REPORT.md's section on envs outside the paper from them. A run already
+# committed under results/external/runs/ is not trained again when OUT_DIR lost it: its folder is
+# seeded from the committed copy (a finished run needs no checkpoints), so commit each run as it ends.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: benchmarks/external_campaign.sh OUT_DIR [POINTMAZE_STEPS] [ANTMAZE_STEPS]}
@@ -23,15 +25,26 @@ python=${PYTHON:-python}
 pm=PointMaze_UMaze-v3
 am=AntMaze_UMaze-v5
 
+committed_runs=${COMMITTED_RUNS:-results/external/runs}
+
+seed_from_results() {  # seed_from_results NAME: copy a committed finished run into OUT_DIR/runs if missing there
+    local committed=$committed_runs/$1
+    if [ ! -e "$out/runs/$1" ] && [ -e "$committed/DONE" ]; then
+        mkdir -p "$out/runs" && cp -r "$committed" "$out/runs/$1"
+    fi
+}
+
 hier() {  # hier ENV ALGO SEEDS STEPS NAME [--quantile Q]
     local env=$1 algo=$2 seeds=$3 steps=$4 name=$5
     shift 5
+    seed_from_results "$name"
     echo "$(date -Is) start $name"
     "$asrd" train --env-id "$env" --algo "$algo" --seeds "$seeds" --steps "$steps" --quiet "$@" --out "$out/runs/$name"
     echo "$(date -Is) end $name (exit $?)"
 }
 
 flat() {  # flat ENV SEED STEPS NAME
+    seed_from_results "$4"
     echo "$(date -Is) start $4"
     "$python" benchmarks/flat_baseline.py --env-id "$1" --seed "$2" --steps "$3" --out "$out/runs/$4"
     echo "$(date -Is) end $4 (exit $?)"

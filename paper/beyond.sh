@@ -18,15 +18,18 @@
 #    q trained to the end on five seeds the tuning did not use) before its lane goes on.
 #
 # Everything resumes where it stopped when the script is run again; a finished item trains nothing.
-# An item already committed (results/ablate/ur5reacher-precise, results/tune/NAME) is not trained
-# again when OUT_DIR lost it: the ablation is skipped, and a tuning's folder is seeded from its
-# committed copy (a finished tuning needs no checkpoints), so only what is missing trains.
+# An item already committed (results/ablate/ur5reacher-precise, results/tune/NAME, the finished
+# processes of results/table1/pendulum-hac-m1/sweep) is not trained again when OUT_DIR lost it: the
+# ablation is skipped, and a tuning's folder or a sweep's finished process is seeded from its
+# committed copy (a finished run needs no checkpoints), so only what is missing trains. RESULTS
+# (default results) is where the committed items are looked for.
 # Commit OUT_DIR/ablate-* to results/ablate/ and OUT_DIR/tune-* to results/tune/ without checkpoints,
 # and the Pendulum cells with `asrd reproduce table1 --budget pendulum-hac-m1 --sweep-dir OUT_DIR/sweep`.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: paper/beyond.sh OUT_DIR}
 asrd=${ASRD:-asrd}
+results=${RESULTS:-results}
 
 step() {  # step NAME COMMAND...
     echo "$(date -Is) start $1"
@@ -34,8 +37,17 @@ step() {  # step NAME COMMAND...
     echo "$(date -Is) end $1 (exit $?)"
 }
 
+seed_sweep() {  # seed_sweep COMMITTED_SWEEP OUT_SWEEP: copy the committed finished processes missing there
+    local proc
+    for proc in "$1"/procs/*/; do
+        if [ -e "$proc/DONE" ] && [ ! -e "$2/procs/$(basename "$proc")" ]; then
+            mkdir -p "$2/procs" && cp -r "$proc" "$2/procs/"
+        fi
+    done
+}
+
 tune() {  # tune ENV TOLERANCE_SCALE NAME GRID_QUANTILES
-    local committed=results/tune/${3#tune-}
+    local committed=$results/tune/${3#tune-}
     if [ ! -e "$out/$3" ] && [ -e "$committed/run/DONE" ]; then
         mkdir -p "$out" && cp -r "$committed" "$out/$3"
     fi
@@ -52,10 +64,11 @@ tune() {  # tune ENV TOLERANCE_SCALE NAME GRID_QUANTILES
     esac
 }
 
-[ -e results/ablate/ur5reacher-precise/final_eps.md ] ||
+[ -e "$results/ablate/ur5reacher-precise/final_eps.md" ] ||
     step ablate-ur5reacher-precise "$asrd" ablate final-eps results/figure4/paper/sweep --where quantile=0.1 \
     --where goal_tolerance_scale=0.25,0.1 -j 2 --out "$out/ablate-ur5reacher-precise"
 ( tune drawbridge 1 tune-drawbridge-hac 0.1,0.25,0.5
+  seed_sweep "$results/table1/pendulum-hac-m1/sweep" "$out/sweep"
   step table1-pendulum-hac-m1 "$asrd" sweep paper/table1.yaml --budget pendulum-hac-m1 -j 1 --out "$out/sweep" ) &
 ( tune ur5reacher 0.25 tune-ur5reacher-hac-tol0.25 0.1
   tune pendulum 1 tune-pendulum-hac 0.1,0.25,0.5 ) &

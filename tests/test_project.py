@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -84,15 +85,24 @@ def test_every_campaign_item_and_beyond_sweep_names_a_budget_of_its_spec() -> No
 
 
 def test_beyond_sh_trains_nothing_already_committed_when_its_out_dir_is_lost(tmp_path: Path) -> None:
-    """Run against an empty OUT_DIR, ``paper/beyond.sh`` skips the committed ablation and seeds the
-    committed tuning from ``results/tune/``, so only what is missing trains. ``asrd`` is replaced by a
-    script that logs its arguments (each real item trains for hours); the rest is the real script."""
+    """Run against an empty OUT_DIR, ``paper/beyond.sh`` skips a committed ablation and seeds a committed
+    tuning and a sweep's committed finished processes from the results folder, so only what is missing
+    trains. ``asrd`` is replaced by a script that logs its arguments (each real item trains for hours);
+    the committed tuning is the real Drawbridge one."""
     log = tmp_path / "calls.log"
     fake_asrd = tmp_path / "asrd"
     fake_asrd.write_text(f'#!/usr/bin/env bash\necho "$*" >> {log}\n')
     fake_asrd.chmod(0o755)
+    results = tmp_path / "results"
+    (results / "ablate" / "ur5reacher-precise").mkdir(parents=True)
+    (results / "ablate" / "ur5reacher-precise" / "final_eps.md").write_text("committed")
+    shutil.copytree(ROOT / "results" / "tune" / "drawbridge-hac", results / "tune" / "drawbridge-hac")
+    procs = results / "table1" / "pendulum-hac-m1" / "sweep" / "procs"
+    for proc, done in (("pendulum-hac-aaaa", True), ("pendulum-hac-bbbb", False)):
+        (procs / proc).mkdir(parents=True)
+        (procs / proc / ("DONE" if done else "train.log")).write_text("")
     out = tmp_path / "out"
-    env = {**os.environ, "ASRD": str(fake_asrd), "PYTHON": sys.executable}
+    env = {**os.environ, "ASRD": str(fake_asrd), "PYTHON": sys.executable, "RESULTS": str(results)}
     done = subprocess.run(["bash", str(ROOT / "paper" / "beyond.sh"), str(out)], env=env,
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
@@ -100,12 +110,45 @@ def test_beyond_sh_trains_nothing_already_committed_when_its_out_dir_is_lost(tmp
     assert not [call for call in calls if call.startswith("ablate")]
     seeded = out / "tune-drawbridge-hac"
     assert (seeded / "run" / "DONE").exists()
-    assert (seeded / "tune.json").read_text() == (ROOT / "results/tune/drawbridge-hac/tune.json").read_text()
+    assert (seeded / "tune.json").read_text() == (results / "tune" / "drawbridge-hac" / "tune.json").read_text()
+    assert sorted(p.name for p in (out / "sweep" / "procs").iterdir()) == ["pendulum-hac-aaaa"]
     tunings = [call for call in calls if call.startswith("tune-q")]
-    # its chosen q (0.05) is outside the grid it is checked against, so it is confirmed
+    # the committed tuning chose q = 0.05, outside the grid it is checked against, so it is confirmed
     assert any("--env drawbridge" in call and "--confirm-seeds 3-7" in call for call in tunings)
     assert any("--env ur5reacher" in call for call in tunings)
     assert [call for call in calls if call.startswith("sweep paper/table1.yaml --budget pendulum-hac-m1")]
+    (results / "ablate" / "ur5reacher-precise" / "final_eps.md").unlink()  # not committed: trained
+    log.unlink()
+    subprocess.run(["bash", str(ROOT / "paper" / "beyond.sh"), str(out)], env=env, capture_output=True, timeout=120)
+    assert [call for call in log.read_text().splitlines() if call.startswith("ablate final-eps")]
+
+
+def test_external_campaign_seeds_a_lost_out_dir_from_the_committed_runs(tmp_path: Path) -> None:
+    """A run committed (finished) is copied into an OUT_DIR that lacks it before its command runs, so
+    the command finds it finished; an unfinished committed folder and a run already in OUT_DIR are
+    left alone. ``asrd`` and ``python`` are replaced by scripts that log their arguments."""
+    log = tmp_path / "calls.log"
+    logger = tmp_path / "logger"
+    logger.write_text(f'#!/usr/bin/env bash\necho "$*" >> {log}\n')
+    logger.chmod(0o755)
+    committed = tmp_path / "committed"
+    for name, done in (("pointmaze-hac-fixed", True), ("pointmaze-sac_her-s0", True), ("antmaze-hits-fixed", False)):
+        (committed / name).mkdir(parents=True)
+        (committed / name / "metrics.csv").write_text(name)
+        if done:
+            (committed / name / "DONE").write_text("")
+    out = tmp_path / "out"
+    (out / "runs" / "pointmaze-sac_her-s0").mkdir(parents=True)  # already here: not overwritten
+    env = {**os.environ, "ASRD": str(logger), "PYTHON": str(logger), "COMMITTED_RUNS": str(committed)}
+    done = subprocess.run(["bash", str(ROOT / "benchmarks" / "external_campaign.sh"), str(out)], env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert (out / "runs" / "pointmaze-hac-fixed" / "metrics.csv").read_text() == "pointmaze-hac-fixed"
+    assert not (out / "runs" / "pointmaze-sac_her-s0" / "metrics.csv").exists()
+    assert not (out / "runs" / "antmaze-hits-fixed").exists()
+    calls = log.read_text().splitlines()
+    assert sum(call.startswith("train --env-id") for call in calls) == 6  # each hierarchical run still asked
+    assert sum("flat_baseline.py" in call for call in calls) == 8
 
 
 def test_no_help_text_holds_what_rich_would_swallow_as_markup() -> None:
