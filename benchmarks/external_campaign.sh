@@ -26,25 +26,19 @@ pm=PointMaze_UMaze-v3
 am=AntMaze_UMaze-v5
 
 committed_runs=${COMMITTED_RUNS:-results/external/runs}
-
-seed_from_results() {  # seed_from_results NAME: copy a committed finished run into OUT_DIR/runs if missing there
-    local committed=$committed_runs/$1
-    if [ ! -e "$out/runs/$1" ] && [ -e "$committed/DONE" ]; then
-        mkdir -p "$out/runs" && cp -r "$committed" "$out/runs/$1"
-    fi
-}
+source paper/committed.sh
 
 hier() {  # hier ENV ALGO SEEDS STEPS NAME [--quantile Q]
     local env=$1 algo=$2 seeds=$3 steps=$4 name=$5
     shift 5
-    seed_from_results "$name"
+    seed_dir "$committed_runs/$name" "$out/runs/$name"
     echo "$(date -Is) start $name"
     "$asrd" train --env-id "$env" --algo "$algo" --seeds "$seeds" --steps "$steps" --quiet "$@" --out "$out/runs/$name"
     echo "$(date -Is) end $name (exit $?)"
 }
 
 flat() {  # flat ENV SEED STEPS NAME
-    seed_from_results "$4"
+    seed_dir "$committed_runs/$4" "$out/runs/$4"
     echo "$(date -Is) start $4"
     "$python" benchmarks/flat_baseline.py --env-id "$1" --seed "$2" --steps "$3" --out "$out/runs/$4"
     echo "$(date -Is) end $4 (exit $?)"

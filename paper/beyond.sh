@@ -30,6 +30,7 @@ cd "$(dirname "$0")/.."
 out=${1:?usage: paper/beyond.sh OUT_DIR}
 asrd=${ASRD:-asrd}
 results=${RESULTS:-results}
+source paper/committed.sh
 
 step() {  # step NAME COMMAND...
     echo "$(date -Is) start $1"
@@ -37,20 +38,8 @@ step() {  # step NAME COMMAND...
     echo "$(date -Is) end $1 (exit $?)"
 }
 
-seed_sweep() {  # seed_sweep COMMITTED_SWEEP OUT_SWEEP: copy the committed finished processes missing there
-    local proc
-    for proc in "$1"/procs/*/; do
-        if [ -e "$proc/DONE" ] && [ ! -e "$2/procs/$(basename "$proc")" ]; then
-            mkdir -p "$2/procs" && cp -r "$proc" "$2/procs/"
-        fi
-    done
-}
-
 tune() {  # tune ENV TOLERANCE_SCALE NAME GRID_QUANTILES
-    local committed=$results/tune/${3#tune-}
-    if [ ! -e "$out/$3" ] && [ -e "$committed/run/DONE" ]; then
-        mkdir -p "$out" && cp -r "$committed" "$out/$3"
-    fi
+    seed_dir "$results/tune/${3#tune-}" "$out/$3" run/DONE
     step "$3" "$asrd" tune-q --env "$1" --algo hac --quantiles 0.05,0.1,0.25,0.5,0.75 --seeds 0-2 \
         --goal-tolerance-scale "$2" --out "$out/$3"
     # a chosen q the campaign's grid (GRID_QUANTILES) did not run: confirm it on 5 seeds the tuning did not use

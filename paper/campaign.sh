@@ -6,8 +6,10 @@
 # Every item is a named budget of a spec in paper/, trained into one shared sweep folder, so a
 # run that two artefacts share (same configuration, same run id) is trained once and read by both.
 # A sweep resumes where it stopped: rerunning this script continues the campaign, skipping every
-# finished run. To continue from the committed results on a fresh machine, copy the committed
-# process folders into SWEEP_DIR/procs first (they hold no checkpoints; finished runs need none).
+# finished run. On a fresh machine (or where SWEEP_DIR was lost) it first copies the committed
+# finished process folders of results/ARTEFACT/BUDGET/sweep (the four artefacts) into
+# SWEEP_DIR/procs: they hold no checkpoints, and finished runs need none, so it continues from the
+# committed results. RESULTS (default results) is where they are looked for.
 #
 # Each budget's members per process is sized so that one process finishes within a working
 # session of about 3 hours: the campaign's machine does not always keep its files between
@@ -27,6 +29,10 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 sweep_dir=${1:?usage: paper/campaign.sh SWEEP_DIR}
 asrd=${ASRD:-asrd}
+source paper/committed.sh
+for committed in "${RESULTS:-results}"/{table1,table2,figure4,figure5}/*/sweep; do
+    seed_sweep "$committed" "$sweep_dir"
+done
 
 item() {  # item SPEC BUDGET
     echo "$(date -Is) start $1 --budget $2"

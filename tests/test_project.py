@@ -151,6 +151,34 @@ def test_external_campaign_seeds_a_lost_out_dir_from_the_committed_runs(tmp_path
     assert sum("flat_baseline.py" in call for call in calls) == 8
 
 
+def test_campaign_sh_starts_from_the_committed_finished_processes(tmp_path: Path) -> None:
+    """``paper/campaign.sh`` copies the finished process folders of the artefacts' committed sweeps into
+    its sweep folder before its first sweep, and nothing else (an unfinished one, an ablation's, one
+    already there). ``asrd`` is replaced by a script that logs its arguments."""
+    log = tmp_path / "calls.log"
+    fake_asrd = tmp_path / "asrd"
+    fake_asrd.write_text(f'#!/usr/bin/env bash\necho "$*" >> {log}\n')
+    fake_asrd.chmod(0o755)
+    results, sweep = tmp_path / "results", tmp_path / "sweep"
+    for folder, done in (("table1/drawbridge-hac/sweep/procs/drawbridge-hac-1", True),
+                         ("table1/drawbridge-hac/sweep/procs/drawbridge-hac-2", False),
+                         ("figure4/paper/sweep/procs/ur5reacher-hac-3", True),
+                         ("figure4/paper/sweep/procs/ur5reacher-hac-4", True),
+                         ("ablate/drawbridge-hac-m1/sweep/procs/drawbridge-hac-5", True)):
+        (results / folder).mkdir(parents=True)
+        (results / folder / ("DONE" if done else "train.log")).write_text("committed")
+    (sweep / "procs" / "ur5reacher-hac-4").mkdir(parents=True)  # already here: left as it is
+    env = {**os.environ, "ASRD": str(fake_asrd), "RESULTS": str(results)}
+    done = subprocess.run(["bash", str(ROOT / "paper" / "campaign.sh"), str(sweep)], env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in (sweep / "procs").iterdir()) == ["drawbridge-hac-1", "ur5reacher-hac-3",
+                                                                    "ur5reacher-hac-4"]
+    assert (sweep / "procs" / "drawbridge-hac-1" / "DONE").read_text() == "committed"
+    assert not (sweep / "procs" / "ur5reacher-hac-4" / "DONE").exists()
+    assert log.read_text().splitlines()[0].startswith("sweep paper/table1.yaml --budget drawbridge-hac ")
+
+
 def test_no_help_text_holds_what_rich_would_swallow_as_markup() -> None:
     """Typer renders help with rich, which drops "[default: ...]" (any "[" then a lowercase letter) as
     an unknown markup tag; a default is shown with ``show_default`` instead."""
