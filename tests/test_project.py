@@ -84,15 +84,21 @@ def test_every_campaign_item_and_beyond_sweep_names_a_budget_of_its_spec() -> No
         load_spec(ROOT / "paper" / f"{artefact}.yaml").budget(budget)
 
 
+def _logging_stand_in(tmp_path: Path) -> tuple[Path, Path]:
+    """An executable that appends its arguments to a log, standing in for a command that trains for hours."""
+    log = tmp_path / "calls.log"
+    stand_in = tmp_path / "stand_in"
+    stand_in.write_text(f'#!/usr/bin/env bash\necho "$*" >> {log}\n')
+    stand_in.chmod(0o755)
+    return stand_in, log
+
+
 def test_beyond_sh_trains_nothing_already_committed_when_its_out_dir_is_lost(tmp_path: Path) -> None:
     """Run against an empty OUT_DIR, ``paper/beyond.sh`` skips a committed ablation and seeds a committed
     tuning and a sweep's committed finished processes from the results folder, so only what is missing
     trains. ``asrd`` is replaced by a script that logs its arguments (each real item trains for hours);
     the committed tuning is the real Drawbridge one."""
-    log = tmp_path / "calls.log"
-    fake_asrd = tmp_path / "asrd"
-    fake_asrd.write_text(f'#!/usr/bin/env bash\necho "$*" >> {log}\n')
-    fake_asrd.chmod(0o755)
+    fake_asrd, log = _logging_stand_in(tmp_path)
     results = tmp_path / "results"
     (results / "ablate" / "ur5reacher-precise").mkdir(parents=True)
     (results / "ablate" / "ur5reacher-precise" / "final_eps.md").write_text("committed")
@@ -127,10 +133,7 @@ def test_external_campaign_seeds_a_lost_out_dir_from_the_committed_runs(tmp_path
     """A run committed (finished) is copied into an OUT_DIR that lacks it before its command runs, so
     the command finds it finished; an unfinished committed folder and a run already in OUT_DIR are
     left alone. ``asrd`` and ``python`` are replaced by scripts that log their arguments."""
-    log = tmp_path / "calls.log"
-    logger = tmp_path / "logger"
-    logger.write_text(f'#!/usr/bin/env bash\necho "$*" >> {log}\n')
-    logger.chmod(0o755)
+    logger, log = _logging_stand_in(tmp_path)
     committed = tmp_path / "committed"
     for name, done in (("pointmaze-hac-fixed", True), ("pointmaze-sac_her-s0", True), ("antmaze-hits-fixed", False)):
         (committed / name).mkdir(parents=True)
@@ -155,10 +158,7 @@ def test_campaign_sh_starts_from_the_committed_finished_processes(tmp_path: Path
     """``paper/campaign.sh`` copies the finished process folders of the artefacts' committed sweeps into
     its sweep folder before its first sweep, and nothing else (an unfinished one, an ablation's, one
     already there). ``asrd`` is replaced by a script that logs its arguments."""
-    log = tmp_path / "calls.log"
-    fake_asrd = tmp_path / "asrd"
-    fake_asrd.write_text(f'#!/usr/bin/env bash\necho "$*" >> {log}\n')
-    fake_asrd.chmod(0o755)
+    fake_asrd, log = _logging_stand_in(tmp_path)
     results, sweep = tmp_path / "results", tmp_path / "sweep"
     for folder, done in (("table1/drawbridge-hac/sweep/procs/drawbridge-hac-1", True),
                          ("table1/drawbridge-hac/sweep/procs/drawbridge-hac-2", False),
