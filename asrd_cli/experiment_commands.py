@@ -44,24 +44,26 @@ def _fmt_steps(n: int) -> str:
     return str(n)
 
 
-def process_progress(run_dir: Path, steps: int, members: int) -> tuple[str, str, str]:
+def process_progress(run_dir: Path, steps: int, members: int) -> tuple[str, str, str, str]:
     """An unfinished process's env steps per member (least to most), the share of the budget its
-    slowest member has trained, and its wall time, from its ``metrics.csv``."""
+    slowest member has trained, its wall time, and the wall time its slowest member still needs at
+    its pace so far, from its ``metrics.csv``."""
     if not (run_dir / "config.yaml").exists():
-        return "not started", "0 %", "—"
+        return "not started", "0 %", "—", "—"
     try:
         rows = runs.read_metrics(run_dir)
     except runs.RunFolderError as err:
-        return f"unreadable: {err}", "", ""
+        return f"unreadable: {err}", "", "", ""
     last: dict[int, dict[str, float]] = {}
     for row in rows:
         last[row["member"]] = row
     if not last:
-        return "no evaluation yet", "0 %", "—"
+        return "no evaluation yet", "0 %", "—", "—"
     trained = [int(last[m]["env_steps"]) if m in last else 0 for m in range(max(members, len(last)))]
     share = f"{100 * min(trained) / steps:.0f} %" if steps else "?"
     wall = max(r["wall_time_s"] for r in last.values())
-    return f"{_fmt_steps(min(trained))}–{_fmt_steps(max(trained))}", share, f"{wall / 3600:.1f} h"
+    left = f"{(steps - min(trained)) * wall / min(trained) / 3600:.1f} h" if min(trained) > 0 and wall > 0 else "—"
+    return f"{_fmt_steps(min(trained))}–{_fmt_steps(max(trained))}", share, f"{wall / 3600:.1f} h", left
 
 
 def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
@@ -91,7 +93,8 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, list_runs: bool) -> None:
     out_console.print(t)
     if state.to_run:
         pt = Table(title="unfinished processes: training so far (from their metrics.csv, written at each checkpoint)")
-        for col in ("process", "members", "env steps per member", "of the budget", "wall time"):
+        for col in ("process", "members", "env steps per member", "of the budget", "wall time",
+                    "left at its pace so far"):
             pt.add_column(col)
         for rec in state.to_run:
             n = len(rec.run_ids)

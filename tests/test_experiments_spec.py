@@ -235,13 +235,15 @@ def test_dry_run_shows_how_far_each_unfinished_process_has_trained(tmp_path: Pat
                                                             "--out", str(out)])
     assert result.exit_code == 0, result.output
     rows = {cells[0]: cells[1:] for line in result.output.splitlines() if line.startswith("│")
-            for cells in [[c.strip() for c in line.strip("│").split("│")]] if len(cells) == 5}
+            for cells in [[c.strip() for c in line.strip("│").split("│")]] if len(cells) == 6}
     last = {r["member"]: r["env_steps"] for r in runs.read_metrics(started.path)}
     assert sorted(last.values()) == trained  # metrics.csv written at the checkpoint, evaluated each round
     share = f"{100 * trained[0] / 3000:.0f} %"
     assert rows[started.process_id][:3] == ["2", f"{_fmt_steps(trained[0])}–{_fmt_steps(trained[1])}", share]
     assert rows[started.process_id][3].endswith(" h")
-    assert rows[waiting.process_id] == ["2", "not started", "0 %", "—"]
+    wall = max(r["wall_time_s"] for r in runs.read_metrics(started.path))
+    assert rows[started.process_id][4] == f"{(3000 - trained[0]) * wall / trained[0] / 3600:.1f} h"
+    assert rows[waiting.process_id] == ["2", "not started", "0 %", "—", "—"]
     assert "2 runs in 2 unfinished processes" not in result.output and "4 runs in 2 unfinished processes" in result.output
 
 
