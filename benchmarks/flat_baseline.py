@@ -18,8 +18,8 @@ evaluation schedule of an asrd run, written as an asrd run folder.
   ``wall_time_s`` counts each member's own seconds.
 - A killed run resumes where it stopped, bit-identically: every ``--checkpoint-every`` env steps a
   member writes ``checkpoints/member_<i>.pkl`` (SAC's parameters and optimisers, the replay buffer,
-  its counters, metric rows, the evaluation env's and the global random states, and the training
-  episode in progress). SB3 keeps no state of the training env, so ``EpisodeRecorder`` keeps what
+  its counters, metric rows, the evaluation env's state (the generators of every env inside it),
+  the global random states, and the training episode in progress). SB3 keeps no state of the training env, so ``EpisodeRecorder`` keeps what
   rebuilds it: the env's state before the episode's reset (its random generators, and whatever
   else carries over between episodes) and the actions since. A resumed member resets a fresh env
   from that state and replays the actions, then goes on as if never stopped.
@@ -53,7 +53,7 @@ ALGO = "sac_her"
 HER = {"n_sampled_goal": 4, "goal_selection_strategy": "future"}
 CHECKPOINT_EVERY = 20_000
 MONITOR_FIELDS = ("rewards", "needs_reset", "episode_returns", "episode_lengths", "episode_times", "total_steps")
-CHECKPOINT_FORMAT = 2  # 2: the training episode in progress is replayed on resume
+CHECKPOINT_FORMAT = 3  # 2: the training episode in progress is replayed on resume; 3: the evaluation env's state is the env's own (get_state)
 
 
 def sac_settings(steps: int, episode_length: int) -> dict[str, Any]:
@@ -203,7 +203,7 @@ class Member:
             "format": CHECKPOINT_FORMAT, "env_steps": model.num_timesteps, "model_zip": model_zip.getvalue(),
             "replay_buffer": model.replay_buffer, "train_episodes": self.train_episodes,
             "mid_episode": self.mid_episode, "window_train": self.window_train, "rows": self.rows,
-            "eval_seed": self.eval_seed, "eval_rng": self.eval_env.unwrapped.np_random.bit_generator.state,
+            "eval_seed": self.eval_seed, "eval_env": self.eval_env.get_state(),
             "wall_s": self.wall_s, "cpu_s": self.cpu_s, "last_wall": self.last_wall, "last_steps": self.last_steps,
             "rng": {"numpy": np.random.get_state(), "torch": torch.get_rng_state(), "python": random.getstate()},
             # the training env and SB3's view of it: the episode in progress, the last observation, the
@@ -232,7 +232,7 @@ class Member:
         for key, value in state["monitor"].items():
             setattr(self._monitor, key, value)
         model.action_space.np_random.bit_generator.state = state["action_space_rng"]
-        self.eval_env.unwrapped.np_random.bit_generator.state = state["eval_rng"]
+        self.eval_env.set_state(state["eval_env"])
         self.eval_seed, self.train_episodes = state["eval_seed"], state["train_episodes"]
         self.mid_episode, self.window_train, self.rows = state["mid_episode"], state["window_train"], state["rows"]
         self.start, self.cpu_start = time.perf_counter() - state["wall_s"], time.process_time() - state["cpu_s"]

@@ -265,9 +265,20 @@ def _without_time(rows: list[dict]) -> list[dict]:
 def test_a_killed_flat_baseline_resumes_bit_identically(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     pytest.importorskip("stable_baselines3")
     flat = flat_baseline_module()
+    # the evaluation env's state after each evaluation episode: it holds the goals the next ones draw
+    eval_states: list = []
+    episode = flat.Member._episode
+
+    def episode_then_record(self):
+        result = episode(self)
+        eval_states.append(repr(self.eval_env.get_state()))
+        return result
+
+    monkeypatch.setattr(flat.Member, "_episode", episode_then_record)
     args = ("goal_envs:PointGoal-v0", [3], tmp_path / "whole", 150, FLAT_SETTINGS)
     flat.run(*args, checkpoint_every=1000)
     whole_rows = runs.read_metrics(tmp_path / "whole")
+    whole_states, eval_states[:] = list(eval_states), []
 
     write = flat.Member.save
 
@@ -281,9 +292,12 @@ def test_a_killed_flat_baseline_resumes_bit_identically(tmp_path: Path, monkeypa
         flat.run(args[0], args[1], out, 150, FLAT_SETTINGS, checkpoint_every=50)  # episodes of 20: mid-episode
     assert not runs.is_done(out)
     monkeypatch.setattr(flat.Member, "save", write)
+    assert eval_states == whole_states[:2]  # the evaluation at step 40, before the kill
+    eval_states.clear()
     said: list[str] = []
     summary = flat.run(args[0], args[1], out, 150, FLAT_SETTINGS, checkpoint_every=50, log=said.append)
     assert said == ["member 0 (seed 3): resumed at env step 50"]
+    assert eval_states == whole_states[2:]  # the evaluation env goes on from its state at the checkpoint
     rows = runs.read_metrics(out)
     # every evaluation, before the checkpoint and after it, is the uninterrupted run's
     assert [(r["env_steps"], r["train_episodes"]) for r in whole_rows] == [(40, 2), (80, 4), (120, 6), (150, 8)]

@@ -147,25 +147,30 @@ def test_killed_driver_rerun_watches_its_queued_and_running_jobs(slurm: None, tm
         _until(lambda: (out / "procs").exists() and len(_procs(out)) == 3 and all(_job_ids(out).values()),
                "the first driver to record its three jobs")
         jobs = _job_ids(out)
-        array = next(iter(jobs.values())).split("_")[0]
-        first = f"{array}_0"
-        subprocess.run(["scontrol", "release", first], check=True)
-        # suspended as soon as Slurm reports it running: a 3000-step run cannot end within one poll
-        # (at 400 steps a job once ended before it was suspended). It stays paused till the rerun watches.
-        _until(lambda: _state(first) == "RUNNING", f"job {first} to start")
-        subprocess.run(["scontrol", "suspend", first], check=True)
-        os.kill(driver.pid, signal.SIGKILL)
-        driver.wait()
-    finally:
+    except BaseException:
         driver.kill()
-    assert sorted(_state(j) for j in jobs.values()) == ["PENDING", "PENDING", "SUSPENDED"]
+        raise
+    array = next(iter(jobs.values())).split("_")[0]
+    first = f"{array}_0"
+    first_proc = out / "procs" / next(name for name, job in jobs.items() if job == first)
+    # The first job runs but cannot train: its process folder's lock is held here (a trainer takes it
+    # before anything else), so it stays running however slow the machine, till the rerun watches.
+    with store.locked(first_proc / store.LOCK):
+        try:
+            subprocess.run(["scontrol", "release", first], check=True)
+            _until(lambda: _state(first) == "RUNNING", f"job {first} to start")
+            os.kill(driver.pid, signal.SIGKILL)
+            driver.wait()
+        finally:
+            driver.kill()
+        assert sorted(_state(j) for j in jobs.values()) == ["PENDING", "PENDING", "RUNNING"]
+        assert _starts(first_proc) == 0
 
-    log = tmp_path / "rerun.log"
-    with log.open("w") as err:
-        rerun = subprocess.Popen(_sweep_cmd(spec_path, "tiny3", out, "-j", "2"), cwd=ROOT,
-                                 stdout=subprocess.DEVNULL, stderr=err)
-    _until(lambda: "watching them" in log.read_text() or rerun.poll() is not None, "the rerun to find the jobs")
-    subprocess.run(["scontrol", "resume", first], check=True)
+        log = tmp_path / "rerun.log"
+        with log.open("w") as err:
+            rerun = subprocess.Popen(_sweep_cmd(spec_path, "tiny3", out, "-j", "2"), cwd=ROOT,
+                                     stdout=subprocess.DEVNULL, stderr=err)
+        _until(lambda: "watching them" in log.read_text() or rerun.poll() is not None, "the rerun to find the jobs")
     subprocess.run(["scontrol", "release", ",".join(j for j in jobs.values() if j != first)], check=True)
     assert rerun.wait(timeout=600) == 0, log.read_text()
     text = log.read_text()
