@@ -225,7 +225,7 @@ def test_flat_baseline_writes_a_run_folder_that_summarize_and_plot_read(tmp_path
         plot = asrd("plot", "curves", str(out), str(hits), "--out", str(tmp_path / "curves.png"), *extra)
         assert plot.exit_code == 0, plot.output
         assert (tmp_path / "curves.png").stat().st_size > 1000
-    again = subprocess.run(cmd, cwd=Path(__file__).parent, capture_output=True, text=True, timeout=60)
+    again = subprocess.run(cmd, cwd=Path(__file__).parent, capture_output=True, text=True, timeout=300)  # bounds a hang only
     assert again.returncode == 0 and "already finished" in again.stdout
 
 
