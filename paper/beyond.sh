@@ -23,7 +23,7 @@
 # ablation is skipped, and a tuning's folder or a sweep's finished process is seeded from its
 # committed copy (a finished run needs no checkpoints), so only what is missing trains. RESULTS
 # (default results) is where the committed items are looked for.
-# Commit OUT_DIR/ablate-* to results/ablate/ and OUT_DIR/tune-* to results/tune/ without checkpoints,
+# Commit OUT_DIR/ablate-NAME to results/ablate/NAME and OUT_DIR/tune-NAME to results/tune/NAME without checkpoints,
 # and the Pendulum cells with `asrd reproduce table1 --budget pendulum-hac-m1 --sweep-dir OUT_DIR/sweep`.
 set -uo pipefail
 cd "$(dirname "$0")/.."
