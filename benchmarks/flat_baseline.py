@@ -19,9 +19,10 @@ evaluation schedule of an asrd run, written as an asrd run folder.
 - A killed run resumes where it stopped, bit-identically: every ``--checkpoint-every`` env steps a
   member writes ``checkpoints/member_<i>.pkl`` (SAC's parameters and optimisers, the replay buffer,
   its counters, metric rows, the evaluation env's state (the generators of every env inside it),
-  the global random states, and the training episode in progress). SB3 keeps no state of the training env, so ``EpisodeRecorder`` keeps what
-  rebuilds it: the env's state before the episode's reset (its random generators, and whatever
-  else carries over between episodes) and the actions since. A resumed member resets a fresh env
+  the global random states, and the training episode in progress). SB3 keeps no state of the
+  training env, so ``EpisodeRecorder`` keeps what rebuilds it: the env's state before the
+  episode's reset (its random generators, and whatever else carries over between episodes) and
+  the actions since. A resumed member resets a fresh env
   from that state and replays the actions, then goes on as if never stopped.
 """
 
