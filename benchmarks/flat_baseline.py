@@ -22,8 +22,8 @@ evaluation schedule of an asrd run, written as an asrd run folder.
   the global random states, and the training episode in progress). SB3 keeps no state of the
   training env, so ``EpisodeRecorder`` keeps what rebuilds it: the env's state before the
   episode's reset (its random generators, and whatever else carries over between episodes) and
-  the actions since. A resumed member resets a fresh env
-  from that state and replays the actions, then goes on as if never stopped.
+  the actions since. A resumed member resets a fresh env from that state and replays the actions,
+  then goes on as if never stopped.
 """
 
 from __future__ import annotations
