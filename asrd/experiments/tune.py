@@ -36,7 +36,7 @@ import csv
 import io
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -236,9 +236,7 @@ def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None,
 
 def confirm_config(plan: TunePlan, quantile: float, seeds: Sequence[int]) -> asrd_config.RunConfig:
     """The tuning's configuration with one member per seed, all at ``quantile``."""
-    overrides = dict(plan.overrides) | ({} if plan.steps is None else {"steps": plan.steps})
-    return asrd_config.resolve(plan.env, plan.algo, overrides,
-                               [{**plan.member_fields, "seed": s, "quantile": quantile} for s in seeds])
+    return replace(plan, quantiles=(quantile,), seeds=tuple(seeds)).config()
 
 
 def confirm(plan: TunePlan, quantile: float, seeds: Sequence[int], run_dir: Path,
