@@ -338,7 +338,7 @@ def drop_subgoal_parts_after(run_dir: Path, round_index: int) -> None:
 _PART_ERRORS = (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error)
 
 
-def _read_part(path: Path) -> dict[str, np.ndarray]:
+def read_subgoal_part(path: Path) -> dict[str, np.ndarray]:
     """One subgoal part, checked: the five arrays, one length, ``delta`` and ``epsilon`` two-dimensional."""
     if path.exists() and not zipfile.is_zipfile(path):  # np.load would read it as some other format
         raise RunFolderError(path, "truncated or garbled: not an npz archive")
@@ -374,7 +374,7 @@ def read_subgoals(run_dir: Path) -> dict[str, np.ndarray]:
     if not parts:
         return {"member": np.zeros(0, np.int64), "env_step": np.zeros(0, np.int64),
                 "delta": np.zeros((0, 0)), "achieved": np.zeros(0, bool), "epsilon": np.zeros((0, 0))}
-    loaded = [_read_part(path) for _, path in parts]
+    loaded = [read_subgoal_part(path) for _, path in parts]
     for (_, path), data in zip(parts, loaded):
         for key in ("delta", "epsilon"):
             if data[key].shape[1] != loaded[0][key].shape[1]:

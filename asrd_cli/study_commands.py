@@ -15,7 +15,7 @@ from rich.console import Console
 
 from asrd import runs
 from asrd.config import parse_override
-from asrd.experiments import ablate, store, tune
+from asrd.experiments import ablate, split_run, store, tune
 from asrd.process import configure_training_process
 from asrd_cli.errors import check_output_folder, fail, one_line_errors
 from asrd_cli.train_commands import parse_seeds
@@ -53,7 +53,8 @@ def _is_ablation_folder(path: Path) -> bool:
 
 
 def _is_tune_folder(path: Path) -> bool:
-    return runs.is_run_folder(path / tune.RUN) or (path / tune.FILES[0]).exists()
+    return (runs.is_run_folder(path / tune.RUN) or (path / tune.FILES[0]).exists()
+            or (split_run.parts_folder(path / tune.RUN) / split_run.SPLIT).exists())
 
 
 def register(app: typer.Typer) -> None:
@@ -117,8 +118,11 @@ def register(app: typer.Typer) -> None:
         confirm_seeds: Optional[str] = typer.Option(
             None, help="Then train the chosen q to the end on these seeds (OUT/confirm), e.g. 0-9.",
             show_default="no confirmation"),
+        jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Processes side by side (one core each); the "
+                                 "members are split over them and merged into one run folder."),
     ) -> None:
-        """Choose ASRD's q by successive halving: every candidate × seed is a member of one process."""
+        """Choose ASRD's q by successive halving: every candidate × seed is a member of one process (or of
+        one of -j processes)."""
         plan = tune.TunePlan(env=env, algo=algo, quantiles=tune.check_quantiles(_floats(quantiles, "--quantiles")),
                              seeds=tuple(parse_seeds(0, seeds)), rungs=tune.check_rungs(_floats(rungs, "--rungs")),
                              steps=steps, overrides=dict(parse_override(s) for s in set_),
@@ -133,8 +137,11 @@ def register(app: typer.Typer) -> None:
         check_output_folder(out_dir, "--out", _is_tune_folder, "tune-q folder")
         if runs.is_run_folder(out_dir / tune.RUN):
             runs.check_run_folder(out_dir / tune.RUN)
+        if not runs.is_done(out_dir / tune.RUN) and split_run.in_parts(out_dir / tune.RUN, jobs):
+            split_run.check_split(cfg, split_run.parts_folder(out_dir / tune.RUN), jobs)
+        split = f", in {jobs} processes (logs: {split_run.parts_folder(out_dir / tune.RUN)}/part_*/train.log)"
         console.print(f"tune-q {cfg.env} {algo}: {len(plan.quantiles)} orders × {len(plan.seeds)} seeds, "
-                      f"{cfg.steps:,} steps, rungs {list(plan.rungs)} -> {out_dir}")
+                      f"{cfg.steps:,} steps, rungs {list(plan.rungs)}{split if jobs > 1 else ''} -> {out_dir}")
         configure_training_process()
-        res = tune.tune(plan, out_dir, confirm_seeds=confirm)
+        res = tune.tune(plan, out_dir, confirm_seeds=confirm, processes=jobs)
         console.print(tune.markdown(res))

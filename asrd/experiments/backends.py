@@ -29,7 +29,7 @@ OnDone = Callable[[str, Outcome], None]
 
 
 @contextlib.contextmanager
-def _redirect_output(log: Path) -> Iterator[None]:
+def redirect_output(log: Path) -> Iterator[None]:
     """Send this process's stdout and stderr (file descriptors 1 and 2 too) into ``log``."""
     sys.stdout.flush()
     sys.stderr.flush()
@@ -68,7 +68,7 @@ def run_process(proc_dir: str) -> Outcome:
             configure_training_process()
             manifest = store.read_manifest(path)
             cfg = process_config(manifest)
-            with _redirect_output(path / store.LOG):
+            with redirect_output(path / store.LOG):
                 print(f"[asrd sweep] {time.strftime('%H:%M:%S')} start {manifest['process_id']} pid={os.getpid()}", flush=True)
                 trainer.train(cfg, path)
                 print(f"[asrd sweep] {time.strftime('%H:%M:%S')} end", flush=True)
@@ -88,7 +88,7 @@ def run_process(proc_dir: str) -> Outcome:
         return {"status": "failed", "error": text, "log": str(path / store.LOG), "seconds": time.time() - t0}
 
 
-def _die_with_parent() -> None:
+def die_with_parent() -> None:
     """Pool initializer: SIGKILL this worker when the sweep process dies (Linux prctl)."""
     try:
         import ctypes
@@ -113,7 +113,7 @@ class LocalBackend:
             return
         ctx = multiprocessing.get_context("spawn")
         with cf.ProcessPoolExecutor(max_workers=max(1, self.jobs), mp_context=ctx,
-                                    initializer=_die_with_parent) as pool:
+                                    initializer=die_with_parent) as pool:
             pending: dict[cf.Future[Outcome], str] = {}
             queue = list(proc_dirs)
             while queue or pending:

@@ -1,6 +1,7 @@
 """Choosing ASRD's quantile order q by successive halving instead of a grid.
 
-Every candidate order × seed is a member of one trainer process. The rungs are fractions
+Every candidate order × seed is a member of one trainer process (or of one of P processes side
+by side, ``tune_in_parts``, merged into one run folder at the end). The rungs are fractions
 f_1 < … < f_R of the step budget S. Rung r is reached once every member of the candidates still
 running has trained R_r = round(f_r · S) env steps (the members keep their own timelines: no
 episode is cut at a rung, so a member may be up to one episode past R_r). There the candidates
@@ -19,7 +20,8 @@ Output (``OUT``): ``run/``, one run folder whose members are every candidate × 
 ``c · n_seeds + j`` is candidate c, seed j; a stopped member's final success is null), and
 ``tune.md``, ``tune.csv``, ``tune.json``: every candidate's score at every rung, the chosen q,
 its final success, and the agent-env-steps used against those of the full grid (every candidate
-× seed to S). A finished tuning's tables are rebuilt from ``run/`` alone (``read_back``): a rung's
+× seed to S). With P processes, ``run.parts/part_<p>/`` holds each process's own run folder
+(with its checkpoints). A finished tuning's tables are rebuilt from ``run/`` alone (``read_back``): a rung's
 score reads only evaluations up to the rung, so deciding the rungs again from the final
 ``metrics.csv`` gives the decisions taken while it trained.
 
@@ -42,6 +44,7 @@ from typing import Any, Sequence
 
 from asrd import config as asrd_config
 from asrd import runs as asrd_runs
+from asrd.experiments import split_run
 from asrd.trainer import ProgressHook, Trainer, open_run, read_run_config
 
 RUN = "run"
@@ -209,9 +212,10 @@ class Tuner:
 
 
 def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None,
-         confirm_seeds: Sequence[int] | None = None) -> TuneResult:
+         confirm_seeds: Sequence[int] | None = None, processes: int = 1) -> TuneResult:
     """Run (or resume) the successive halving into ``out_dir/run``, then (with ``confirm_seeds``) the
-    confirmation of its choice into ``out_dir/confirm``, and write the tables beside them.
+    confirmation of its choice into ``out_dir/confirm``, and write the tables beside them. With
+    ``processes`` > 1 both train in that many processes side by side (``tune_in_parts``).
 
     A finished tuning trains nothing: its decisions are read back from its run folder alone
     (``read_back``), so the tables can be rebuilt where the checkpoints have been deleted. A
@@ -222,16 +226,43 @@ def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None,
         if read_run_config(run_dir) != plan.config():
             raise asrd_config.ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
         result = read_back(run_dir, plan)
+    elif split_run.in_parts(run_dir, processes):
+        tune_in_parts(plan, run_dir, processes)
+        result = read_back(run_dir, plan)
     else:
         tuner = Tuner(plan, open_run(plan.config(), run_dir))
         tuner.run(progress)
         result = tuner.result()
     if confirm_seeds is not None:
-        result.confirmation = confirm(plan, result.chosen_q, confirm_seeds, out_dir / CONFIRM, progress)
+        result.confirmation = confirm(plan, result.chosen_q, confirm_seeds, out_dir / CONFIRM, progress, processes)
     else:
         result.confirmation = read_confirmation(out_dir / CONFIRM, result.chosen_q)
     write_outputs(result, out_dir)
     return result
+
+
+def tune_in_parts(plan: TunePlan, run_dir: Path, processes: int) -> None:
+    """The successive halving with the members split over ``processes`` processes
+    (``split_run.SplitRun``), merged into the run folder ``run_dir`` at the end.
+
+    Each part trains until its members still running have reached the rung, then the rung is
+    decided on every part's evaluations, as one trainer of all members decides it: a rung's score
+    reads only evaluations up to the rung, and a member's evaluations do not depend on the others.
+    The chosen candidate and every surviving member end as in one process; a rejected member may
+    stop a few rounds earlier (when its own part, not the slowest member of the run, reaches the
+    rung), which spends fewer env steps and changes no decision. Killed, it resumes from the parts'
+    checkpoints and decides the rungs again from their evaluations."""
+    cfg = plan.config()
+    split = split_run.SplitRun(cfg, split_run.parts_folder(run_dir), processes)
+    rung_steps = rung_steps_of(plan, cfg.steps)
+    alive, ended = list(range(len(plan.quantiles))), []
+    for r in range(len(rung_steps)):
+        split.train(ended, rung_steps[r])
+        rung = decide_rung(plan, split.metrics(), alive, r, rung_steps)
+        ended += [m for c in alive if c not in rung.kept for m in plan.members_of(c)]
+        alive = rung.kept
+    split.train(ended, None)
+    split.merge(run_dir)
 
 
 def confirm_config(plan: TunePlan, quantile: float, seeds: Sequence[int]) -> asrd_config.RunConfig:
@@ -240,7 +271,7 @@ def confirm_config(plan: TunePlan, quantile: float, seeds: Sequence[int]) -> asr
 
 
 def confirm(plan: TunePlan, quantile: float, seeds: Sequence[int], run_dir: Path,
-            progress: ProgressHook | None = None) -> Confirmation:
+            progress: ProgressHook | None = None, processes: int = 1) -> Confirmation:
     """Train (or resume, or read back) the chosen q on ``seeds`` to the end in ``run_dir``."""
     cfg = confirm_config(plan, quantile, seeds)
     if asrd_runs.is_done(run_dir):
@@ -248,7 +279,7 @@ def confirm(plan: TunePlan, quantile: float, seeds: Sequence[int], run_dir: Path
             raise asrd_config.ConfigError(f"--confirm-seeds: {run_dir} holds a confirmation of another q, seeds or "
                                           "configuration; use a new --out")
     else:
-        open_run(cfg, run_dir).run(progress)
+        split_run.train_run(cfg, run_dir, processes, progress)
     found = read_confirmation(run_dir, quantile)
     assert found is not None  # the run above ended with DONE
     return found
