@@ -8,7 +8,9 @@
 # and SAC + HER, 3 seeds. Two lanes of one core each; a flat agent costs about 20x an asrd agent per
 # env step (about 30 env steps per CPU second here), so the lanes split the flat runs: lane 1 runs the
 # asrd runs, two AntMaze flat seeds and one PointMaze flat seed, lane 2 the other flat seeds (about
-# 11-12 h each at the default budgets on this machine).
+# 9-10 h each at the default budgets on this machine). The default budget is 200k env steps on both
+# mazes: the longest run, a flat one, then takes under 2 h on one core, so every run can end (and be
+# committed) on a machine that keeps its files only for a few hours.
 # Every run resumes bit-identically where it stopped (rerun the script), a flat-baseline run from its
 # last checkpoint (every 20k env steps). Needs the extras: pip install -e '.[robotics,baselines]'.
 # Commit OUT_DIR/runs (without checkpoints), the tables and the curves to results/external/;
@@ -19,7 +21,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 out=${1:?usage: benchmarks/external_campaign.sh OUT_DIR [POINTMAZE_STEPS] [ANTMAZE_STEPS]}
 pm_steps=${2:-200000}
-am_steps=${3:-300000}
+am_steps=${3:-200000}
 asrd=${ASRD:-asrd}
 python=${PYTHON:-python}
 pm=PointMaze_UMaze-v3
