@@ -15,8 +15,9 @@
 #    the next item starts. About 2.5 h for UR5Reacher and 1.5 h for Pendulum on this machine.
 # 3. Table 1's Pendulum HAC cells at multiplier 1 (budget pendulum-hac-m1, 20 runs), so that the
 #    Pendulum tuning's choice can be checked against the grid (the campaign lists them as not run):
-#    trained into OUT_DIR/sweep as processes of up to 8 members, two at a time (about 2.5 h for the
-#    15 runs left after the first committed process).
+#    trained into OUT_DIR/sweep as processes of 5 members, two at a time (about 1.7 h per process
+#    here; processes of 7-8 members took about 1.5x the wall time per env step in the first fifth of
+#    training, both on one core of this machine).
 #
 # Everything resumes where it stopped when the script is run again; a finished item trains nothing.
 # An item already committed (results/ablate/ur5reacher-precise, results/tune/NAME, the finished
@@ -61,5 +62,4 @@ tune drawbridge 1 tune-drawbridge-hac 0.1,0.25,0.5
 tune ur5reacher 0.25 tune-ur5reacher-hac-tol0.25 0.1
 tune pendulum 1 tune-pendulum-hac 0.1,0.25,0.5
 seed_sweep "$results/table1/pendulum-hac-m1/sweep" "$out/sweep"
-step table1-pendulum-hac-m1 "$asrd" sweep paper/table1.yaml --budget pendulum-hac-m1 --members-per-process 8 -j 2 \
-    --out "$out/sweep"
+step table1-pendulum-hac-m1 "$asrd" sweep paper/table1.yaml --budget pendulum-hac-m1 -j 2 --out "$out/sweep"
