@@ -15,9 +15,9 @@
 #    the next item starts. About 2.5 h for UR5Reacher and 1.5 h for Pendulum on this machine.
 # 3. Table 1's Pendulum HAC cells at multiplier 1 (budget pendulum-hac-m1, 20 runs), so that the
 #    Pendulum tuning's choice can be checked against the grid (the campaign lists them as not run):
-#    trained into OUT_DIR/sweep as processes of 5 members, two at a time (about 1.7 h per process
-#    here; processes of 7-8 members took about 1.5x the wall time per env step in the first fifth of
-#    training, both on one core of this machine).
+#    trained into OUT_DIR/sweep as processes of 5 members, two at a time: a process then ends in about
+#    1.7 h here, inside one sitting of a machine that keeps its files only for hours (a process of
+#    8 members needs 1.6x the env steps, and ran slower per env step in its first fifth).
 #
 # Everything resumes where it stopped when the script is run again; a finished item trains nothing.
 # An item already committed (results/ablate/ur5reacher-precise, results/tune/NAME, the finished
