@@ -30,7 +30,7 @@ import multiprocessing
 import time
 import traceback
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -103,24 +103,24 @@ def part_config(cfg: RunConfig, members: Sequence[int]) -> RunConfig:
     return dataclasses.replace(cfg, members=tuple(cfg.members[i] for i in members))
 
 
-def train_segment(part_dir: str, config: dict[str, Any], ended: list[int], until: int | None) -> list[int]:
-    """In a worker process: one segment of one part (see the module docstring); returns the env
-    steps of each of the part's members. ``ended`` are the part's own member indices."""
+def train_segment(part_dir: str, config: dict[str, Any], ended: list[int], until: int | None) -> None:
+    """In a worker process: one segment of one part (see the module docstring). ``ended`` are the
+    part's own member indices."""
     path = Path(part_dir)
     runs.make_folder(path)
     with store.locked(path / store.LOCK):
         if runs.is_done(path):
-            return list(runs.read_summary(path)["env_steps"])
+            return
         configure_training_process()
         with backends.redirect_output(path / store.LOG):
             try:
-                return _segment(open_run(from_dict(config), path), ended, until)
+                _segment(open_run(from_dict(config), path), ended, until)
             except BaseException:
                 traceback.print_exc()
                 raise
 
 
-def _segment(trainer: Trainer, ended: list[int], until: int | None) -> list[int]:
+def _segment(trainer: Trainer, ended: list[int], until: int | None) -> None:
     """End the budgets of ``ended``, train whole rounds until the members still training have ``until``
     env steps (None: to the end), and leave a checkpoint of where it stopped (or DONE)."""
     for i in ended:
@@ -139,7 +139,6 @@ def _segment(trainer: Trainer, ended: list[int], until: int | None) -> list[int]
         trainer.save_checkpoint()
     print(f"[asrd split] {time.strftime('%H:%M:%S')} segment until {until or 'the end'}: {rounds} rounds, "
           f"env steps {[m.total_step for m in trainer.members]}", flush=True)
-    return [m.total_step for m in trainer.members]
 
 
 @dataclasses.dataclass
@@ -160,33 +159,26 @@ class SplitRun:
     def part_dir(self, p: int) -> Path:
         return self.folder / f"part_{p}"
 
-    def train(self, ended: Sequence[int], until: int | None,
-              on_segment: Callable[[int, list[int]], None] | None = None) -> list[int]:
+    def train(self, ended: Sequence[int], until: int | None) -> None:
         """One segment of every part, side by side; ``ended`` are the run's member indices whose
-        budgets end now. Returns the env steps of every member of the run."""
-        steps = [0] * self.cfg.n_members
+        budgets end now (or ended before)."""
+        stop = set(ended)
         failed: SplitRunError | None = None
         ctx = multiprocessing.get_context("spawn")
         with cf.ProcessPoolExecutor(max_workers=len(self.parts), mp_context=ctx,
                                     initializer=backends.die_with_parent) as pool:
             futures = {pool.submit(train_segment, str(self.part_dir(p)), part_config(self.cfg, members).to_dict(),
-                                   [j for j, i in enumerate(members) if i in set(ended)], until): p
+                                   [j for j, i in enumerate(members) if i in stop], until): p
                        for p, members in enumerate(self.parts)}
             for fut in cf.as_completed(futures):
                 p = futures[fut]
                 try:
-                    part_steps = fut.result()
+                    fut.result()
                 except Exception as err:  # the part's traceback is in its log; the others finish their segment
                     failed = failed or SplitRunError(f"{self.part_dir(p)}: {type(err).__name__}: {err} "
                                                      f"(log: {self.part_dir(p) / store.LOG})")
-                    continue
-                for i, s in zip(self.parts[p], part_steps):
-                    steps[i] = s
-                if on_segment is not None:
-                    on_segment(p, part_steps)
         if failed is not None:
             raise failed
-        return steps
 
     def metrics(self) -> list[MetricRow]:
         """Every part's ``metrics.csv`` rows with the run's member indices, in (round, member) order."""
