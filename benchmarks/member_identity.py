@@ -8,6 +8,11 @@ configuration (all but the member list) and the same member fields is compared w
 ``metrics.csv`` (all columns but the timing ones) and of ``learner.csv`` over the evaluations both
 have, and the ended-subgoal records over the env steps both reached. A member of another process, at another position and
 beside other members, must give identical values: members share no data and no random stream.
+
+That holds on one kind of host. Runs trained where torch's kernels round differently (another
+``torch_cpu_capability``) or with other library versions differ from their first evaluation on; the last
+column names what differs in the two runs' ``versions`` records, so such a verdict is not read as a
+broken member.
 """
 
 from __future__ import annotations
@@ -24,6 +29,8 @@ from asrd.experiments import store
 from asrd.trainer import read_run_config
 
 TIMING = {"steps_per_s", "wall_time_s", "member", "round"}
+# the versions fields that can change float results (not asrd_commit: refactors keep results bit-identical)
+HOST_FIELDS = ("cpu", "torch_cpu_capability", "torch", "numpy", "mujoco", "pymunk", "gymnasium", "gymnasium-robotics")
 
 
 def run_folders(path: Path) -> list[Path]:
@@ -48,6 +55,16 @@ def subgoals_of(run_dir: Path, member: int, up_to: float) -> dict[str, np.ndarra
     return {k: v[keep] for k, v in record.items() if k != "member"}
 
 
+def host_difference(run_dir: Path, other: Path) -> str:
+    """The ``versions`` fields of HOST_FIELDS that both run folders record and on which they differ,
+    e.g. ``torch_cpu_capability AVX512 / AVX2`` (a run written before a field existed does not record it)."""
+    mine, theirs = (runs.read_config(d).get("versions", {}) for d in (run_dir, other))
+    both = [k for k in HOST_FIELDS if k in mine and k in theirs]
+    if "torch_cpu_capability" not in both:
+        return "host not recorded"
+    return ", ".join(f"{k} {mine[k]} / {theirs[k]}" for k in both if mine[k] != theirs[k]) or "none"
+
+
 def compare(run_dir: Path, others: list[Path]) -> list[str]:
     cfg = read_run_config(run_dir)
     lines = []
@@ -69,7 +86,8 @@ def compare(run_dir: Path, others: list[Path]) -> list[str]:
                 same_learner = _same_learner(learner_of(run_dir, i, up_to), learner_of(other, j, up_to))
                 verdict = "identical" if same_rows and same_subgoals and same_learner else "DIFFERENT"
                 lines.append(f"| {member.quantile} | {member.seed} | {i} | {other.name} member {j} | {n} evaluations "
-                             f"to env step {up_to:,.0f}, {len(a['env_step']):,} ended subgoals | {verdict} |")
+                             f"to env step {up_to:,.0f}, {len(a['env_step']):,} ended subgoals | {verdict} | "
+                             f"{host_difference(run_dir, other)} |")
     return lines
 
 
@@ -86,9 +104,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     others = [p for path in args.others for p in run_folders(path)]
     lines = compare(args.run_dir, others)
-    print("| q | seed | member | the same member elsewhere | compared | result |\n|---|---|---|---|---|---|")
-    print("\n".join(lines) if lines else "| no member of the other folders has the same configuration | | | | | |")
-    return 0 if lines and all(line.endswith("| identical |") for line in lines) else 1
+    print("| q | seed | member | the same member elsewhere | compared | result | host or versions that differ |\n"
+          "|---|---|---|---|---|---|---|")
+    print("\n".join(lines) if lines else "| no member of the other folders has the same configuration | | | | | | |")
+    return 0 if lines and all("| identical |" in line for line in lines) else 1
 
 
 if __name__ == "__main__":

@@ -35,7 +35,7 @@ def test_a_member_of_two_processes_is_identical_and_a_changed_record_is_found(tm
     same = _check(pair, alone)
     assert same.returncode == 0, same.stdout + same.stderr
     rows = [line for line in same.stdout.splitlines() if line.startswith("| 0.25 |")]
-    assert len(rows) == 1 and rows[0].startswith("| 0.25 | 5 | 1 | alone member 0 |") and rows[0].endswith("| identical |")
+    assert len(rows) == 1 and rows[0].startswith("| 0.25 | 5 | 1 | alone member 0 |") and rows[0].endswith("| identical | none |")
     for record, column in (("metrics.csv", "mean_subgoal_distance"), ("learner.csv", "q")):
         path = alone / record
         original = path.read_text()
