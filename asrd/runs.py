@@ -432,10 +432,15 @@ def read_starts(run_dir: Path) -> list[dict[str, Any]]:
     return starts
 
 
+def recorded_versions(run_dir: Path) -> list[dict[str, Any]]:
+    """What a run was trained with: ``config.yaml``'s ``versions``, then each recorded start's (a
+    resumed run may have started on other hosts)."""
+    return [read_config(run_dir).get("versions", {})] + [s["versions"] for s in read_starts(run_dir)]
+
+
 def trained_with(run_dir: Path) -> list[str]:
     """The asrd commits a run was trained with: ``config.yaml``'s, then each recorded start's, once each."""
-    recorded = [read_config(run_dir).get("versions", {})] + [s["versions"] for s in read_starts(run_dir)]
-    return list(dict.fromkeys(str(v.get("asrd_commit", "unrecorded")) for v in recorded))
+    return list(dict.fromkeys(str(v.get("asrd_commit", "unrecorded")) for v in recorded_versions(run_dir)))
 
 
 def mark_done(run_dir: Path) -> None:

@@ -55,10 +55,17 @@ def subgoals_of(run_dir: Path, member: int, up_to: float) -> dict[str, np.ndarra
     return {k: v[keep] for k, v in record.items() if k != "member"}
 
 
-def host_difference(run_dir: Path, other: Path) -> str:
-    """The ``versions`` fields of HOST_FIELDS that both run folders record and on which they differ,
-    e.g. ``torch_cpu_capability AVX512 / AVX2`` (a run written before a field existed does not record it)."""
-    mine, theirs = (runs.read_config(d).get("versions", {}) for d in (run_dir, other))
+def host_values(run_dir: Path) -> dict[str, str]:
+    """Per field of HOST_FIELDS, the values over the run's recorded starts (``a + b`` where a resume
+    ran on another host); a field no start recorded is left out."""
+    recorded = runs.recorded_versions(run_dir)
+    values = {k: list(dict.fromkeys(str(v[k]) for v in recorded if k in v)) for k in HOST_FIELDS}
+    return {k: " + ".join(vs) for k, vs in values.items() if vs}
+
+
+def host_difference(mine: dict[str, str], theirs: dict[str, str]) -> str:
+    """The fields of two runs' ``host_values`` that both record and on which they differ, e.g.
+    ``torch_cpu_capability AVX512 / AVX2`` (a run written before a field existed does not record it)."""
     both = [k for k in HOST_FIELDS if k in mine and k in theirs]
     if "torch_cpu_capability" not in both:
         return "host not recorded"
@@ -67,13 +74,14 @@ def host_difference(run_dir: Path, other: Path) -> str:
 
 def compare(run_dir: Path, others: list[Path]) -> list[str]:
     cfg = read_run_config(run_dir)
+    mine_host = host_values(run_dir)
+    same_run = [(other, other_cfg, host_difference(mine_host, host_values(other)))
+                for other, other_cfg in ((o, read_run_config(o)) for o in others)
+                if dataclasses.replace(other_cfg, members=()) == dataclasses.replace(cfg, members=())]
     lines = []
     for i, member in enumerate(cfg.members):
         mine = rows_of(run_dir, i)
-        for other in others:
-            other_cfg = read_run_config(other)
-            if dataclasses.replace(other_cfg, members=()) != dataclasses.replace(cfg, members=()):
-                continue
+        for other, other_cfg, host in same_run:
             for j, theirs_cfg in enumerate(other_cfg.members):
                 if theirs_cfg != member:
                     continue
@@ -86,8 +94,7 @@ def compare(run_dir: Path, others: list[Path]) -> list[str]:
                 same_learner = _same_learner(learner_of(run_dir, i, up_to), learner_of(other, j, up_to))
                 verdict = "identical" if same_rows and same_subgoals and same_learner else "DIFFERENT"
                 lines.append(f"| {member.quantile} | {member.seed} | {i} | {other.name} member {j} | {n} evaluations "
-                             f"to env step {up_to:,.0f}, {len(a['env_step']):,} ended subgoals | {verdict} | "
-                             f"{host_difference(run_dir, other)} |")
+                             f"to env step {up_to:,.0f}, {len(a['env_step']):,} ended subgoals | {verdict} | {host} |")
     return lines
 
 
