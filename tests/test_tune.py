@@ -208,10 +208,11 @@ def test_bad_tune_options_get_one_line(tmp_path: Path, option: str, value: str, 
     assert not (tmp_path / "t").exists()
 
 
-def _cell(q: float, values: list[float]) -> "aggregate.CellResult":
+def _cell(q: float, values: list[float], planned_seeds: int | None = None) -> "aggregate.CellResult":
     cell = {"env": "drawbridge", "algo": "hac", "quantile": q, "srd_multiplier": 1.0, "window": 1000}
+    planned = len(values) if planned_seeds is None else planned_seeds
     return aggregate.CellResult(key=(q,), cell=cell, stats=aggregate.summarise(values, list(range(len(values)))),
-                                expected_seeds=tuple(range(len(values))), reported=None)
+                                expected_seeds=tuple(range(planned)), reported=None)
 
 
 def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path) -> None:
@@ -237,6 +238,12 @@ def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path)
     worse = row([_cell(chosen, [0.0, 10.0, 0.0]), _cell(other, [85.0, 95.0, 100.0])])
     assert worse[7] == "3.3 ± 4.7 (3 seeds)" and worse[8] == "**worse**"
     assert row([_cell(other, [85.0, 95.0])])[7:] == ["not run", "**not in the grid**"]
+    # no verdict on a grid the campaign has not finished: planned cells without seeds, or with some missing
+    assert row([_cell(chosen, [], 5), _cell(other, [], 5)])[5:] == [
+        "— (no campaign cell of this setting yet)", "—", "—", "**grid not run**"]
+    partial = row([_cell(chosen, [80.0, 90.0, 100.0, 90.0, 95.0]), _cell(other, [85.0, 95.0], 5)])
+    assert partial[5:] == [f"— (seeds run: {', '.join(f'q = {q:g}: {n}/5' for q, n in sorted([(chosen, 5), (other, 2)]))})",
+                           "—", "—", "**grid not complete**"]
     # the chosen q outside the campaign's grid: its confirmation run stands in for the campaign's cell
     assert CliRunner().invoke(app, args + ["--confirm-seeds", "0,1"]).exit_code == 0
     finals = json.loads((out / "tune.json").read_text())["confirmation"]["final_success"]
@@ -256,7 +263,7 @@ def test_the_report_sets_each_tuning_beside_the_campaigns_best_q(tmp_path: Path)
                               f"{info['agent_env_steps'] + info['confirmation']['agent_env_steps']:,} | ")
     elsewhere = _cell(chosen, [80.0])
     elsewhere.cell["srd_multiplier"] = 2.0  # another setting is not compared
-    assert row([elsewhere])[5:] == ["— (no campaign cell of this setting yet)", "—", "—", "**not in the grid**"]
+    assert row([elsewhere])[5:] == ["— (no campaign cell of this setting yet)", "—", "—", "**grid not run**"]
 
 
 def _learned_rows(run_dir: Path) -> list[dict[str, float]]:

@@ -372,7 +372,9 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
              "best goes on). Criterion, fixed before the result of any tuning was seen: the choice **agrees** with the grid when "
              "the campaign's mean for the chosen q lies inside the 95 % CI of the campaign's best ASRD cell (the "
              "one with the highest mean) of the same setting, it is **worse** when it lies below, and **not in "
-             "the grid** when the campaign did not run the chosen q. Where it did not, the tuning's confirmation run "
+             "the grid** when the campaign did not run the chosen q. The verdict waits (**grid not run**, **grid not complete**) until "
+             "every ASRD cell the campaign plans for the setting has all its seeds (a rule added before the Pendulum grid "
+             "ran, so that no partial grid is judged). Where the campaign did not run the chosen q, the tuning's confirmation run "
              "(`asrd tune-q --confirm-seeds`: the chosen q trained to the end on seeds the tuning did not use) stands in for "
              "the campaign's cell, by the same rule (this rule was added after the Drawbridge tuning chose a q outside "
              "the grid, before its confirmation ran). Compute: agent-env-steps of the tuning "
@@ -393,7 +395,7 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
                 same = all(r.cell.get(k, d) == setting[k] for k, d in
                            (("env", None), ("algo", None), ("srd_multiplier", 1.0), ("window", 1000),
                             ("goal_tolerance_scale", 1.0)))
-                if same and isinstance(q, float) and r.stats.n and (q not in cells or r.stats.n > cells[q].stats.n):
+                if same and isinstance(q, float) and (q not in cells or r.stats.n > cells[q].stats.n):
                     cells[q] = r
         chosen = aggregate.summarise([100 * v for v in res.final_success], list(plan.seeds))
         compute = f"{100 * res.agent_env_steps / res.full_grid_agent_env_steps:.0f} % of {res.full_grid_agent_env_steps:,}"
@@ -401,8 +403,13 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
                 f"{setting['srd_multiplier']:g}, tol ×{setting['goal_tolerance_scale']:g}")
         head = (f"| {name} | {', '.join(f'{q:g}' for q in plan.quantiles)} | {res.chosen_q:g} | "
                 f"{chosen.text()} [{_fmt(chosen.ci_low)}, {_fmt(chosen.ci_high)}] | {compute} | ")
-        if not cells:
-            lines.append(head + "— (no campaign cell of this setting yet) | — | — | **not in the grid** |")
+        unfinished = [q for q, r in cells.items() if r.missing_seeds]
+        if all(not r.stats.n for r in cells.values()):
+            lines.append(head + "— (no campaign cell of this setting yet) | — | — | **grid not run** |")
+            continue
+        if unfinished:
+            seeds_run = ", ".join(f"q = {q:g}: {cells[q].stats.n}/{len(cells[q].expected_seeds)}" for q in sorted(cells))
+            lines.append(head + f"— (seeds run: {seeds_run}) | — | — | **grid not complete** |")
             continue
         best = max(cells.values(), key=lambda r: r.stats.mean)
         best_text = (f"q = {best.cell['quantile']:g}: {best.stats.text()} [{_fmt(best.stats.ci_low)}, "
