@@ -36,14 +36,16 @@ hier() {  # hier ENV ALGO SEEDS STEPS NAME [--quantile Q]
     seed_dir "$committed_runs/$name" "$out/runs/$name"
     echo "$(date -Is) start $name"
     "$asrd" train --env-id "$env" --algo "$algo" --seeds "$seeds" --steps "$steps" --quiet "$@" --out "$out/runs/$name"
-    echo "$(date -Is) end $name (exit $?)"
+    local rc=$?
+    echo "$(date -Is) end $name (exit $rc)"
 }
 
 flat() {  # flat ENV SEED STEPS NAME
     seed_dir "$committed_runs/$4" "$out/runs/$4"
     echo "$(date -Is) start $4"
     "$python" benchmarks/flat_baseline.py --env-id "$1" --seed "$2" --steps "$3" --out "$out/runs/$4"
-    echo "$(date -Is) end $4 (exit $?)"
+    local rc=$?
+    echo "$(date -Is) end $4 (exit $rc)"
 }
 
 (

@@ -37,7 +37,8 @@ source paper/committed.sh
 step() {  # step NAME COMMAND...
     echo "$(date -Is) start $1"
     "${@:2}"
-    echo "$(date -Is) end $1 (exit $?)"
+    local rc=$?
+    echo "$(date -Is) end $1 (exit $rc)"
 }
 
 tune() {  # tune ENV TOLERANCE_SCALE NAME GRID_QUANTILES

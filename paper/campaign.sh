@@ -37,7 +37,8 @@ done
 item() {  # item SPEC BUDGET
     echo "$(date -Is) start $1 --budget $2"
     "$asrd" sweep "paper/$1.yaml" --budget "$2" -j 2 --out "$sweep_dir"
-    echo "$(date -Is) end $1 --budget $2 (exit $?)"
+    local rc=$?
+    echo "$(date -Is) end $1 --budget $2 (exit $rc)"
 }
 
 item table1 drawbridge-hac               # 1. Table 1, Drawbridge HAC, the whole block (100 runs)

@@ -15,7 +15,7 @@ import pytest
 from typer.testing import CliRunner
 
 from asrd import runs
-from asrd.experiments import split_run, tune
+from asrd.experiments import report, split_run, tune
 from asrd_cli.main import app
 from test_tune import TINY
 
@@ -87,6 +87,11 @@ def test_a_tuning_in_two_processes_decides_and_trains_as_one_process(tmp_path: P
     summary = runs.read_summary(out / tune.RUN)
     assert summary["processes"] == 2 and len(summary["env_steps"]) == 3
     assert runs.read_summary(out / tune.CONFIRM)["processes"] == 2
+    # the report's compute section counts the processes each merged folder took
+    (tmp_path / "results" / "tune").mkdir(parents=True)
+    (tmp_path / "results" / "tune" / "drawbridge-hac").symlink_to(out, target_is_directory=True)
+    [compute] = report.beyond_compute(tmp_path / "results")
+    assert compute.split(" | ")[1] == "5 members in 4 processes"
     # a rerun trains nothing and rebuilds the same tables
     tables = (out / "tune.json").read_text()
     again = CliRunner().invoke(app, ARGS + ["--confirm-seeds", "1-2", "-j", "2", "--out", str(out)])

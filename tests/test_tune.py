@@ -135,17 +135,34 @@ def test_a_finished_tuning_rebuilds_its_tables_from_the_run_folder_without_check
     assert result.exit_code == 0, result.output
     assert {name: (out / name).read_text() for name in tune.FILES} == tables
     assert (out / "run" / "metrics.csv").read_text() == metrics  # nothing trained
-    # a folder whose steps disagree with its evaluations: a rejected candidate that ran to the end
+    # a rejected candidate may run to the end: a segment trains every member of a part until the slowest
+    # one still training reaches the rung
     summary = json.loads((out / "run" / "summary.json").read_text())
+    recorded = json.loads(json.dumps(summary))
     rejected = next(i for i, q in enumerate(info["quantiles"]) if q not in info["rung_scores"][0]["kept"])
     summary["env_steps"][rejected] = TINY["steps"]
+    (out / "run" / "summary.json").write_text(json.dumps(summary))
+    for name in tune.FILES:
+        (out / name).unlink()
+    assert CliRunner().invoke(app, args).exit_code == 0
+    assert json.loads((out / "tune.json").read_text())["chosen_quantile"] == info["chosen_quantile"]
+    # a folder whose steps disagree with its evaluations: the chosen q's member short of the end
+    chosen = info["quantiles"].index(info["chosen_quantile"])
+    summary = json.loads(json.dumps(recorded))
+    summary["env_steps"][chosen] = TINY["steps"] - 1
     (out / "run" / "summary.json").write_text(json.dumps(summary))
     result = CliRunner().invoke(app, args)
     assert result.exit_code == 2
     errors = [line for line in result.output.splitlines() if line.startswith("error: ")]
     assert len(errors) == 1 and "Traceback" not in result.output
-    assert errors[0].startswith(f"error: {out / 'run' / 'summary.json'}: env_steps: q "
-                                f"{info['quantiles'][rejected]:g} ran to the end")
+    assert errors[0] == (f"error: {out / 'run' / 'summary.json'}: env_steps: member {chosen} took "
+                         f"{TINY['steps'] - 1:,}, but the evaluations in metrics.csv keep its q "
+                         f"{info['chosen_quantile']:g} at the rung at {info['rung_scores'][1]['step']:,} steps, "
+                         f"so it should have taken at least {TINY['steps']:,}")
+    # a member stopped by a failure is not held to the steps of its candidate
+    summary["member_status"][chosen] = {"status": "stopped", "message": "member 0 (seed 0): non-finite loss"}
+    (out / "run" / "summary.json").write_text(json.dumps(summary))
+    assert CliRunner().invoke(app, args).exit_code == 0
 
 
 def test_the_confirmation_trains_the_chosen_q_on_its_seeds_and_is_read_back(tmp_path: Path) -> None:

@@ -590,10 +590,13 @@ def beyond_compute(results_dir: Path) -> list[str]:
                 for p in sorted((Path(results_dir) / TUNE).glob(f"*/{tune_mod.RUN}"))]
     rows = []
     for folder, run_dirs in studies:
-        costs = [c[0] for c in map(cost.process_cost, run_dirs) if c is not None]
+        costed = [(d, c[0]) for d, c in zip(run_dirs, map(cost.process_cost, run_dirs)) if c is not None]
+        costs = [c for _, c in costed]
         members = sum(c.members for c in costs)
-        rows.append(f"| beyond the paper: `{_relative(folder)}` | {members} members in {len(costs)} "
-                    f"process{'es' if len(costs) != 1 else ''} | {sum(c.agent_env_steps for c in costs):,} | "
+        # a run folder merged from parts trained side by side (``-j``) records how many processes it took
+        processes = sum(int(asrd_runs.read_summary(d).get("processes") or 1) for d, _ in costed)
+        rows.append(f"| beyond the paper: `{_relative(folder)}` | {members} members in {processes} "
+                    f"process{'es' if processes != 1 else ''} | {sum(c.agent_env_steps for c in costs):,} | "
                     f"{sum(c.cpu_seconds for c in costs) / 3600:.1f} | "
                     f"{max((c.peak_rss_mb for c in costs), default=0.0) / 1024:.1f} |")
     return rows

@@ -313,7 +313,10 @@ def read_back(run_dir: Path, plan: TunePlan) -> TuneResult:
 
     The rungs are decided again from the recorded evaluations, which gives the decisions taken
     while it trained (a rung's score reads only evaluations up to the rung). Checked against the
-    steps each member took: no member of a rejected candidate ran to the end."""
+    steps each member took: a candidate kept at a rung trained on through the next segment, so each
+    of its members (except one stopped by a failure) took at least the next rung's steps, or all of
+    them for the chosen q. A rejected candidate's members may have run to the end too: a segment
+    trains every member of a part until the slowest member still training there reaches the rung."""
     run_dir = Path(run_dir)
     cfg = read_run_config(run_dir)
     expected = [(q, s) for q in plan.quantiles for s in plan.seeds]
@@ -328,10 +331,15 @@ def read_back(run_dir: Path, plan: TunePlan) -> TuneResult:
         rungs.append(decide_rung(plan, rows, alive, r, rung_steps))
         alive = rungs[-1].kept
     chosen = alive[0]
-    for c in set(range(len(plan.quantiles))) - {chosen}:
-        if any(env_steps[m] >= cfg.steps for m in plan.members_of(c)):
-            raise asrd_runs.RunFolderError(run_dir / "summary.json", f"env_steps: q {plan.quantiles[c]:g} ran to "
-                                           "the end, but the evaluations in metrics.csv stop it at a rung")
+    failed = [isinstance(s, dict) and s.get("status") == "stopped" for s in summary.get("member_status") or []]
+    for r, rung in enumerate(rungs):
+        target = rung_steps[r + 1] if r + 1 < len(rung_steps) else cfg.steps
+        for m in (m for c in rung.kept for m in plan.members_of(c)):
+            if env_steps[m] < target and not (m < len(failed) and failed[m]):
+                raise asrd_runs.RunFolderError(run_dir / "summary.json", f"env_steps: member {m} took "
+                                               f"{env_steps[m]:,}, but the evaluations in metrics.csv keep its q "
+                                               f"{cfg.members[m].quantile:g} at the rung at {rung.step:,} steps, so it "
+                                               f"should have taken at least {target:,}")
     finals = summary["final_success"]
     return TuneResult(plan=plan, steps=cfg.steps, rungs=rungs, chosen=chosen,
                       final_success=[math.nan if finals[m] is None else float(finals[m]) for m in plan.members_of(chosen)],
@@ -377,7 +385,8 @@ def markdown(res: TuneResult) -> str:
              setting + ".", "",
              "Score at a rung: mean over seeds of the mean eval success (%) over the evaluations in the last 10% "
              "of the steps up to the rung, and the mean distance to the subgoal there (the tie-break). "
-             "Stopped: the candidate's members took no more steps.", "",
+             "Stopped: the candidate's members train no further once every member still training in their process has "
+             "reached the rung, so a member may run past it (up to the end), and those steps count in the compute.", "",
              "| " + " | ".join(head) + " |", "|" + "|".join(["---"] * len(head)) + "|"]
     for c, q in enumerate(plan.quantiles):
         cells = []
