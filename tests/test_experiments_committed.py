@@ -4,13 +4,14 @@
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
-from asrd.experiments import committed, cost, grid, reproduce, store
+from asrd.experiments import committed, cost, grid, report, reproduce, store
 from asrd.experiments.spec import load_spec
 from asrd_cli.main import app
 
@@ -146,3 +147,13 @@ def test_plot_histograms_without_paths_renders_the_most_complete_committed_budge
     for name in ("histograms.png", "histograms_stats.md", "histograms_stats.csv"):
         assert (results_dir / "figure5" / "smoke" / name).stat().st_size > 0
         assert name in result.output
+
+
+def test_the_committed_report_is_rebuilt_from_the_committed_results(monkeypatch: pytest.MonkeyPatch) -> None:
+    """REPORT.md is what ``asrd report`` writes from the run folders beside it, and every folder of
+    tables it points to is committed."""
+    monkeypatch.chdir(ROOT)
+    built = report.build_report(ROOT / "paper" / "claims.yaml", reproduce.paper_dir(), Path("results"))
+    assert built == (ROOT / "results" / "REPORT.md").read_text(), "REPORT.md is stale: run `asrd report`"
+    folders = re.findall(r"Tables and figures: `([^`]+)/`", built)
+    assert folders and all((ROOT / f).is_dir() for f in folders), [f for f in folders if not (ROOT / f).is_dir()]

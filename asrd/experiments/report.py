@@ -257,12 +257,15 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
         for block in [b for b, t in zip(blocks, cl.tables) if t.hypothesis == h]:
             n_done, hours, rss, n_procs = compute_of(block.plan, sources)
             figure = Path(results_dir) / block.artefact / block.budget
+            rebuild = f"`asrd reproduce {block.artefact} --budget {block.budget}`"
+            compute = (f"compute of the finished runs {hours:.1f} CPU hours in {n_procs} "
+                       f"process{'es' if n_procs != 1 else ''} (peak RSS {rss:.1f} GB); trained with asrd "
+                       f"{', '.join(commits_of(block.plan, sources))}" if n_done else "nothing trained yet")
+            where = (f"Tables and figures: `{figure.as_posix()}/` ({rebuild})" if figure.is_dir()
+                     else f"Tables and figures: none committed yet ({rebuild} writes them)")
             lines += [f"### {block.artefact}, budget `{block.budget}`", "",
                       f"{block.plan.budget.describe()}; {len(block.plan.runs)} runs planned, {n_done} finished; "
-                      f"seeds {', '.join(map(str, block.plan.seeds()))}; compute of the finished runs "
-                      f"{hours:.1f} CPU hours in {n_procs} processes (peak RSS {rss:.1f} GB); trained with asrd "
-                      f"{', '.join(commits_of(block.plan, sources)) or '—'}. Tables and figures: "
-                      f"`{figure.as_posix()}/` (`asrd reproduce {block.artefact} --budget {block.budget}`).", ""]
+                      f"seeds {', '.join(map(str, block.plan.seeds()))}; {compute}. {where}.", ""]
             lines += cell_table(block, cl.cell_slack) + [""]
         rs = by_h.get(h, [])
         lines += ["| claim | the paper says | ours: larger vs smaller side (mean over seeds) | one-sided p | verdict |",
