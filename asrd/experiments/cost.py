@@ -68,6 +68,7 @@ class FinishedProcess:
     agent_env_steps: int
     cpu_seconds: float
     peak_rss_mb: float
+    processes: int = 1  # the trainer processes of a run folder merged from parts trained side by side (``-j``)
 
 
 def finished_processes(sweep_dirs: Iterable[Path]) -> list[FinishedProcess]:
@@ -96,7 +97,7 @@ def process_cost(run_dir: Path) -> tuple[FinishedProcess, int] | None:
         summary = json.loads((Path(run_dir) / "summary.json").read_text())
         proc = FinishedProcess(str(summary["env"]), str(summary["algo"]), len(summary["members"]),
                                int(sum(summary["env_steps"])), float(summary.get("cpu_time_s") or 0.0),
-                               float(summary.get("peak_rss_mb") or 0.0))
+                               float(summary.get("peak_rss_mb") or 0.0), int(summary.get("processes") or 1))
         steps = int(summary["steps"])
     except (OSError, ValueError, KeyError, TypeError):
         return None

@@ -406,11 +406,10 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
                 f"{setting['srd_multiplier']:g}, tol ×{setting['goal_tolerance_scale']:g}")
         head = (f"| {name} | {', '.join(f'{q:g}' for q in plan.quantiles)} | {res.chosen_q:g} | "
                 f"{chosen.text()} [{_fmt(chosen.ci_low)}, {_fmt(chosen.ci_high)}] | {compute} | ")
-        unfinished = [q for q, r in cells.items() if r.missing_seeds]
         if all(not r.stats.n for r in cells.values()):
             lines.append(head + "— (no campaign cell of this setting yet) | — | — | **grid not run** |")
             continue
-        if unfinished:
+        if any(r.missing_seeds for r in cells.values()):
             seeds_run = ", ".join(f"q = {q:g}: {cells[q].stats.n}/{len(cells[q].expected_seeds)}" for q in sorted(cells))
             lines.append(head + f"— (seeds run: {seeds_run}) | — | — | **grid not complete** |")
             continue
@@ -593,11 +592,8 @@ def beyond_compute(results_dir: Path) -> list[str]:
                 for p in sorted((Path(results_dir) / TUNE).glob(f"*/{tune_mod.RUN}"))]
     rows = []
     for folder, run_dirs in studies:
-        costed = [(d, c[0]) for d, c in zip(run_dirs, map(cost.process_cost, run_dirs)) if c is not None]
-        costs = [c for _, c in costed]
-        members = sum(c.members for c in costs)
-        # a run folder merged from parts trained side by side (``-j``) records how many processes it took
-        processes = sum(int(asrd_runs.read_summary(d).get("processes") or 1) for d, _ in costed)
+        costs = [c[0] for c in map(cost.process_cost, run_dirs) if c is not None]
+        members, processes = sum(c.members for c in costs), sum(c.processes for c in costs)
         rows.append(f"| beyond the paper: `{_relative(folder)}` | {members} members in {processes} "
                     f"process{'es' if processes != 1 else ''} | {sum(c.agent_env_steps for c in costs):,} | "
                     f"{sum(c.cpu_seconds for c in costs) / 3600:.1f} | "
