@@ -2,7 +2,8 @@
 
 Layout of ``RUN/``:
 - ``config.yaml``: the fully resolved ``RunConfig`` plus library and dependency versions;
-- ``metrics.csv``: one row per evaluation and member (columns ``METRIC_COLUMNS`` then ``eps_<j>``);
+- ``metrics.csv``: one row per evaluation and member (columns ``METRIC_COLUMNS`` then ``eps_<j>``;
+  ``round`` is the member's own round, its training episodes so far);
 - ``learner.csv``: one row per evaluation, member and level: the gradient steps since the
   previous row and their means of α, Q(s, a), the target y, the RMS TD error and log π(ã|s)
   (a run written before this file existed has none);

@@ -4,14 +4,18 @@ A round is one training episode of every member that still has budget:
 1. **Collect** one episode per member in lockstep (``asrd.rollout``). Members that finish early
    wait; waiting costs no env steps and changes nothing in their own timeline.
 2. **Learn**: the end-of-episode burst of each member (``asrd.learner``), batched and masked.
-3. **Evaluate** every ``test_frequency`` rounds: ``n_test_episodes`` deterministic episodes per
-   member on its own evaluation env, with no storage and no ASRD samples. A member is also
-   evaluated once when its budget runs out, so the final-success window is never empty.
+3. **Evaluate** a member after every ``test_frequency``-th of its own training episodes:
+   ``n_test_episodes`` deterministic episodes on its own evaluation env, with no storage and no
+   ASRD samples. A member is also evaluated once when its budget runs out, so the final-success
+   window is never empty.
 4. **Checkpoint** every ``checkpoint_every`` rounds and at the end, between rounds, so a resumed
    run continues from a round boundary and ends bit-identical to an uninterrupted one.
 
 Per member, the timeline is exactly the original's: an episode, then its learning burst, then,
-every ``test_frequency`` episodes, an evaluation.
+every ``test_frequency`` episodes, an evaluation. A driver may *hold* the members at an env-step
+count (``hold_at``, successive halving's rungs): a member that has reached it sits out the rounds,
+taking no env steps, gradient steps or evaluations, until the hold moves. It counts only its own
+episodes, so a held member's timeline is the one it would have had without the hold.
 """
 
 from __future__ import annotations
@@ -188,6 +192,7 @@ class Trainer:
         self.cpu_time = 0.0  # CPU seconds of this run's processes, summed over resumes
         self.peak_rss_mb = 0.0  # the largest peak RSS of any of them
         self.last_checkpoint: int | None = None  # round of the newest checkpoint written or loaded
+        self.hold_at: int | None = None  # members with this many env steps sit out rounds (a driver's pause)
         self._reported_rows = 0
         self._latest_row: dict[int, dict[str, Any]] = {}
 
@@ -195,6 +200,10 @@ class Trainer:
 
     def active_members(self) -> list[Member]:
         return [m for m in self.members if m.total_step < m.step_budget and not m.stop_reason]
+
+    def training_members(self) -> list[Member]:
+        """The active members that play the next round: those not held at ``hold_at`` env steps."""
+        return [m for m in self.active_members() if self.hold_at is None or m.total_step < self.hold_at]
 
     def end_budget(self, index: int) -> None:
         """End a member's training between rounds at the env steps it has taken: it takes no more env
@@ -204,8 +213,8 @@ class Trainer:
         member.finished_eval = True
 
     def train_round(self) -> list[EpisodeResult]:
-        """Collect one episode per active member, then learn."""
-        active = self.active_members()
+        """Collect one episode per member still training (not held), then learn."""
+        active = self.training_members()
         results = self.collector.run(active, training=True)
         trained = [False] * len(self.members)
         for r in results:
@@ -245,7 +254,7 @@ class Trainer:
             dists = [d for r in train for d in r.subgoal_distances]
             elapsed = max(self.wall_time - m.last_eval_wall, 1e-9)
             row = {
-                "member": idx, "round": self.round, "env_steps": m.total_step, "train_episodes": m.train_episodes,
+                "member": idx, "round": m.train_episodes, "env_steps": m.total_step, "train_episodes": m.train_episodes,
                 "eval_success": float(np.mean([r.success for r in results])),
                 "train_success": float(np.mean([r.success for r in train])) if train else float("nan"),
                 "eval_return": float(np.mean([r.env_return for r in results])),
@@ -266,15 +275,16 @@ class Trainer:
         return rows
 
     def run(self, progress: ProgressHook | None = None, stop_after_rounds: int | None = None) -> None:
-        """Train until every member used its budget (or ``stop_after_rounds`` rounds ran in this call)."""
+        """Train until every member used its budget or is held (or ``stop_after_rounds`` rounds ran in
+        this call). The run folder is finished once no member has budget left."""
         rounds_here = 0
         if self.cfg.eval_first and self.round == 0 and not self.metrics:
             self.metrics += self._metric_rows(self.evaluate(self.members))
-        while self.active_members():
+        while self.training_members():
             start, cpu_start = time.perf_counter(), time.process_time()
-            self.train_round()
-            due = [m for m in self.members if not m.finished_eval and not m.stop_reason and
-                   (m.total_step >= m.step_budget or self.round % self.cfg.test_frequency == 0)]
+            played = {r.member for r in self.train_round()}
+            due = [m for m in self.members if m.index in played and not m.finished_eval and not m.stop_reason and
+                   (m.total_step >= m.step_budget or m.train_episodes % self.cfg.test_frequency == 0)]
             if due:
                 self.metrics += self._metric_rows(self.evaluate(due))
                 for m in due:
@@ -290,7 +300,7 @@ class Trainer:
                 self.save_checkpoint()
             if stop_after_rounds is not None and rounds_here >= stop_after_rounds:
                 return
-        if self.run_dir is not None:
+        if self.run_dir is not None and not self.active_members():
             self.finish()
 
     def progress_info(self) -> dict[str, Any]:

@@ -53,23 +53,17 @@ def one_process(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def _assert_same_tuning(split: Path, one: Path) -> None:
-    """Same decisions and tables; every survivor's rows, subgoal records and final success equal; a
-    rejected member's rows a prefix of its one-process rows (its part may reach a rung first)."""
+    """Same decisions, tables and env steps; every member's rows and subgoal records equal, the
+    rejected ones' too (a member is held at a rung in whichever process it is)."""
     mine, theirs = json.loads((split / "tune.json").read_text()), json.loads((one / "tune.json").read_text())
-    assert {k: v for k, v in mine.items() if k != "agent_env_steps"} == \
-        {k: v for k, v in theirs.items() if k != "agent_env_steps"}
-    assert mine["agent_env_steps"] <= theirs["agent_env_steps"]
+    assert mine == theirs
     runs.check_run_folder(split / tune.RUN)
     rows, ref = _rows_by_member(runs.read_metrics(split / tune.RUN)), _rows_by_member(runs.read_metrics(one / tune.RUN))
-    chosen = mine["quantiles"].index(mine["chosen_quantile"])
     assert set(rows) == set(ref) == {0, 1, 2}
-    for m in rows:
-        if m == chosen:
-            assert runs.same_rows(rows[m], ref[m])
-        else:
-            assert 0 < len(rows[m]) <= len(ref[m]) and runs.same_rows(rows[m], ref[m][:len(rows[m])])
+    assert all(runs.same_rows(rows[m], ref[m]) for m in rows)
     sub, sub_ref = _subgoals_by_member(split / tune.RUN), _subgoals_by_member(one / tune.RUN)
-    assert all(np.array_equal(sub[chosen][k], sub_ref[chosen][k]) for k in runs.SUBGOAL_FIELDS)
+    assert all(np.array_equal(sub[m][k], sub_ref[m][k]) for m in sub_ref for k in runs.SUBGOAL_FIELDS)
+    assert runs.read_summary(split / tune.RUN)["env_steps"] == runs.read_summary(one / tune.RUN)["env_steps"]
     confirm, confirm_ref = (_rows_by_member(runs.read_metrics(d / tune.CONFIRM)) for d in (split, one))
     assert confirm.keys() == {0, 1} and all(runs.same_rows(confirm[m], confirm_ref[m]) for m in confirm)
     learner = runs.read_learner(split / tune.RUN)

@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from asrd.config import resolve
 from asrd.experiments import aggregate, cost, grid, report, tune
 from asrd.experiments.spec import load_spec
-from asrd.trainer import Trainer, load_trainer
+from asrd.trainer import Trainer, load_trainer, read_run_config
 from asrd_cli.main import app
 from test_trainer import assert_same, member_view
 
@@ -53,6 +53,7 @@ def test_the_tuner_stops_the_members_of_the_rejected_candidates_at_each_rung() -
         m.total_step = 499
     tuner.apply_rungs()
     assert tuner.rungs == [] and len(trainer.active_members()) == 6  # rung not reached by every member
+    assert trainer.hold_at == 500  # the members that get there first wait for the others
     for m in trainer.members:
         m.total_step = 510
     tuner.apply_rungs()
@@ -62,6 +63,7 @@ def test_the_tuner_stops_the_members_of_the_rejected_candidates_at_each_rung() -
     trainer.members[2].total_step = 760
     tuner.apply_rungs()
     assert len(tuner.rungs) == 1  # members 3, 4, 5 have not reached 750 yet
+    assert trainer.hold_at == 750 and [m.index for m in trainer.training_members()] == [3, 4, 5]
     for m in trainer.members[3:]:
         m.total_step = 751
     tuner.apply_rungs()
@@ -69,6 +71,7 @@ def test_the_tuner_stops_the_members_of_the_rejected_candidates_at_each_rung() -
     assert tuner.rungs[1].scores[1] == pytest.approx((0.65, 1.0))
     assert [m.index for m in trainer.active_members()] == [2, 3]
     assert [m.step_budget for m in trainer.members] == [510, 510] + [trainer.cfg.steps] * 2 + [751, 751]
+    assert trainer.hold_at is None  # the chosen candidate runs to the end
 
 
 def _opt_steps(trainer: Trainer, i: int) -> list[np.ndarray]:
@@ -92,6 +95,44 @@ def test_a_stopped_member_takes_no_more_steps_and_the_others_are_unchanged_by_it
     alone.run()
     assert both.members[0].total_step == TINY["steps"]
     assert_same(member_view(alone, 0), member_view(both, 0))
+
+
+TIMING = ("steps_per_s", "wall_time_s")
+
+
+def _own_rows(rows: list[dict], member: int) -> list[dict]:
+    return [{k: v for k, v in r.items() if k not in TIMING} for r in rows if r["member"] == member]
+
+
+def test_a_held_member_sits_out_rounds_and_ends_as_if_it_had_never_been_held() -> None:
+    from asrd import runs
+
+    members = [{"seed": 3, "quantile": 0.3, "window": 5}, {"seed": 4}]
+    held = Trainer(resolve("drawbridge", "hac", TINY, members))
+    held.hold_at = 1600  # seed 4 gets there one episode before seed 3 does
+    while held.training_members():
+        held.run(stop_after_rounds=1)
+    episode = held.levels.top_budget * held.levels.low_budget  # the longest episode, in env steps
+    assert all(1600 <= m.total_step < 1600 + episode for m in held.members)  # at most one episode past it
+    episodes = sorted(m.train_episodes for m in held.members)
+    assert episodes[0] < episodes[1] == held.round, "one member must have sat out rounds"
+    first = min(held.members, key=lambda m: m.train_episodes)
+    before = (first.total_step, _opt_steps(held, first.index), len(_own_rows(held.metrics, first.index)))
+    assert first.train_episodes % TINY["test_frequency"] == 0  # so an evaluation would fall due every round
+    held.run(stop_after_rounds=3)  # every member held: no round runs
+    after = (first.total_step, _opt_steps(held, first.index), len(_own_rows(held.metrics, first.index)))
+    assert held.round == episodes[1] and before[0] == after[0] and before[2] == after[2]
+    for b, a in zip(before[1], after[1]):
+        np.testing.assert_array_equal(b, a)
+    held.hold_at = None
+    held.run()
+    free = Trainer(resolve("drawbridge", "hac", TINY, members))
+    free.run()
+    for i in range(2):
+        assert_same(member_view(free, i), member_view(held, i))
+        assert runs.same_rows(_own_rows(held.metrics, i), _own_rows(free.metrics, i))  # rounds included
+        assert runs.same_rows([r for r in held.learner_rows if r["member"] == i],
+                              [r for r in free.learner_rows if r["member"] == i])
 
 
 def test_tune_q_chooses_one_order_and_its_members_equal_a_run_without_the_others(tmp_path: Path) -> None:
@@ -135,10 +176,16 @@ def test_a_finished_tuning_rebuilds_its_tables_from_the_run_folder_without_check
     assert result.exit_code == 0, result.output
     assert {name: (out / name).read_text() for name in tune.FILES} == tables
     assert (out / "run" / "metrics.csv").read_text() == metrics  # nothing trained
-    # a rejected candidate may run to the end: a segment trains every member of a part until the slowest
-    # one still training reaches the rung
+    # a folder trained before members were held at the rungs reads back too: there a rejected candidate's
+    # member may have run to the end while it waited for the slowest one to reach the rung
     summary = json.loads((out / "run" / "summary.json").read_text())
     recorded = json.loads(json.dumps(summary))
+    # each rejected candidate's member (seed 0: member c is candidate c) stopped at its rung, held there
+    levels = Trainer(read_run_config(out / "run")).levels
+    episode = levels.top_budget * levels.low_budget
+    for rung in info["rung_scores"]:
+        for q in set(map(float, rung["scores"])) - set(rung["kept"]):
+            assert rung["step"] <= summary["env_steps"][info["quantiles"].index(q)] < rung["step"] + episode
     rejected = next(i for i, q in enumerate(info["quantiles"]) if q not in info["rung_scores"][0]["kept"])
     summary["env_steps"][rejected] = TINY["steps"]
     (out / "run" / "summary.json").write_text(json.dumps(summary))

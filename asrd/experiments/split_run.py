@@ -8,14 +8,15 @@ each part a trainer run folder of its own, ``FOLDER/part_<p>/``, trained by its 
 Members share no data and no random stream (the member-independence property of the trainer),
 so a member trains bit-identically in whichever part it is. The parts train in *segments*: each
 segment resumes every part from its checkpoint, ends the budgets of the members it is told to
-stop (``Trainer.end_budget``), trains until every member still training there has taken at least
-``until`` env steps (or to the end), and checkpoints. A segment killed at any point is run again
-from the parts' checkpoints and reaches the same state; a part already past ``until`` trains
-nothing.
+stop (``Trainer.end_budget``), trains each member still training there until it has taken at least
+``until`` env steps (or to the end), holding it there (``Trainer.hold_at``) while the others catch
+up, and checkpoints. A segment killed at any point is run again from the parts' checkpoints and
+reaches the same state; a part already past ``until`` trains nothing.
 
 ``merge`` writes the parts as one run folder of all K members, in the run's member order:
 ``config.yaml`` of the whole run, ``metrics.csv`` and ``learner.csv`` rows in (round, member)
-order, which is the order one trainer of all K members writes them in, the subgoal records per
+order (``round`` is a member's own round: the order one trainer of all K members writes them in
+where no member was held, and each member's rows in its own order always), the subgoal records per
 round, every part's starts and a ``summary.json`` with one entry per member (wall time: the
 slowest part's; CPU time: the sum). The merged folder holds no checkpoint: a part's own folder
 does, for ``asrd evaluate``.
@@ -121,16 +122,13 @@ def train_segment(part_dir: str, config: dict[str, Any], ended: list[int], until
 
 
 def _segment(trainer: Trainer, ended: list[int], until: int | None) -> None:
-    """End the budgets of ``ended``, train whole rounds until the members still training have ``until``
-    env steps (None: to the end), and leave a checkpoint of where it stopped (or DONE)."""
+    """End the budgets of ``ended``, train whole rounds until the members still training are held at
+    ``until`` env steps (None: to the end), and leave a checkpoint of where it stopped (or DONE)."""
     for i in ended:
         trainer.end_budget(i)
-
-    def reached() -> bool:
-        return until is not None and all(m.total_step >= until for m in trainer.active_members())
-
+    trainer.hold_at = until
     rounds = 0
-    while trainer.active_members() and not reached():
+    while trainer.training_members():
         trainer.run(stop_after_rounds=1)  # a round that leaves no member training checkpoints itself
         rounds += 1
     if not trainer.active_members():

@@ -3,8 +3,10 @@
 Every candidate order × seed is a member of one trainer process (or of one of P processes side
 by side, ``tune_in_parts``, merged into one run folder at the end). The rungs are fractions
 f_1 < … < f_R of the step budget S. Rung r is reached once every member of the candidates still
-running has trained R_r = round(f_r · S) env steps (the members keep their own timelines: no
-episode is cut at a rung, so a member may be up to one episode past R_r). There the candidates
+running has trained R_r = round(f_r · S) env steps. A member that gets there first is held
+(``Trainer.hold_at``: no env steps, gradient steps or evaluations) until the others have; its own
+timeline is unchanged, and no episode is cut at a rung, so a member may be up to one episode past
+R_r. There the candidates
 still running are ranked by their *score*: the mean over their seeds of the mean eval success
 over the evaluations with 0.9 · R_r ≤ env step ≤ R_r (the paper's final-success window, ending
 at the rung), ties broken by the lower mean distance to the subgoal over the same evaluations.
@@ -180,10 +182,12 @@ class Tuner:
         self.rungs: list[RungResult] = []
 
     def _reached(self, step: int) -> bool:
-        return all(self.trainer.members[m].total_step >= step for c in self.alive for m in self.plan.members_of(c))
+        members = (self.trainer.members[m] for c in self.alive for m in self.plan.members_of(c))
+        return all(m.total_step >= step for m in members if not m.stop_reason)
 
     def apply_rungs(self) -> None:
-        """Decide every rung that all running candidates have reached; stop the rejected ones' members."""
+        """Decide every rung that all running candidates have reached; stop the rejected ones' members;
+        hold the others at the next rung."""
         while len(self.rungs) < len(self.rung_steps) and self._reached(self.rung_steps[len(self.rungs)]):
             rung = decide_rung(self.plan, self.trainer.metrics, self.alive, len(self.rungs), self.rung_steps)
             for c in set(self.alive) - set(rung.kept):
@@ -191,6 +195,7 @@ class Tuner:
                     self.trainer.end_budget(m)
             self.rungs.append(rung)
             self.alive = rung.kept
+        self.trainer.hold_at = self.rung_steps[len(self.rungs)] if len(self.rungs) < len(self.rung_steps) else None
 
     def run(self, progress: ProgressHook | None = None) -> None:
         while True:
@@ -245,13 +250,11 @@ def tune_in_parts(plan: TunePlan, run_dir: Path, processes: int) -> None:
     """The successive halving with the members split over ``processes`` processes
     (``split_run.SplitRun``), merged into the run folder ``run_dir`` at the end.
 
-    Each part trains until its members still running have reached the rung, then the rung is
+    Each part trains until its members still running are held at the rung, then the rung is
     decided on every part's evaluations, as one trainer of all members decides it: a rung's score
     reads only evaluations up to the rung, and a member's evaluations do not depend on the others.
-    The chosen candidate and every surviving member end as in one process; a rejected member may
-    stop a few rounds earlier (when its own part, not the slowest member of the run, reaches the
-    rung), which spends fewer env steps and changes no decision. Killed, it resumes from the parts'
-    checkpoints and decides the rungs again from their evaluations."""
+    Every member, kept or stopped, takes the env steps it takes in one process. Killed, it resumes
+    from the parts' checkpoints and decides the rungs again from their evaluations."""
     cfg = plan.config()
     split = split_run.SplitRun(cfg, split_run.parts_folder(run_dir), processes)
     rung_steps = rung_steps_of(plan, cfg.steps)
@@ -315,8 +318,9 @@ def read_back(run_dir: Path, plan: TunePlan) -> TuneResult:
     while it trained (a rung's score reads only evaluations up to the rung). Checked against the
     steps each member took: a candidate kept at a rung trained on through the next segment, so each
     of its members (except one stopped by a failure) took at least the next rung's steps, or all of
-    them for the chosen q. A rejected candidate's members may have run to the end too: a segment
-    trains every member of a part until the slowest member still training there reaches the rung."""
+    them for the chosen q. A rejected candidate's members may have run far past the rung, even to the
+    end: before members were held at a rung, a tuning trained every member until the slowest one
+    still training reached it, and such folders read back too."""
     run_dir = Path(run_dir)
     cfg = read_run_config(run_dir)
     expected = [(q, s) for q in plan.quantiles for s in plan.seeds]
@@ -385,8 +389,9 @@ def markdown(res: TuneResult) -> str:
              setting + ".", "",
              "Score at a rung: mean over seeds of the mean eval success (%) over the evaluations in the last 10% "
              "of the steps up to the rung, and the mean distance to the subgoal there (the tie-break). "
-             "Stopped: the candidate's members train no further once every member still training in their process has "
-             "reached the rung, so a member may run past it (up to the end), and those steps count in the compute.", "",
+             "Stopped: the candidate's members train no further. A member that reaches a rung before the others waits "
+             "there (at most one episode past it) until they have; tunings trained before asrd held members at the "
+             "rungs let it train on meanwhile, possibly to the end. The compute counts the steps each member took.", "",
              "| " + " | ".join(head) + " |", "|" + "|".join(["---"] * len(head)) + "|"]
     for c, q in enumerate(plan.quantiles):
         cells = []
