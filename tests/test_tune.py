@@ -64,12 +64,13 @@ def test_the_tuner_stops_the_members_of_the_rejected_candidates_at_each_rung() -
     tuner.apply_rungs()
     assert len(tuner.rungs) == 1  # members 3, 4, 5 have not reached 750 yet
     assert trainer.hold_at == 750 and [m.index for m in trainer.training_members()] == [3, 4, 5]
-    for m in trainer.members[3:]:
+    trainer.members[3].stop_reason = "member 3 (seed 1): non-finite loss"  # a failed member holds up no rung
+    for m in trainer.members[4:]:
         m.total_step = 751
     tuner.apply_rungs()
     assert tuner.rungs[1].kept == [1]
     assert tuner.rungs[1].scores[1] == pytest.approx((0.65, 1.0))
-    assert [m.index for m in trainer.active_members()] == [2, 3]
+    assert [m.index for m in trainer.active_members()] == [2]
     assert [m.step_budget for m in trainer.members] == [510, 510] + [trainer.cfg.steps] * 2 + [751, 751]
     assert trainer.hold_at is None  # the chosen candidate runs to the end
 
