@@ -184,16 +184,24 @@ def test_a_finished_tuning_rebuilds_its_tables_from_the_run_folder_without_check
     # each rejected candidate's member (seed 0: member c is candidate c) stopped at its rung, held there
     levels = Trainer(read_run_config(out / "run")).levels
     episode = levels.top_budget * levels.low_budget
+    at_rung = list(summary["env_steps"])
     for rung in info["rung_scores"]:
         for q in set(map(float, rung["scores"])) - set(rung["kept"]):
             assert rung["step"] <= summary["env_steps"][info["quantiles"].index(q)] < rung["step"] + episode
+            at_rung[info["quantiles"].index(q)] = rung["step"]
+    assert info["held_agent_env_steps"] is None and "held at their rungs" not in tables["tune.md"]
     rejected = next(i for i, q in enumerate(info["quantiles"]) if q not in info["rung_scores"][0]["kept"])
     summary["env_steps"][rejected] = TINY["steps"]
     (out / "run" / "summary.json").write_text(json.dumps(summary))
     for name in tune.FILES:
         (out / name).unlink()
     assert CliRunner().invoke(app, args).exit_code == 0
-    assert json.loads((out / "tune.json").read_text())["chosen_quantile"] == info["chosen_quantile"]
+    unheld = json.loads((out / "tune.json").read_text())
+    assert unheld["chosen_quantile"] == info["chosen_quantile"]
+    # its tables bound what holding would have cost: at least each stopped member at its rung, at most at its
+    # first evaluation past it, which (an evaluation after every episode here) is where it was held
+    assert unheld["held_agent_env_steps"] == [sum(at_rung), info["agent_env_steps"]]
+    assert "held at their rungs" in (out / "tune.md").read_text()
     # a folder whose steps disagree with its evaluations: the chosen q's member short of the end
     chosen = info["quantiles"].index(info["chosen_quantile"])
     summary = json.loads(json.dumps(recorded))

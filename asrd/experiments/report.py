@@ -381,7 +381,8 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
              "(`asrd tune-q --confirm-seeds`: the chosen q trained to the end on seeds the tuning did not use) stands in for "
              "the campaign's cell, by the same rule (this rule was added after the Drawbridge tuning chose a q outside "
              "the grid, before its confirmation ran). Compute: agent-env-steps of the tuning "
-             "against its own full grid (every candidate × seed to the end). The campaign's best cell is also shown over the "
+             "against its own full grid (every candidate × seed to the end); for a tuning trained before asrd held members "
+             "at the rungs, also the most it would have cost held (`tune.md` gives both bounds). The campaign's best cell is also shown over the "
              "tuning's own seeds, the like-for-like comparison where the two share seeds.", "",
              "| tuning | candidates | chosen q | its final success (tuning seeds) | compute | campaign's best q | "
              "campaign's best q on the tuning's seeds | campaign, chosen q | verdict |",
@@ -402,6 +403,8 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
                     cells[q] = r
         chosen = aggregate.summarise([100 * v for v in res.final_success], list(plan.seeds))
         compute = f"{100 * res.agent_env_steps / res.full_grid_agent_env_steps:.0f} % of {res.full_grid_agent_env_steps:,}"
+        if res.held_agent_env_steps is not None:
+            compute += f" (held at the rungs: {100 * max(res.held_agent_env_steps) / res.full_grid_agent_env_steps:.0f} % at most)"
         name = (f"`{_relative(folder)}`: {show('env', plan.env)} {show('algo', plan.algo)}, m "
                 f"{setting['srd_multiplier']:g}, tol ×{setting['goal_tolerance_scale']:g}")
         head = (f"| {name} | {', '.join(f'{q:g}' for q in plan.quantiles)} | {res.chosen_q:g} | "

@@ -154,6 +154,8 @@ class TuneResult:
     agent_env_steps: int
     full_grid_agent_env_steps: int
     confirmation: Confirmation | None = None
+    # a tuning trained before asrd held members at the rungs: bounds on what it would have cost held
+    held_agent_env_steps: tuple[int, int] | None = None
 
     @property
     def chosen_q(self) -> float:
@@ -345,9 +347,27 @@ def read_back(run_dir: Path, plan: TunePlan) -> TuneResult:
                                                f"{cfg.members[m].quantile:g} at the rung at {rung.step:,} steps, so it "
                                                f"should have taken at least {target:,}")
     finals = summary["final_success"]
+    held = held_steps(plan, rows, rungs, env_steps)
     return TuneResult(plan=plan, steps=cfg.steps, rungs=rungs, chosen=chosen,
                       final_success=[math.nan if finals[m] is None else float(finals[m]) for m in plan.members_of(chosen)],
-                      agent_env_steps=sum(env_steps), full_grid_agent_env_steps=cfg.steps * cfg.n_members)
+                      agent_env_steps=sum(env_steps), full_grid_agent_env_steps=cfg.steps * cfg.n_members,
+                      held_agent_env_steps=held if sum(env_steps) > held[1] else None)
+
+
+def held_steps(plan: TunePlan, rows: list[dict[str, float]], rungs: Sequence[RungResult],
+               env_steps: Sequence[int]) -> tuple[int, int]:
+    """Bounds on the agent-env-steps of a tuning whose stopped members are held at their rungs: at
+    least each at its rung's steps; at most each at its first evaluation at or past the rung (a held
+    member stops at the end of the episode that reaches the rung, and evaluations fall at episode
+    ends, so none comes earlier), or where it stopped if it has none there."""
+    low, high = list(env_steps), list(env_steps)
+    for rung in rungs:
+        for c in set(rung.scores) - set(rung.kept):
+            for m in plan.members_of(c):
+                past = [int(r["env_steps"]) for r in rows if r["member"] == m and r["env_steps"] >= rung.step]
+                low[m] = min(rung.step, env_steps[m])
+                high[m] = min(past + [env_steps[m]])
+    return sum(low), sum(high)
 
 
 def load_result(out_dir: Path) -> TuneResult:
@@ -391,7 +411,8 @@ def markdown(res: TuneResult) -> str:
              "of the steps up to the rung, and the mean distance to the subgoal there (the tie-break). "
              "Stopped: the candidate's members train no further. A member that reaches a rung before the others waits "
              "there (at most one episode past it) until they have; tunings trained before asrd held members at the "
-             "rungs let it train on meanwhile, possibly to the end. The compute counts the steps each member took.", "",
+             "rungs let it train on meanwhile, possibly to the end. The compute counts the steps each member took "
+             "(for such a tuning, also what holding them would have cost).", "",
              "| " + " | ".join(head) + " |", "|" + "|".join(["---"] * len(head)) + "|"]
     for c, q in enumerate(plan.quantiles):
         cells = []
@@ -408,6 +429,12 @@ def markdown(res: TuneResult) -> str:
               f"compute: {res.agent_env_steps:,} agent-env-steps against {res.full_grid_agent_env_steps:,} for the "
               f"full grid ({len(plan.quantiles)} orders × {len(plan.seeds)} seeds to the end): "
               f"{100 * res.agent_env_steps / res.full_grid_agent_env_steps:.0f} %"]
+    if res.held_agent_env_steps is not None:
+        low, high = res.held_agent_env_steps
+        full = res.full_grid_agent_env_steps
+        lines.append(f"held at their rungs (trained before asrd held members there), the stopped members would have "
+                     f"taken {low:,}-{high:,} agent-env-steps in all ({100 * low / full:.1f}-{100 * high / full:.1f} %; "
+                     f"at least each at its rung, at most each at its first evaluation past it)")
     conf = res.confirmation
     if conf is not None:
         lines.append(f"confirmation (`{CONFIRM}/`): q = {conf.quantile:g} trained to the end on seeds "
@@ -435,6 +462,7 @@ def summary(res: TuneResult) -> dict[str, Any]:
             "seeds": list(res.plan.seeds), "steps": res.steps, "rungs": list(res.plan.rungs),
             "chosen_quantile": res.chosen_q, "final_success": [plain(v) for v in res.final_success],
             "agent_env_steps": res.agent_env_steps, "full_grid_agent_env_steps": res.full_grid_agent_env_steps,
+            "held_agent_env_steps": None if res.held_agent_env_steps is None else list(res.held_agent_env_steps),
             "rung_scores": [{"fraction": r.fraction, "step": r.step, "kept": [res.plan.quantiles[c] for c in r.kept],
                              "scores": {f"{res.plan.quantiles[c]:g}": [plain(s), plain(d)]
                                         for c, (s, d) in sorted(r.scores.items())}} for r in res.rungs],
