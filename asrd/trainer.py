@@ -1,6 +1,6 @@
 """The round loop: train K members in lockstep, each on the original schedule.
 
-A round is one training episode of every member that still has budget:
+A round is one training episode of every member that still has budget and is not held (below):
 1. **Collect** one episode per member in lockstep (``asrd.rollout``). Members that finish early
    wait; waiting costs no env steps and changes nothing in their own timeline.
 2. **Learn**: the end-of-episode burst of each member (``asrd.learner``), batched and masked.

@@ -127,12 +127,16 @@ def test_summarize_by_method_groups_the_seeds_of_several_folders(tmp_path: Path)
                               for ln in (tmp_path / "m.md").read_text().splitlines() if ln.startswith("| Drawbridge"))}
     assert set(rows) == {"Drawbridge HAC ASRD q = 0.1, N 1000", "Drawbridge HAC fixed SRD"}
     asrd, fixed = rows["Drawbridge HAC ASRD q = 0.1, N 1000"], rows["Drawbridge HAC fixed SRD"]
-    assert asrd[1:4] == ["0", "50.0 ± 0.0", "—"] and asrd[4:6] == ["500", "1,000"]  # 2000 steps in 4 s, 2 CPU s
-    assert fixed[1:3] == ["1, 2", "50.0 ± 50.0"] and fixed[6] == "alone, both"
-    assert fixed[4:6] == ["600", "1,000"]  # both folders: 3000 agent-env-steps in 5 s, 3 CPU s
+    assert asrd[1:4] == ["0", "50.0 ± 0.0", "—"] and asrd[6:8] == ["500", "1,000"]  # 2000 steps in 4 s, 2 CPU s
+    assert fixed[1:3] == ["1, 2", "50.0 ± 50.0"] and fixed[8] == "alone, both"
+    assert fixed[6:8] == ["600", "1,000"]  # both folders: 3000 agent-env-steps in 5 s, 3 CPU s
+    # to 95 %: seed 1 got there at its evaluation at 1000 steps, seeds 0 and 2 never did; one of two is not more
+    # than half
+    assert asrd[4:6] == ["not reached (0/1 seeds)", "—"] and fixed[4:6] == ["not reached (1/2 seeds)", "—"]
     per_group = _finished_folder(tmp_path / "per-group", [{"seed": 0, "quantile": [0.1, 0.2, 0.3]}], [1.0], 1.0, 1.0)
     labels = CliRunner().invoke(app, ["summarize", str(per_group), "--by-method"])
-    assert "| Drawbridge HAC ASRD q = 0.1, 0.2, 0.3, N 1000 | 0 | 100.0 ± 0.0 |" in labels.output, labels.output
+    assert ("| Drawbridge HAC ASRD q = 0.1, 0.2, 0.3, N 1000 | 0 | 100.0 ± 0.0 | — | 1 k (1/1 seeds) | 1 |"
+            in labels.output), labels.output
     (tmp_path / "unfinished").mkdir()
     _finished_folder(tmp_path / "unfinished", [{"seed": 5}], [1.0], 1.0, 1.0)
     (tmp_path / "unfinished" / "DONE").unlink()
@@ -141,3 +145,15 @@ def test_summarize_by_method_groups_the_seeds_of_several_folders(tmp_path: Path)
     assert bad.output.strip().splitlines()[-1].startswith(f"error: {tmp_path / 'unfinished'}: unfinished (no DONE)")
     mixed = CliRunner().invoke(app, ["summarize", str(both), "--by-method", "--phases", "2"])
     assert mixed.exit_code != 0 and mixed.output.startswith("error: --by-method")
+
+
+def test_the_first_arrival_at_95_percent_is_taken_where_more_than_half_of_the_seeds_had_got_there() -> None:
+    from asrd.experiments import methods
+
+    rows = [{"member": m, "env_steps": s, "eval_success": e, "wall_time_s": s / 10}
+            for m, s, e in [(0, 100, 0.5), (1, 100, 0.95), (0, 200, 1.0), (0, 300, 0.9), (1, 200, 0.2)]]
+    assert methods.first_reach(rows, 0) == (200, 20.0) and methods.first_reach(rows, 1) == (100, 10.0)
+    assert methods.first_reach(rows, 1, success=1.0) is None
+    assert methods.more_than_half([300, None, 100, 200, None]) == 300  # 3 of 5 by 300, 2 by 200
+    assert methods.more_than_half([300, None, None, 100]) == float("inf")  # only half ever got there
+    assert methods.more_than_half([50]) == 50

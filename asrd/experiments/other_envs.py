@@ -80,7 +80,10 @@ def section(results_dir: Path, findings: str | None = None) -> list[str]:
     curves = sorted((Path(results_dir) / FOLDER).glob("*curves*.png"))
     if curves:
         lines += ["Curves of eval success against env steps and wall-clock seconds: "
-                  + ", ".join(f"`{FOLDER}/{c.name}`" for c in curves) + ".", ""]
+                  + ", ".join(f"`{FOLDER}/{c.name}`" for c in curves) + ". The wall-clock axis is each run "
+                  "folder's own training time on one core: an asrd folder trains all its seeds together, as the "
+                  "members of one process, and a flat-baseline folder one seed alone (the speed columns count the "
+                  "env steps of every agent).", ""]
     if findings:
         lines += ["*What we found* (written after the results came in; not a criterion):", "", findings, ""]
     return lines
