@@ -17,12 +17,11 @@ from typer.testing import CliRunner
 from asrd import runs
 from asrd.experiments import report, split_run, tune
 from asrd_cli.main import app
-from test_tune import TINY
+from test_tune import TIMING, TINY
 
 SPLIT = {**TINY, "steps": 6000, "checkpoint_every": 2}  # rounds of up to 1000 steps: rungs 1.8 k steps apart
 ARGS = ["tune-q", "--env", "drawbridge", "--algo", "hac", "--quantiles", "0.1,0.5,0.75", "--seeds", "0",
         "--rungs", "0.4,0.7"] + [f"--set={k}={v}" for k, v in SPLIT.items()]
-TIMING = ("steps_per_s", "wall_time_s")
 
 
 def test_members_go_round_robin_to_the_parts_and_no_part_is_empty() -> None:

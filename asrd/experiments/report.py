@@ -404,7 +404,7 @@ def tune_section(blocks: Sequence[TableBlock], results_dir: Path) -> list[str]:
         chosen = aggregate.summarise([100 * v for v in res.final_success], list(plan.seeds))
         compute = f"{100 * res.agent_env_steps / res.full_grid_agent_env_steps:.0f} % of {res.full_grid_agent_env_steps:,}"
         if res.held_agent_env_steps is not None:
-            compute += f" (held at the rungs: {100 * max(res.held_agent_env_steps) / res.full_grid_agent_env_steps:.0f} % at most)"
+            compute += f" (held at the rungs: {100 * res.held_agent_env_steps[1] / res.full_grid_agent_env_steps:.0f} % at most)"
         name = (f"`{_relative(folder)}`: {show('env', plan.env)} {show('algo', plan.algo)}, m "
                 f"{setting['srd_multiplier']:g}, tol ×{setting['goal_tolerance_scale']:g}")
         head = (f"| {name} | {', '.join(f'{q:g}' for q in plan.quantiles)} | {res.chosen_q:g} | "
