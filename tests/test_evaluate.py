@@ -100,7 +100,7 @@ def test_summarize_by_phases_reads_the_metrics_and_the_subgoal_record(tmp_path: 
     assert both.exit_code != 0 and "--phases" in both.output and "Traceback" not in both.output
 
 
-def _finished_folder(path: Path, members: list[dict], finals: list[float], wall: float, cpu: float) -> Path:
+def _finished_folder(path: Path, members: list[dict], finals: list[float | None], wall: float, cpu: float) -> Path:
     from asrd import runs
 
     cfg = resolve("drawbridge", "hac", {"steps": 1000}, members)
@@ -108,11 +108,11 @@ def _finished_folder(path: Path, members: list[dict], finals: list[float], wall:
     rows = [{"member": m, "round": 1, "env_steps": 1000, "train_episodes": 1, "eval_success": finals[m],
              "train_success": 0.0, "eval_return": -1.0, "n_subgoals": 5.0, "mean_subgoal_distance": 0.1,
              "steps_per_s": 1.0, "wall_time_s": 1.0, "eps_0": 0.1, "eps_1": 0.05, "eps_2": 0.2}
-            for m in range(len(members))]
+            for m in range(len(members)) if finals[m] is not None]  # a failed member (None) left no rows
     runs.write_metrics(path, rows, 3)
     runs.write_summary(path, {"env": "drawbridge", "algo": "hac", "steps": 1000, "final_success": finals,
                               "members": members, "env_steps": [1000] * len(members),
-                              "member_status": [{"status": "finished"}] * len(members),
+                              "member_status": [{"status": "finished" if f is not None else "stopped"} for f in finals],
                               "wall_time_s": wall, "cpu_time_s": cpu, "peak_rss_mb": 100.0})
     runs.mark_done(path)
     return path
@@ -137,6 +137,10 @@ def test_summarize_by_method_groups_the_seeds_of_several_folders(tmp_path: Path)
     labels = CliRunner().invoke(app, ["summarize", str(per_group), "--by-method"])
     assert ("| Drawbridge HAC ASRD q = 0.1, 0.2, 0.3, N 1000 | 0 | 100.0 ± 0.0 | — | 1 k (1/1 seeds) | 1 |"
             in labels.output), labels.output
+    failed = _finished_folder(tmp_path / "failed", [{"seed": 4, "quantile": 0.5}], [None], 1.0, 1.0)
+    none_finished = CliRunner().invoke(app, ["summarize", str(failed), "--by-method"])
+    assert "| Drawbridge HAC ASRD q = 0.5, N 1000 | none finished | " in none_finished.output, none_finished.output
+    assert " | — | — | 1,000 | 1,000 | failed |" in none_finished.output  # no seed to reach 95 % with
     (tmp_path / "unfinished").mkdir()
     _finished_folder(tmp_path / "unfinished", [{"seed": 5}], [1.0], 1.0, 1.0)
     (tmp_path / "unfinished" / "DONE").unlink()

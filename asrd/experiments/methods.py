@@ -108,12 +108,14 @@ def _rate(x: float) -> str:
 
 
 def _reach_cells(reached: Sequence[tuple[float, float] | None]) -> tuple[str, str]:
+    if not reached:  # no seed of the method finished
+        return "—", "—"
     n_reached = sum(r is not None for r in reached)
     steps = more_than_half([None if r is None else r[0] for r in reached])
     wall = more_than_half([None if r is None else r[1] for r in reached])
     count = f" ({n_reached}/{len(reached)} seeds)"
     if not math.isfinite(steps):
-        return ("not reached" if reached else "—") + count, "—"
+        return "not reached" + count, "—"
     return f"{steps / 1000:,.0f} k{count}", f"{wall:,.0f}"
 
 
