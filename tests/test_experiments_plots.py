@@ -103,7 +103,18 @@ def test_curves_draw_the_paper_value_only_where_it_is_reported(synthetic: tuple[
     plt.close(fig)
     fig = plots.curves_figure(refs)
     assert _dashed(fig) == []
+    fig.canvas.draw()
+    ticks = [t.get_text() for t in fig.axes[0].get_xticklabels()]
+    assert "1k" in ticks and "1000" not in ticks, ticks  # the synthetic runs train 1000 env steps
     plt.close(fig)
+    wall = plots.curves_figure(refs, x="wall_time_s")
+    assert wall.axes[0].get_xlabel() == plots.X_AXES["wall_time_s"]
+    plt.close(wall)
+
+
+def test_env_step_ticks_read_in_thousands_and_millions() -> None:
+    assert [plots.step_label(v) for v in (0, 500, 25_000, 200_000, 1_000_000, 1_500_000)] == \
+        ["0", "500", "25k", "200k", "1M", "1.5M"]
 
 
 def _by_cell(finals: dict[references.CellValues, Reported]) -> dict[tuple, tuple[str, float]]:

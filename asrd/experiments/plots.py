@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FuncFormatter  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
@@ -32,6 +33,20 @@ from asrd.runs import FINAL_FRACTION, atomic_write_text  # noqa: E402
 CURVE_POINTS = 60
 X_AXES = {"env_steps": "training env steps (per agent)", "wall_time_s": "wall-clock seconds of training"}
 CURVE_RESAMPLES = 2000
+
+
+def step_label(value: float, _position: Any = None) -> str:
+    """An env-step tick: 250000 -> "250k", 1500000 -> "1.5M" (plain digits run together at 200k steps)."""
+    if abs(value) >= 1e6:
+        return f"{value / 1e6:g}M"
+    if abs(value) >= 1e3:
+        return f"{value / 1e3:g}k"
+    return f"{value:g}"
+
+
+def _label_steps(ax: plt.Axes, fontsize: float | None = None) -> None:
+    ax.set_xlabel(X_AXES["env_steps"], fontsize=fontsize)
+    ax.xaxis.set_major_formatter(FuncFormatter(step_label))
 
 
 def axis_value(ref: MemberRef, axis: str) -> Any:
@@ -186,7 +201,10 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
                         color=line.get_color(), label=f"paper ({paper.source}): {paper.text()}")
                 drawn_paper = True
         ax.set_title(_panel_title(panel_axes, pkey))
-        ax.set_xlabel(X_AXES[x])
+        if x == "env_steps":
+            _label_steps(ax)
+        else:
+            ax.set_xlabel(X_AXES[x])
         ax.set_ylabel("eval success rate (%)")
         ax.set_ylim(-3, 103)
         ax.grid(alpha=0.3)
@@ -252,7 +270,7 @@ def learner_figure(refs: Sequence[MemberRef], title: str = "Learner diagnostics"
             if column == "alpha":
                 ax.set_yscale("log")
             ax.set_title(f"{'both levels' if column == 'eval_success' else level + ' level'}: {ylabel}", fontsize=9)
-            ax.set_xlabel(X_AXES["env_steps"], fontsize=8)
+            _label_steps(ax, fontsize=8)
             ax.grid(alpha=0.3)
     axs[0, 0].legend(fontsize=7, loc="best")
     fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; one line per "
