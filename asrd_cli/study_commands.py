@@ -65,7 +65,8 @@ def register(app: typer.Typer) -> None:
     @ablate_app.command("final-eps")
     @one_line_errors
     def final_eps(
-        run_dir: Path = typer.Argument(..., help="A run folder or a sweep folder with ASRD members."),
+        run_dirs: list[Path] = typer.Argument(..., help="Run or sweep folders: their ASRD members, and their "
+                                              "fixed-SRD members as the baselines at ε0."),
         steps: Optional[int] = typer.Option(None, "--steps", min=1, help="Env steps of each control.", show_default="its ASRD run's"),
         out: Optional[Path] = typer.Option(None, "--out", help="Controls (OUT/sweep) and the table.", show_default="results/final-eps/<source>"),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Parallel trainer processes."),
@@ -75,8 +76,11 @@ def register(app: typer.Typer) -> None:
                                         "srd_multiplier, window, goal_tolerance_scale)."),
     ) -> None:
         """For every ASRD member, train a fixed-SRD member at its final ε; tabulate ASRD, fixed at ε0, fixed at final ε."""
-        found, refs = ablate.sources_of(run_dir, steps, dict(parse_where(w) for w in where))
-        out_dir = out or default_ablation_out(run_dir)
+        if out is None and len(run_dirs) > 1:
+            fail("--out: expected with several source folders (its default is named after one)")
+        found, refs = ablate.sources_of(run_dirs, steps, dict(parse_where(w) for w in where))
+        out_dir = out or default_ablation_out(run_dirs[0])
+        sources = " ".join(map(str, run_dirs))
         check_output_folder(out_dir, "--out", _is_ablation_folder, "final-eps folder")
         sweep_dir = out_dir / ablate.SWEEP
         if sweep_dir.exists():
@@ -84,7 +88,7 @@ def register(app: typer.Typer) -> None:
         new, unfinished = ablate.missing_processes(found, sweep_dir)
         to_train = sum(len(p.runs) for p in new) + sum(len(r.run_ids) for r in unfinished)
         cost = sum(r.steps for p in new for r in p.runs)
-        console.print(f"{len(found)} ASRD members in {run_dir}; {to_train} controls to train in "
+        console.print(f"{len(found)} ASRD members in {sources}; {to_train} controls to train in "
                       f"{len(new) + len(unfinished)} processes ({cost:,} agent-env-steps in new processes) -> {sweep_dir}")
         if dry_run:
             for s in found:
@@ -94,7 +98,7 @@ def register(app: typer.Typer) -> None:
         failures = ablate.train_controls(found, sweep_dir, jobs,
                                          on_done=lambda d, o: console.print(f"{o['status']} {Path(d).name}"))
         rows = ablate.compare(found, refs, ablate.finished_controls([sweep_dir]))
-        paths = ablate.write_table(rows, out_dir, f"Adaptive, or just tighter? {run_dir}")
+        paths = ablate.write_table(rows, out_dir, f"Adaptive, or just tighter? {sources}")
         console.print("wrote " + ", ".join(map(str, paths)))
         for f in failures:
             console.print(f"[red]failed[/] {f['process']}: {f.get('error')} (log: {f.get('log')})")

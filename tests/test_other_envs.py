@@ -8,11 +8,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from typer.testing import CliRunner
 
 from asrd import runs
 from asrd.config import resolve
 from asrd.experiments import claims, other_envs, report
+from asrd.experiments.aggregate import discover
 from asrd.trainer import train
+from asrd_cli.main import app
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = "goal_envs:PointGoal-v0"
@@ -54,6 +57,25 @@ def test_the_section_tabulates_each_method_and_tests_asrd_against_fixed_srd(tmp_
     assert vs.endswith(f"| {finals['hits-q0.3'].mean():.1f} vs {finals['hits-fixed'].mean():.1f} (n = 2, 2) | {p:.3f} |")
     assert "`external/pointgoal-curves-steps.png`" in text
     assert lines[-2] == "What ASRD did."
+    assert not [ln for ln in lines if ln.startswith("| ASRD vs fixed SRD at its final ε")]  # no controls yet
+
+    # the final-ε controls of the ASRD folder, its fixed-SRD baselines taken from the other folder
+    sources = [str(folder / "runs" / "hits-q0.3"), str(folder / "runs" / "hits-fixed"), str(folder / "runs" / "sac_her-s0")]
+    no_out = CliRunner().invoke(app, ["ablate", "final-eps", *sources])
+    assert no_out.exit_code == 2 and no_out.output == "error: --out: expected with several source folders (its default is named after one)\n"
+    out = tmp_path / "results" / other_envs.ABLATE / "pointgoal-hits"
+    result = CliRunner().invoke(app, ["ablate", "final-eps", *sources, "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "not run" not in (out / "final_eps.md").read_text()  # the fixed-SRD column is filled from hits-fixed
+    controls = [100 * r.final_success() for r in sorted(discover([out / "sweep"]), key=lambda r: r.member["seed"])]
+    lines = other_envs.section(tmp_path / "results")
+    [eps] = [ln for ln in lines if ln.startswith(f"| {ENV} HiTS ASRD q = 0.3, N 3 | ")
+             and ln.count("|") == 7]
+    cells = [c.strip() for c in eps.strip("|").split("|")]
+    assert cells[2].startswith(f"{finals['hits-q0.3'].mean():.1f} ± ")
+    assert cells[3].startswith(f"{finals['hits-fixed'].mean():.1f} ± ")
+    assert cells[4].startswith(f"{np.mean(controls):.1f} ± ")
+    assert cells[5] == f"{claims.permutation_p(finals['hits-q0.3'], np.array(controls)):.3f}"
 
 
 def test_the_findings_heading_of_the_section(tmp_path: Path) -> None:

@@ -133,13 +133,16 @@ def sources(refs: Iterable[MemberRef], steps: int | None = None, strict: bool = 
     return out
 
 
-def sources_of(path: Path, steps: int | None = None,
+def sources_of(paths: Path | Sequence[Path], steps: int | None = None,
                where: dict[str, Sequence[Any]] | None = None) -> tuple[list[Source], list[MemberRef]]:
-    """The ASRD sources of a run or sweep folder, and all its members (for the fixed-SRD baselines).
+    """The ASRD sources of run or sweep folders, and all their members (for the fixed-SRD baselines: a
+    fixed-SRD member at ε0 may sit in another folder than the ASRD members it is the baseline of).
 
     ``where`` keeps the ASRD members whose cell has, for each given axis, one of the given values.
     """
-    refs = discover([Path(path)])
+    folders = [Path(paths)] if isinstance(paths, (str, Path)) else [Path(p) for p in paths]
+    refs = discover(folders)
+    path = folders[0] if len(folders) == 1 else Path(" ".join(map(str, folders)))  # what errors name
     if not any(is_asrd(r.member) for r in refs):
         raise RunFolderError(path, "expected a run or sweep folder with ASRD members, got only fixed-SRD "
                                    "members (quantile null)")
@@ -224,7 +227,8 @@ def _baseline_key(ref: MemberRef) -> str:
 
 def compare(found: Sequence[Source], baselines: Iterable[MemberRef], controls: dict[str, MemberRef]) -> list[Row]:
     """One row per ASRD cell of ``found``: ASRD, fixed at ε0 (from ``baselines``), fixed at final ε (``controls``)."""
-    fixed_by_key = {_baseline_key(r): r for r in baselines if is_fixed_at_eps0(r.member) and r.done}
+    fixed_by_key = {_baseline_key(r): r for r in baselines  # a flat agent's member (no SRD) is no baseline
+                    if r.algo in asrd_config.ALGOS and is_fixed_at_eps0(r.member) and r.done}
     by_cell: dict[tuple[Any, ...], list[Source]] = {}
     for s in found:
         by_cell.setdefault(axes_key(s.control.cell), []).append(s)

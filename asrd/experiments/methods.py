@@ -52,8 +52,9 @@ class Method:
         return " ".join(parts)
 
 
-def _key(value: Any) -> Any:
-    return tuple(value) if isinstance(value, list) else value
+def fields_of(member: dict[str, Any]) -> tuple[Any, ...]:
+    """What tells the member's method apart from others of its env and algorithm (``METHOD_FIELDS``)."""
+    return tuple(tuple(v) if isinstance(v, list) else v for v in (member.get(f) for f in METHOD_FIELDS))
 
 
 def collect(run_dirs: Sequence[Path]) -> list[Method]:
@@ -66,7 +67,7 @@ def collect(run_dirs: Sequence[Path]) -> list[Method]:
         summary = runs.read_summary(run_dir)
         rows = runs.read_metrics(run_dir)
         for i, member in enumerate(config["members"]):
-            fields = tuple(_key(member.get(f)) for f in METHOD_FIELDS)
+            fields = fields_of(member)
             key = (config["env"], config["algo"], fields)
             method = methods.setdefault(key, Method(config["env"], config["algo"], fields))
             value = summary["final_success"][i]

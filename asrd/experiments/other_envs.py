@@ -4,8 +4,9 @@ The runs are those of ``benchmarks/external_campaign.sh``, committed (without ch
 ``results/external/runs/<name>`` run folders: HAC and HiTS with fixed SRD and ASRD, and the flat
 baseline (SB3's SAC + HER, ``algo: sac_her``), on the same env steps, seeds and evaluation schedule.
 Per env: the methods' final success and speed (``methods.markdown``), ASRD against fixed SRD of the
-same algorithm (one-sided permutation test over seeds, as the paper's claims are tested), the
-curves written beside the runs, and what is still unfinished.
+same algorithm (one-sided permutation test over seeds, as the paper's claims are tested), ASRD
+against its own final ε where ``asrd ablate final-eps`` controls of these runs are committed under
+``results/ablate/``, the curves written beside the runs, and what is still unfinished.
 """
 
 from __future__ import annotations
@@ -15,10 +16,12 @@ from pathlib import Path
 import numpy as np
 
 from asrd import runs
+from asrd.experiments import ablate, aggregate
 from asrd.experiments import claims as claims_mod
 from asrd.experiments import methods as methods_mod
 
 FOLDER = "external"
+ABLATE = "ablate"  # results/ablate/<name>/sweep: controls of ``asrd ablate final-eps``, of any source
 FLAT_ALGO = "sac_her"
 
 
@@ -57,7 +60,11 @@ def section(results_dir: Path, findings: str | None = None) -> list[str]:
              "SRD and ASRD, beside the flat agent a user would run instead (Stable-Baselines3's SAC with HER, "
              "`benchmarks/flat_baseline.py`), on the same env steps, seeds and evaluation schedule. Trained by "
              "`benchmarks/external_campaign.sh`; the run folders are in `results/external/runs/`, and "
-             "`asrd summarize results/external/runs/<env>-* --by-method` rebuilds each table.", ""]
+             "`asrd summarize results/external/runs/<env>-* --by-method` rebuilds each table. Where "
+             "`asrd ablate final-eps` controls of these runs are committed (`results/ablate/`), each ASRD method "
+             "also meets fixed SRD at the final ε it settled on (per norm group, the median ε over its last 10 % "
+             "of steps): adaptive, or just tighter?", ""]
+    sweeps = sorted((Path(results_dir) / ABLATE).glob("*/sweep"))
     found = run_folders(results_dir)
     if not found:
         return lines + ["Not run yet: no run folder is committed under `results/external/runs/`.", ""]
@@ -77,6 +84,10 @@ def section(results_dir: Path, findings: str | None = None) -> list[str]:
         if rows:
             lines += ["| ASRD vs fixed SRD | final success (mean over seeds) | one-sided p (ASRD higher) |",
                       "|---|---|---|", *rows, ""]
+        rows = final_eps_rows(done, sweeps)
+        if rows:
+            lines += ["| ASRD vs fixed SRD at its final ε | final ε (mean over seeds) | ASRD | fixed at ε0 | "
+                      "fixed at ASRD's final ε | one-sided p (ASRD higher) |", "|---|---|---|---|---|---|", *rows, ""]
     curves = sorted((Path(results_dir) / FOLDER).glob("*curves*.png"))
     if curves:
         lines += ["Curves of eval success against env steps and wall-clock seconds: "
@@ -87,3 +98,22 @@ def section(results_dir: Path, findings: str | None = None) -> list[str]:
     if findings:
         lines += ["*What we found* (written after the results came in; not a criterion):", "", findings, ""]
     return lines
+
+
+def final_eps_rows(done: list[Path], sweep_dirs: list[Path]) -> list[str]:
+    """Rows of each ASRD method of these run folders with committed final-ε controls in ``sweep_dirs``."""
+    refs = aggregate.discover(done)
+    found = ablate.sources(refs, strict=False)
+    if not found or not sweep_dirs:
+        return []
+    rows = []
+    for row in ablate.compare(found, refs, ablate.finished_controls(sweep_dirs)):
+        if row.control.n == 0:
+            continue
+        ref = next(s.ref for s in found if ablate.axes_key(s.control.cell) == ablate.axes_key(row.cell))
+        label = methods_mod.Method(ref.env, ref.algo, methods_mod.fields_of(ref.member)).label()
+        n = row.asrd.n
+        rows.append(f"| {label} | {', '.join(f'{e:.3g}' for e in row.final_epsilon)} | "
+                    f"{ablate.stats_text(row.asrd, n)} | {ablate.stats_text(row.fixed, n)} | "
+                    f"{ablate.stats_text(row.control, n)} | {row.p:.3f} |")
+    return rows
