@@ -6,8 +6,8 @@ fingerprint has two parts:
 
 - ``sha256``: a hash of every byte of the final state (network rows, optimiser moments, α,
   replay contents, ASRD windows, metrics), recorded per CPU kernel family (the capability
-  torch reports, e.g. AVX2 or AVX512) and torch version. Where this host's key is recorded,
-  the run must match it bit for bit.
+  torch reports, e.g. AVX2 or AVX512), torch version and the versions of mujoco, numpy and
+  pymunk (``host_key``). Where this host's key is recorded, the run must match it bit for bit.
 - ``summary``: a few hundred statistics of the same state (sums, norms and fixed random
   projections per block), compared with a relative tolerance of 1e-3 on every host. Kernels
   that round differently move these by far less than that in runs this short; a change of
@@ -23,6 +23,7 @@ from __future__ import annotations
 import hashlib
 import json
 import sys
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -48,8 +49,15 @@ SCENARIOS: dict[str, tuple[str, str, int]] = {  # name: (env, algo, env steps)
 MEMBERS = [{"seed": 11}, {"seed": 12, "quantile": 0.3, "window": 5}]
 
 
+BIT_DECIDING = ("mujoco", "numpy", "pymunk")  # libraries besides torch whose releases may round differently
+
+
 def host_key() -> str:
-    return f"{torch.backends.cpu.get_cpu_capability()}/torch-{torch.__version__}"
+    """What decides the bits of a run besides our code: torch's kernel family and version, and the versions
+    of the libraries the envs and buffers compute with (mujoco 4.1.0 and 4.2.0 train UR5Reacher to states
+    that agree to 1e-3 but not bit for bit)."""
+    libraries = "/".join(f"{name}-{metadata.version(name)}" for name in BIT_DECIDING)
+    return f"{torch.backends.cpu.get_cpu_capability()}/torch-{torch.__version__}/{libraries}"
 
 
 def trained(name: str, overrides: dict[str, Any] | None = None) -> Trainer:
@@ -152,11 +160,14 @@ def record() -> None:
     for name in SCENARIOS:
         blocks = state_blocks(trained(name))
         hashes = dict(old.get(name, {}).get("sha256", {}))
-        if old.get(name) and max_relative_difference(summary(blocks), old[name]["summary"])[0] >= RTOL:
+        reference = summary(blocks)
+        if old.get(name) and max_relative_difference(reference, old[name]["summary"])[0] >= RTOL:
             hashes = {}  # results changed: hashes of other hosts are stale
+        elif old.get(name):
+            reference = old[name]["summary"]  # the same results: keep the summary the other hashes agree with
         hashes[host_key()] = sha256(blocks)
         out[name] = {"env": SCENARIOS[name][0], "algo": SCENARIOS[name][1], "steps": SCENARIOS[name][2],
-                     "sha256": hashes, "summary": summary(blocks)}
+                     "sha256": hashes, "summary": reference}
         print(f"{name}: {hashes[host_key()][:16]}")
     RECORD.write_text(json.dumps(out, indent=1) + "\n")
 

@@ -37,6 +37,7 @@ def planned() -> dict[str, grid.Run]:
 
     if any(ROOT.glob("results/ablate/*/sweep")):
         sources = [d for d in committed.committed_sweeps(ROOT / "results") if d.parts[-3] != "ablate"]
+        sources += sorted(p.parent for p in ROOT.glob("results/external/runs/*/config.yaml"))  # run folders
         out.update({s.control.run_id: s.control for s in ablate.sources(discover(sources), strict=False)})
     return out
 
