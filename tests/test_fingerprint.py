@@ -23,7 +23,6 @@ from __future__ import annotations
 import hashlib
 import json
 import sys
-from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -32,7 +31,7 @@ import pytest
 import torch
 
 from asrd.config import resolve
-from asrd.trainer import Trainer
+from asrd.trainer import Trainer, versions
 
 RECORD = Path(__file__).with_name("fingerprints.json")
 RTOL = 1e-3
@@ -56,8 +55,8 @@ def host_key() -> str:
     """What decides the bits of a run besides our code: torch's kernel family and version, and the versions
     of the libraries the envs and buffers compute with (mujoco 4.1.0 and 4.2.0 train UR5Reacher to states
     that agree to 1e-3 but not bit for bit)."""
-    libraries = "/".join(f"{name}-{metadata.version(name)}" for name in BIT_DECIDING)
-    return f"{torch.backends.cpu.get_cpu_capability()}/torch-{torch.__version__}/{libraries}"
+    recorded = versions()  # what every run folder's starts.jsonl records
+    return "/".join([recorded["torch_cpu_capability"]] + [f"{name}-{recorded[name]}" for name in ("torch", *BIT_DECIDING)])
 
 
 def trained(name: str, overrides: dict[str, Any] | None = None) -> Trainer:

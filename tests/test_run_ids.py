@@ -32,12 +32,12 @@ def planned() -> dict[str, grid.Run]:
             if name in spec.budget_names:
                 out.update({r.run_id: r for r in grid.expand(spec, spec.budget(name)).runs})
     # the final-ε controls of `asrd ablate`: derived from the committed ASRD runs they control
-    from asrd.experiments import ablate, committed
+    from asrd.experiments import ablate, committed, other_envs
     from asrd.experiments.aggregate import discover
 
     if any(ROOT.glob("results/ablate/*/sweep")):
         sources = [d for d in committed.committed_sweeps(ROOT / "results") if d.parts[-3] != "ablate"]
-        sources += sorted(p.parent for p in ROOT.glob("results/external/runs/*/config.yaml"))  # run folders
+        sources += [d for done, unfinished in other_envs.run_folders(ROOT / "results").values() for d in done + unfinished]
         out.update({s.control.run_id: s.control for s in ablate.sources(discover(sources), strict=False)})
     return out
 
