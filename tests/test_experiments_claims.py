@@ -38,6 +38,13 @@ def test_permutation_p_is_exact() -> None:
     assert claims_mod.permutation_p(np.array([5.0, 5]), np.array([5.0, 5])) == 1.0
 
 
+@pytest.mark.parametrize("larger, smaller", [([40.0], [10.0, 20, 30]), ([10.0, 20, 30], [25.0]), ([1.0], [0.0]),
+                                             ([0.0], [1.0]), ([2.0], [2.0, 2.0, 1.0])])
+def test_permutation_p_with_one_seed_a_side_counts_every_split(larger: list[float], smaller: list[float]) -> None:
+    # scipy's test needs two seeds a side; one seed (a flat agent's first run, a single control) still has a p
+    assert claims_mod.permutation_p(np.array(larger), np.array(smaller)) == pytest.approx(brute_force_p(larger, smaller))
+
+
 def test_verdict_rules() -> None:
     assert claims_mod.compare(np.array([3.0, 4, 5]), np.array([0.0, 1, 2]), 0.05).verdict == "reproduced"
     assert claims_mod.compare(np.array([3.0, 4, 5]), np.array([0.0, 1, 2]), 0.01).verdict == "partly"

@@ -52,9 +52,18 @@ def test_the_section_tabulates_each_method_and_tests_asrd_against_fixed_srd(tmp_
     assert set(rows) == {f"{ENV} HiTS fixed SRD", f"{ENV} HiTS ASRD q = 0.3, N 3", f"{ENV} SAC+HER (flat)"}
     finals = {name: 100 * np.array(runs.read_summary(folder / "runs" / name)["final_success"], dtype=float)
               for name in members}
-    [vs] = [ln for ln in lines if " vs " in ln and ln.startswith(f"| {ENV} HiTS ASRD")]
+    [vs] = [ln for ln in lines if ln.startswith(f"| {ENV} HiTS ASRD q = 0.3, N 3 vs {ENV} HiTS fixed SRD |")]
     p = claims.permutation_p(finals["hits-q0.3"], finals["hits-fixed"])
     assert vs.endswith(f"| {finals['hits-q0.3'].mean():.1f} vs {finals['hits-fixed'].mean():.1f} (n = 2, 2) | {p:.3f} |")
+    # each hierarchy against the flat agent, either side higher
+    flat_final = 100 * np.array(runs.read_summary(folder / "runs" / "sac_her-s0")["final_success"], dtype=float)
+    versus_flat = [ln for ln in lines if ln.count("|") == 5 and f" vs {ENV} SAC+HER (flat) |" in ln]
+    assert len(versus_flat) == 2
+    for name, label in (("hits-fixed", "HiTS fixed SRD"), ("hits-q0.3", "HiTS ASRD q = 0.3, N 3")):
+        [row] = [ln for ln in versus_flat if ln.startswith(f"| {ENV} {label} vs ")]
+        a = finals[name]
+        assert row.endswith(f"| {a.mean():.1f} vs {flat_final.mean():.1f} (n = 2, 1) | "
+                            f"{claims.permutation_p(a, flat_final):.3f} | {claims.permutation_p(flat_final, a):.3f} |")
     assert "`external/pointgoal-curves-steps.png`" in text
     assert lines[-2] == "What ASRD did."
     assert not [ln for ln in lines if ln.startswith("| ASRD vs fixed SRD at its final ε")]  # no controls yet

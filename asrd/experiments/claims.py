@@ -14,6 +14,7 @@ The test is a one-sided exact permutation test over seeds of the difference of m
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -246,15 +247,35 @@ def side_values(plan: grid.Plan, found: dict[str, MemberRef], side: Side, metric
 
 
 def permutation_p(larger: np.ndarray, smaller: np.ndarray) -> float:
-    """One-sided p-value that mean(larger) > mean(smaller), exact over all splits of the seeds."""
+    """One-sided p-value that mean(larger) > mean(smaller), exact over all splits of the seeds.
+
+    scipy's test takes two or more seeds a side. With one seed on a side there are only as many splits
+    as seeds in all, and ``_enumerated_p`` counts them, with scipy's tolerance for ties.
+    """
     if len(larger) < 1 or len(smaller) < 1:
         return math.nan
     if np.ptp(np.concatenate([larger, smaller])) == 0:
         return 1.0
+    if min(len(larger), len(smaller)) < 2:
+        return _enumerated_p(np.asarray(larger, dtype=float), np.asarray(smaller, dtype=float))
     res = stats.permutation_test((larger, smaller), lambda x, y, axis: np.mean(x, axis=axis) - np.mean(y, axis=axis),
                                  permutation_type="independent", alternative="greater", n_resamples=np.inf,
                                  vectorized=True)
     return float(res.pvalue)
+
+
+def _enumerated_p(larger: np.ndarray, smaller: np.ndarray) -> float:
+    """Share of the splits of the pooled seeds whose mean difference is at least the observed one."""
+    pooled = np.concatenate([larger, smaller])
+    observed = larger.mean() - smaller.mean()
+    tie = abs(np.finfo(float).eps * 100 * observed)
+    splits = list(itertools.combinations(range(len(pooled)), len(larger)))
+    at_least = 0
+    for chosen in splits:
+        mask = np.zeros(len(pooled), dtype=bool)
+        mask[list(chosen)] = True
+        at_least += pooled[mask].mean() - pooled[~mask].mean() >= observed - tie
+    return at_least / len(splits)
 
 
 @dataclass(frozen=True)

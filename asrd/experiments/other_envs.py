@@ -4,8 +4,9 @@ The runs are those of ``benchmarks/external_campaign.sh``, committed (without ch
 ``results/external/runs/<name>`` run folders: HAC and HiTS with fixed SRD and ASRD, and the flat
 baseline (SB3's SAC + HER, ``algo: sac_her``), on the same env steps, seeds and evaluation schedule.
 Per env: the methods' final success and speed (``methods.markdown``), ASRD against fixed SRD of the
-same algorithm (one-sided permutation test over seeds, as the paper's claims are tested), ASRD
-against its own final ε where ``asrd ablate final-eps`` controls of these runs are committed under
+same algorithm (one-sided permutation test over seeds, as the paper's claims are tested), each
+hierarchical method against the flat agent (the same test, either side higher), ASRD against its
+own final ε where ``asrd ablate final-eps`` controls of these runs are committed under
 ``results/ablate/``, the curves written beside the runs, and what is still unfinished.
 """
 
@@ -36,6 +37,11 @@ def run_folders(results_dir: Path) -> dict[str, tuple[list[Path], list[Path]]]:
     return dict(sorted(out.items()))
 
 
+def means_cell(a: np.ndarray, b: np.ndarray) -> str:
+    """The 'final success (mean over seeds)' cell of a comparison row: both means and seed counts."""
+    return f"{a.mean():.1f} vs {b.mean():.1f} (n = {len(a)}, {len(b)})"
+
+
 def asrd_vs_fixed(methods: list[methods_mod.Method]) -> list[str]:
     """Rows of each ASRD method against fixed SRD with the same algorithm, multiplier and tolerance."""
     rows = []
@@ -48,8 +54,27 @@ def asrd_vs_fixed(methods: list[methods_mod.Method]) -> list[str]:
         if fixed is None:
             continue
         a, b = np.array(m.finals), np.array(fixed.finals)
-        rows.append(f"| {m.label()} vs {fixed.label()} | {a.mean():.1f} vs {b.mean():.1f} "
-                    f"(n = {len(a)}, {len(b)}) | {claims_mod.permutation_p(a, b):.3f} |")
+        rows.append(f"| {m.label()} vs {fixed.label()} | {means_cell(a, b)} | {claims_mod.permutation_p(a, b):.3f} |")
+    return rows
+
+
+def hierarchies_vs_flat(methods: list[methods_mod.Method]) -> list[str]:
+    """Rows of each hierarchical method against the flat agent, with the one-sided p of either side higher.
+
+    Two one-sided tests, not one two-sided: the question is both whether the hierarchy buys success over
+    the flat agent a user would run instead, and whether it costs any.
+    """
+    flat = next((m for m in methods if m.algo == FLAT_ALGO and m.finals), None)
+    if flat is None:
+        return []
+    b = np.array(flat.finals)
+    rows = []
+    for m in methods:
+        if m.algo == FLAT_ALGO or not m.finals:
+            continue
+        a = np.array(m.finals)
+        rows.append(f"| {m.label()} vs {flat.label()} | {means_cell(a, b)} | "
+                    f"{claims_mod.permutation_p(a, b):.3f} | {claims_mod.permutation_p(b, a):.3f} |")
     return rows
 
 
@@ -84,6 +109,10 @@ def section(results_dir: Path, findings: str | None = None) -> list[str]:
         if rows:
             lines += ["| ASRD vs fixed SRD | final success (mean over seeds) | one-sided p (ASRD higher) |",
                       "|---|---|---|", *rows, ""]
+        rows = hierarchies_vs_flat(methods)
+        if rows:
+            lines += ["| hierarchy vs the flat agent | final success (mean over seeds) | one-sided p (hierarchy higher) "
+                      "| one-sided p (flat higher) |", "|---|---|---|---|", *rows, ""]
         rows = final_eps_rows(done, sweeps)
         if rows:
             lines += ["| ASRD vs fixed SRD at its final ε | final ε (mean over seeds) | ASRD | fixed at ε0 | "
