@@ -157,3 +157,22 @@ def test_the_committed_report_is_rebuilt_from_the_committed_results(monkeypatch:
     assert built == (ROOT / "results" / "REPORT.md").read_text(), "REPORT.md is stale: run `asrd report`"
     folders = re.findall(r"Tables and figures: `([^`]+)/`", built)
     assert folders and all((ROOT / f).is_dir() for f in folders), [f for f in folders if not (ROOT / f).is_dir()]
+
+
+def test_a_member_stopped_before_its_last_tenth_is_left_out_of_its_cell() -> None:
+    """Pendulum HiTS at m 1: seeds 1 and 2 of the fixed-SRD process stopped (non-finite low-level
+    networks) at 146 k and 255 k of 300 k steps, seed 4 at 275 k, inside its last 10 %."""
+    from asrd.experiments import aggregate
+
+    spec = load_spec(ROOT / "paper" / "table1.yaml")
+    plan = grid.expand(spec, spec.budget("pendulum-m1"))
+    sweep = ROOT / "results" / "table1" / "pendulum-m1" / "sweep"
+    summary = json.loads((sweep / "procs" / "pendulum-hits-834fc7e406" / "summary.json").read_text())
+    assert [s["status"] for s in summary["member_status"]] == ["finished", "stopped", "stopped", "finished", "stopped"]
+    fixed = next(r for r in aggregate.aggregate(plan, [sweep])
+                 if r.cell["algo"] == "hits" and r.cell["quantile"] is None)
+    assert fixed.stats.seeds == (0, 3, 4) and fixed.missing_seeds == (1, 2)
+    assert [int(m.member["seed"]) for m in fixed.members] == [0, 3, 4]
+    # every member it reads has evaluations in its last 10 %, so no count of the metric section is empty
+    assert all(report.window_counts(m)[0] > 0 for m in fixed.members)
+    assert fixed.stats.mean == pytest.approx(100 * sum(summary["final_success"][i] for i in (0, 3, 4)) / 3)

@@ -205,7 +205,8 @@ class CellResult:
 
 
 def aggregate(plan: grid.Plan, sweep_dirs: Path | Sequence[Path]) -> list[CellResult]:
-    """The paper's metric for every cell of the plan, in spec order (unfinished seeds left out)."""
+    """The paper's metric for every cell of the plan, in spec order (unfinished seeds, and members stopped
+    before any evaluation of their last 10 %, left out)."""
     found = plan_members(plan, sweep_dirs)
     by_cell: dict[tuple[Any, ...], list[grid.Run]] = {}
     cells: dict[tuple[Any, ...], dict[str, Any]] = {}
@@ -215,7 +216,9 @@ def aggregate(plan: grid.Plan, sweep_dirs: Path | Sequence[Path]) -> list[CellRe
         cells[key] = run.cell
     out = []
     for key, runs in by_cell.items():
-        refs = [found[r.run_id] for r in runs if r.run_id in found]
+        # a member stopped (non-finite networks) before any evaluation of its last 10 % has no
+        # final success; it is left out of the cell, as an unfinished seed is, everywhere it is read
+        refs = [m for m in (found[r.run_id] for r in runs if r.run_id in found) if math.isfinite(m.final_success())]
         values = [100.0 * m.final_success() for m in refs]
         seeds = [int(m.member["seed"]) for m in refs]
         out.append(CellResult(key=key, cell=cells[key], stats=summarise(values, seeds),
