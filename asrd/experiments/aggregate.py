@@ -218,8 +218,10 @@ def aggregate(plan: grid.Plan, sweep_dirs: Path | Sequence[Path]) -> list[CellRe
     for key, runs in by_cell.items():
         # a member stopped (non-finite networks) before any evaluation of its last 10 % has no
         # final success; it is left out of the cell, as an unfinished seed is, everywhere it is read
-        refs = [m for m in (found[r.run_id] for r in runs if r.run_id in found) if math.isfinite(m.final_success())]
-        values = [100.0 * m.final_success() for m in refs]
+        finals = [(found[r.run_id], found[r.run_id].final_success()) for r in runs if r.run_id in found]
+        kept = [(m, final) for m, final in finals if math.isfinite(final)]
+        refs = [m for m, _ in kept]
+        values = [100.0 * final for _, final in kept]
         seeds = [int(m.member["seed"]) for m in refs]
         out.append(CellResult(key=key, cell=cells[key], stats=summarise(values, seeds),
                               expected_seeds=tuple(r.seed for r in runs), reported=plan.spec.reported.get(key),
