@@ -95,6 +95,7 @@ class RunConfig:
     srd_criterion: str = "grouped"
     srd_floor: float = 1e-6
     checkpoint_every: int = 20
+    checkpoint_minutes: float = 10.0  # also checkpoint once this much wall time passed since the last one (0: off)
     eval_first: bool = False  # also evaluate the untrained members, at env step 0
     capacity_steps: int | None = None  # env steps the replay capacities derive from (None: see capacity_steps())
     env_settings: EnvSettings | None = None  # an external env's settings; None for the built-in envs
@@ -318,6 +319,9 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
            "a non-negative number", data["delta_t_aux_weight"])
     crit = data.get("srd_criterion", "grouped")
     _check(crit in SRD_CRITERIA, "srd_criterion", f"one of {SRD_CRITERIA}", crit)
+    ckpt_minutes = data.get("checkpoint_minutes", 10.0)
+    _check(is_num(ckpt_minutes) and ckpt_minutes >= 0, "checkpoint_minutes", "a non-negative number (0: by rounds only)",
+           ckpt_minutes)
     floor = data.get("srd_floor", 1e-6)
     _check(is_num(floor) and floor > 0, "srd_floor", "a positive number", floor)
     low_budget = data.get("low_budget")
@@ -358,6 +362,7 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         low_budget=low_budget, delta_t_max=None if dtm is None else float(dtm),
         deterministic_subgoal_tests=bool(data.get("deterministic_subgoal_tests", False)),
         srd_criterion=crit, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),
+        checkpoint_minutes=float(ckpt_minutes),
         eval_first=bool(data.get("eval_first", False)), capacity_steps=cap_steps, env_settings=settings,
     )
     return cfg

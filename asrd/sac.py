@@ -4,7 +4,9 @@ It reproduces the SAC the original runs used:
 - twin critics on concat(obs, normalised action), a ReLU MLP each, optionally wrapped in
   LogSigmoid (``force_negative``: Q = −softplus(−z) < 0, no lower bound);
 - an actor with the same body and two heads: μ clamped to [−3, 3], σ = exp(·) clamped to
-  [1e−3, 6]; a = tanh(x), x ~ N(μ, σ), log π = Σ log N(x; μ, σ) − Σ log(1 − tanh²x + ε_f32);
+  [1e−3, 6] (``sigma_of``: the pre-activation is first capped a little above log 6, which leaves
+  every σ the original computes bit for bit and keeps σ and its gradient finite where the
+  original's exp overflows float32 and its gradient turns NaN); a = tanh(x), x ~ N(μ, σ), log π = Σ log N(x; μ, σ) − Σ log(1 − tanh²x + ε_f32);
 - one gradient step: target y = r + γ(1 − done)(min Q′(s′, a′) − α log π(a′|s′)) with a sampled
   a′ from the current actor (there is no target actor); critic MSE (no ½); actor loss
   α log π − min Q with the just-updated critics; then the α loss if α is tuned (α₀ = exp(log α₀));
@@ -40,6 +42,9 @@ from asrd.nets import init_mlp, mlp_backward, mlp_forward, mlp_forward_cached, m
 
 MU_CLAMP = 3.0
 SIGMA_MIN, SIGMA_MAX = 1e-3, 6.0
+# σ's pre-activation is capped here before exp: e^LOG_SIGMA_CAP ≈ 16.3 > SIGMA_MAX, so the clamp that
+# follows gives SIGMA_MAX wherever the cap acts, as it does after an uncapped exp
+LOG_SIGMA_CAP = math.log(SIGMA_MAX) + 1.0
 TANH_EPS = float(np.finfo(np.float32).eps)
 LOG_SQRT_2PI = 0.5 * math.log(2 * math.pi)
 # per member, summed over gradient steps: α used, mean Q(s, a), mean target y, mean (Q − y)², mean log π(ã|s)
@@ -178,10 +183,16 @@ class BatchedSAC:
 
     # ----- forward passes -----
 
+    @staticmethod
+    def sigma_exp(s: torch.Tensor) -> torch.Tensor:
+        """exp(s) with s capped at ``LOG_SIGMA_CAP``: equal to exp(s) bit for bit where s ≤ the cap; above
+        it, a finite number above SIGMA_MAX where exp(s) may be inf (from s > 88.7 in float32)."""
+        return s.clamp(max=LOG_SIGMA_CAP).exp()
+
     def _actor_dist(self, obs: torch.Tensor, params: list[torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         out = mlp_forward(params, obs)
         mu, s = out[..., : self.act_dim], out[..., self.act_dim:]
-        return mu.clamp(-MU_CLAMP, MU_CLAMP), s.exp().clamp(SIGMA_MIN, SIGMA_MAX)
+        return mu.clamp(-MU_CLAMP, MU_CLAMP), self.sigma_exp(s).clamp(SIGMA_MIN, SIGMA_MAX)
 
     def _sample(self, obs: torch.Tensor, noise: torch.Tensor, params: list[torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         mu, sigma = self._actor_dist(obs, params)
@@ -220,7 +231,7 @@ class BatchedSAC:
         mu = np.clip(out[:, : self.act_dim], -MU_CLAMP, MU_CLAMP)
         if noise is None:
             return np.tanh(mu)
-        sigma = np.clip(np.exp(out[:, self.act_dim:]), SIGMA_MIN, SIGMA_MAX)
+        sigma = np.clip(np.exp(np.minimum(out[:, self.act_dim:], np.float32(LOG_SIGMA_CAP))), SIGMA_MIN, SIGMA_MAX)
         return np.clip(np.tanh(mu + sigma * np.asarray(noise, np.float32)), -1.0, 1.0)
 
     # ----- learning -----
@@ -395,14 +406,15 @@ class BatchedSAC:
         ∂L/∂t = −∂Q_min/∂a / B + (α/B) · 2t / (1 − t² + ε_f32), the second term from
         −log(1 − t² + ε_f32); ∂t/∂x = 1 − t². ∂x/∂μ = 1; ∂x/∂σ = ε, and −log σ adds −α/(Bσ);
         σ = exp(s) gives ∂σ/∂s = exp(s). The clamps of μ and σ pass gradient only inside their
-        ranges (bounds included), and the min passes it to the smaller critic (the first on a tie).
+        ranges (bounds included); outside σ's, the factor exp(s) is that of the capped s
+        (``sigma_exp``), so the gradient is 0 there rather than inf · 0 = NaN where exp(s) overflows, and the min passes it to the smaller critic (the first on a tie).
         """
         k, n_act, batch_size = self.k, self.act_dim, obs.shape[1]
         critic_p, critic_t = self.critic.views(), self.critic.transposed_weights()
         out, actor_inputs = mlp_forward_cached(self.actor.views(), obs)
         mu_raw, s_raw = out[..., :n_act], out[..., n_act:]
         mu = mu_raw.clamp(-MU_CLAMP, MU_CLAMP)
-        s_exp = s_raw.exp()
+        s_exp = self.sigma_exp(s_raw)
         sigma = s_exp.clamp(SIGMA_MIN, SIGMA_MAX)
         tanh_x = torch.tanh(mu + sigma * noise_now)
         one_minus = 1 - tanh_x * tanh_x + TANH_EPS

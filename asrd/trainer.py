@@ -8,8 +8,10 @@ A round is one training episode of every member that still has budget and is not
    ``n_test_episodes`` deterministic episodes on its own evaluation env, with no storage and no
    ASRD samples. A member is also evaluated once when its budget runs out, so the final-success
    window is never empty.
-4. **Checkpoint** every ``checkpoint_every`` rounds and at the end, between rounds, so a resumed
-   run continues from a round boundary and ends bit-identical to an uninterrupted one.
+4. **Checkpoint** every ``checkpoint_every`` rounds, after the first round that ends
+   ``checkpoint_minutes`` of wall time after the last checkpoint (so a killed piece of a long run
+   loses at most that much), and at the end; always between rounds, so a resumed run continues
+   from a round boundary and ends bit-identical to an uninterrupted one.
 
 Per member, the timeline is exactly the original's: an episode, then its learning burst, then,
 every ``test_frequency`` episodes, an evaluation. A driver may *hold* the members at an env-step
@@ -278,6 +280,7 @@ class Trainer:
         """Train until every member used its budget or is held (or ``stop_after_rounds`` rounds ran in
         this call). The run folder is finished once no member has budget left."""
         rounds_here = 0
+        last_save = time.perf_counter()
         if self.cfg.eval_first and self.round == 0 and not self.metrics:
             self.metrics += self._metric_rows(self.evaluate(self.members))
         while self.training_members():
@@ -296,12 +299,19 @@ class Trainer:
             rounds_here += 1
             if progress is not None:
                 progress(self.progress_info())
-            if self.run_dir is not None and (self.round % self.cfg.checkpoint_every == 0 or not self.active_members()):
+            if self.run_dir is not None and (self.round % self.cfg.checkpoint_every == 0 or not self.active_members()
+                                             or self._checkpoint_due(last_save)):
                 self.save_checkpoint()
+                last_save = time.perf_counter()
             if stop_after_rounds is not None and rounds_here >= stop_after_rounds:
                 return
         if self.run_dir is not None and not self.active_members():
             self.finish()
+
+    def _checkpoint_due(self, last_save: float) -> bool:
+        """Whether ``checkpoint_minutes`` of wall time have passed since the last checkpoint."""
+        minutes = self.cfg.checkpoint_minutes
+        return minutes > 0 and time.perf_counter() - last_save >= 60.0 * minutes
 
     def progress_info(self) -> dict[str, Any]:
         """Counters for progress displays; ``new_rows`` are the metric rows added since the last call."""

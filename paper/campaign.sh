@@ -20,11 +20,9 @@
 # about 2,100 agent-env-steps/s, at K = 25 about 1,450. `asrd reproduce ARTEFACT --budget B` prints
 # each item's remaining cost from these measurements where they exist.
 #
-# Platforms (issue 10) is not in this script: its 5 M-step runs train at about 29 agent-env-steps/s
-# per member in a 6-member process (about 50 h per process), which only a machine that keeps its
-# files, or a cluster (`--backend slurm`), can afford:
-#   asrd sweep paper/figure5.yaml --budget hits-3seeds -j 1 --out SWEEP_DIR
-#   asrd sweep paper/figure5.yaml --budget hac-3seeds -j 1 --out SWEEP_DIR
+# JOBS (default 2) is the processes each item runs side by side: JOBS=1 leaves the other core to
+# paper/platforms.sh, the Platforms campaign (5 M-step runs, about 12 h of one core per 5-6-member
+# process, trained in pieces: each run checkpoints every 10 minutes of wall time).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 sweep_dir=${1:?usage: paper/campaign.sh SWEEP_DIR}
@@ -36,7 +34,7 @@ done
 
 item() {  # item SPEC BUDGET
     echo "$(date -Is) start $1 --budget $2"
-    "$asrd" sweep "paper/$1.yaml" --budget "$2" -j 2 --out "$sweep_dir"
+    "$asrd" sweep "paper/$1.yaml" --budget "$2" -j "${JOBS:-2}" --out "$sweep_dir"
     local rc=$?
     echo "$(date -Is) end $1 --budget $2 (exit $rc)"
 }
@@ -45,5 +43,14 @@ item table1 drawbridge-hac               # 1. Table 1, Drawbridge HAC, the whole
 item table1 drawbridge-hac-m1-10seeds    # 1b. seeds 5-9 of the headline cells (15 runs)
 item table2 drawbridge-hac               # 4. Table 2, Drawbridge HAC, windows 50 / 500 (10 runs)
 item figure4 paper                       # 2. Figure 4, UR5Reacher (60 runs)
-item table1 pendulum-m1                  # 3. Table 1, Pendulum, multiplier 1 (40 runs)
-item table1 drawbridge-hits-m1           # 5. Table 1, Drawbridge HiTS, multiplier 1, seeds 0-2 (12 runs)
+item table1 pendulum-m1                  # 3. Table 1, Pendulum, multiplier 1 (40 runs; HiTS's stopped processes again)
+# issue 32: the rest of the paper that two cores afford, in its order
+item table1 drawbridge-hits-m1           # 5. Table 1, Drawbridge HiTS, multiplier 1, 5 seeds (20 runs)
+item table2 hits                         # 6. Table 2, HiTS windows 50 / 500 on Drawbridge, Pendulum, UR5Reacher
+item table2 hac-pendulum-ur5reacher      # 7. Table 2, HAC windows 50 / 500 on Pendulum and UR5Reacher
+item table1 ur5reacher-m1-all            # 8. Table 1, UR5Reacher, multiplier 1, every SRD variant
+item table1 multipliers-drawbridge-hits  # 9. the multiplier columns beyond Drawbridge HAC
+item table1 multipliers-pendulum-hits
+item table1 multipliers-pendulum-hac
+item table1 multipliers-ur5reacher-hits
+item table1 multipliers-ur5reacher-hac

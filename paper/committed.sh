@@ -10,9 +10,14 @@ seed_dir() {  # seed_dir COMMITTED OUT [MARKER]: copy COMMITTED to OUT if OUT is
 }
 
 seed_sweep() {  # seed_sweep COMMITTED_SWEEP OUT_SWEEP: every finished process folder missing there
+    # A process with a stopped member is not copied: its stop is avoidable (σ is computed without
+    # overflow since 2026-12-22, results/REPORT.md), so the campaign trains it again; members that
+    # did not stop train to the same bits (tests/test_fingerprint.py).
     local proc
     for proc in "$1"/procs/*/; do
-        [ -d "$proc" ] && seed_dir "${proc%/}" "$2/procs/$(basename "$proc")"
+        [ -d "$proc" ] || continue
+        grep -q '"status": "stopped"' "$proc/summary.json" 2>/dev/null && continue
+        seed_dir "${proc%/}" "$2/procs/$(basename "$proc")"
     done
     return 0
 }

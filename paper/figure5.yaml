@@ -38,3 +38,8 @@ budgets:
     seeds: 3
     restrict: {algo: [hac]}
     members_per_process: 6
+  # Issue 30, item 3: the paper's five seeds (seeds 0-2 are the 3-seed budgets' runs, same ids).
+  paper-5seeds:
+    description: "paper steps; both algorithms, 5 seeds"
+    steps_scale: 1.0
+    members_per_process: 5

@@ -49,3 +49,16 @@ budgets:
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hac]}
     members_per_process: 5
+  # Issue 32, items 3 and 4: the HiTS windows of every env but Platforms (the paper's window claims
+  # are about HiTS), then HAC's on Pendulum and UR5Reacher. Window 1000 is Table 1's multiplier-1
+  # cell of the block's quantile (same id): found where trained, trained here where not.
+  hits:
+    description: "paper steps; HiTS on Drawbridge, Pendulum and UR5Reacher, windows 50, 500 and 1000, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [drawbridge, pendulum, ur5reacher], algo: [hits]}
+    members_per_process: 5
+  hac-pendulum-ur5reacher:
+    description: "paper steps; HAC on Pendulum and UR5Reacher, windows 50, 500 and 1000, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [pendulum, ur5reacher], algo: [hac]}
+    members_per_process: 5

@@ -21,7 +21,7 @@ from asrd.learner import burst_sizes, grad_steps
 from asrd.replay import ReplayBuffer
 from asrd.member import Member
 from asrd.nets import init_mlp, mlp_backward, mlp_forward_cached
-from asrd.sac import LEARNER_STATS, BatchedSAC, FlatParams, RowAdam
+from asrd.sac import LEARNER_STATS, LOG_SIGMA_CAP, BatchedSAC, FlatParams, RowAdam
 from asrd.srd import SubgoalThreshold
 
 OBS_DIM, ACT_DIM, BATCH = 5, 2, 16
@@ -417,6 +417,29 @@ def test_sigma_clamped(log_sigma: float, expected: float) -> None:
     # acting uses the same clamped σ: with μ = 0 and noise 40 the action is tanh(40σ)
     a = sac.act(np.zeros((1, OBS_DIM), np.float32), np.full((1, ACT_DIM), 40.0, np.float32))
     np.testing.assert_allclose(a, np.full_like(a, math.tanh(40.0 * expected)), rtol=1e-5)
+
+
+def test_sigma_exp_equals_exp_below_its_cap_and_stays_finite_where_exp_overflows() -> None:
+    """The original computes σ = clamp(exp(s)); ``sigma_exp`` caps s first. Below the cap the bits are
+    exp's own; above it, σ is still SIGMA_MAX, and where exp(s) is inf (s > 88.7) the actor's gradient
+    stays finite: 0 from the σ head, whose clamp passes nothing, instead of inf · 0 = NaN."""
+    s = torch.linspace(-20.0, LOG_SIGMA_CAP, 10001)
+    assert torch.equal(BatchedSAC.sigma_exp(s), s.exp())
+    above = torch.tensor([LOG_SIGMA_CAP + 1e-3, 10.0, 88.0, 89.0, 1e4])
+    assert torch.equal(BatchedSAC.sigma_exp(above).clamp(1e-3, 6.0), above.exp().clamp(1e-3, 6.0))
+    sac = BatchedSAC(1, OBS_DIM, ACT_DIM, level_cfg(), gens(1))
+    obs = torch.randn(1, 8, OBS_DIM, generator=torch.Generator().manual_seed(3))
+    noise = torch.randn(1, 8, ACT_DIM, generator=torch.Generator().manual_seed(4))
+    grads = {}
+    for log_sigma in (30.0, 100.0):  # exp(30) is finite, exp(100) overflows float32
+        _set_actor_output(sac, 0.2, log_sigma)
+        grad, log_prob = sac.actor_grad(obs, noise)
+        assert torch.isfinite(grad).all() and torch.isfinite(log_prob).all()
+        grads[log_sigma] = grad
+    # the σ head is outside its clamp in both: the same gradient, whichever side of the overflow
+    assert torch.equal(grads[30.0], grads[100.0])
+    a = sac.act(np.zeros((1, OBS_DIM), np.float32), np.full((1, ACT_DIM), 0.01, np.float32))
+    np.testing.assert_allclose(a, np.tanh(0.2 + 0.06), rtol=1e-5)
 
 
 def test_log_prob_matches_tanh_gaussian() -> None:

@@ -106,6 +106,23 @@ def test_resumed_run_equals_uninterrupted_run(tmp_path: Path, algo: str) -> None
     assert runs.read_summary(tmp_path / "straight")["final_success"] == runs.read_summary(tmp_path / "resumed")["final_success"]
 
 
+def test_wall_clock_checkpoints_come_between_the_rounds_and_resume_bit_identical(tmp_path: Path) -> None:
+    """``checkpoint_minutes`` checkpoints after the first round that ends that long after the last one;
+    0 leaves only the round schedule. A tiny interval stands in for minutes: every round is past it."""
+    by_rounds = {**SMALL, "checkpoint_every": 1000}
+    members = [{"seed": 1, "quantile": 0.5, "window": 4}, {"seed": 2}]
+    rounds_only = Trainer(resolve("drawbridge", "hac", {**by_rounds, "checkpoint_minutes": 0}, members), tmp_path / "off")
+    rounds_only.run(stop_after_rounds=3)
+    assert runs.list_checkpoints(tmp_path / "off") == []
+    cfg = resolve("drawbridge", "hac", {**by_rounds, "checkpoint_minutes": 1e-9}, members)
+    runs.write_config(tmp_path / "timed", cfg.to_dict())
+    Trainer(cfg, tmp_path / "timed").run(stop_after_rounds=3)
+    assert [c.round_index for c in runs.list_checkpoints(tmp_path / "timed")] == [3, 2]  # the two newest are kept
+    train(cfg, tmp_path / "timed")
+    train(cfg, tmp_path / "straight")
+    assert_same(_final_state(tmp_path / "straight"), _final_state(tmp_path / "timed"))
+
+
 def test_a_run_resumed_by_other_code_names_both_commits(tmp_path: Path) -> None:
     cfg = resolve("drawbridge", "hac", SMALL, [{"seed": 1}])
     open_run(cfg, tmp_path).run(stop_after_rounds=3)
