@@ -23,7 +23,9 @@ import yaml
 
 import envs
 from envs.external import EnvSettings, GoalEnvError, GoalEnvInfo
-from asrd.validation import is_int, is_num
+from asrd import yamlio
+from asrd.srd import SRD_RULES
+from asrd.validation import is_int, is_num, suggest
 
 ALGOS = ("hac", "hits")
 HER_STRATEGIES = ("future", "episode", "final")
@@ -93,6 +95,7 @@ class RunConfig:
     delta_t_max: float | None = None
     deterministic_subgoal_tests: bool = False
     srd_criterion: str = "grouped"
+    srd_rule: str = "per_group"  # per_group (Algorithm 1 per group) or joint (one fraction q over all groups)
     srd_floor: float = 1e-6
     checkpoint_every: int = 20
     checkpoint_minutes: float = 10.0  # also checkpoint once this much wall time passed since the last one (0: off)
@@ -128,13 +131,21 @@ def preset_file(env: str, algo: str) -> str:
 def load_preset(env: str, algo: str) -> dict[str, Any]:
     """The original hyperparameters of ``algo`` on ``env`` as a plain nested dict."""
     if algo not in ALGOS:
-        raise ConfigError(f"algo: unknown algorithm '{algo}'; expected one of {', '.join(ALGOS)}")
-    data = yaml.safe_load(resources.files("asrd.presets").joinpath(preset_file(env, algo)).read_text())
+        raise ConfigError(f"algo: unknown algorithm '{algo}'; expected one of {', '.join(ALGOS)}{suggest(str(algo), list(ALGOS))}")
+    data = yamlio.load(resources.files("asrd.presets").joinpath(preset_file(env, algo)).read_text())
     data["env"] = envs.entry(env).name if envs.is_builtin(env) else env
     return data
 
 
 _EXPONENT_NUMBER = re.compile(r"\s*[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+\s*")
+
+
+# keys that choose the experiment rather than a value of it, and the options that choose them
+CHOOSING_KEYS = {
+    "env": "--env (or --env-id)",
+    "algo": "--algo",
+    "members": "--seeds, --quantile, --window, --srd-multiplier and --goal-tolerance-scale",
+}
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -143,23 +154,52 @@ def parse_override(text: str) -> tuple[str, Any]:
     if "=" not in text:
         raise ConfigError(f"--set: expected key=value, got '{text}'")
     key, raw = text.split("=", 1)
-    return key.strip(), float(raw) if _EXPONENT_NUMBER.fullmatch(raw) else yaml.safe_load(raw)
+    key = key.strip()
+    if key in CHOOSING_KEYS:
+        raise ConfigError(f"--set {key}: {key} chooses the preset or the members, not a value of them; "
+                          f"use {CHOOSING_KEYS[key]}")
+    if _EXPONENT_NUMBER.fullmatch(raw):
+        return key, float(raw)
+    try:
+        return key, yamlio.load(raw)
+    except yaml.YAMLError as err:
+        problem = getattr(err, "problem", None) or type(err).__name__
+        raise ConfigError(f"--set {key}: expected a YAML value, got {raw!r} ({problem})") from None
 
 
 def apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
-    """Return a copy of ``data`` with dotted-key overrides applied; unknown keys are errors."""
+    """Return a copy of ``data`` with dotted-key overrides applied; unknown keys are errors (with the
+    closest known key), and so are the keys that choose the preset (``env``, ``algo``) or the members."""
     out = yaml.safe_load(yaml.safe_dump(data))
     for key, value in overrides.items():
+        if key in CHOOSING_KEYS:
+            raise ConfigError(f"{key}: chooses the preset or the members, not a value of them; use {CHOOSING_KEYS[key]}")
         node = out
         parts = key.split(".")
-        for part in parts[:-1]:
+        for depth, part in enumerate(parts[:-1]):
             if not isinstance(node.get(part), dict):
-                raise ConfigError(f"{key}: unknown configuration key")
+                raise ConfigError(f"{key}: unknown configuration key{_closest_key(out, parts[:depth + 1])}")
             node = node[part]
         if parts[-1] not in node and parts[-1] not in _OPTIONAL_KEYS:
-            raise ConfigError(f"{key}: unknown configuration key")
+            raise ConfigError(f"{key}: unknown configuration key{_closest_key(out, parts)}")
         node[parts[-1]] = value
     return out
+
+
+def _closest_key(data: dict[str, Any], parts: list[str]) -> str:
+    """The did-you-mean hint for a dotted key whose last part is unknown at its level."""
+    node: Any = data
+    for part in parts[:-1]:
+        node = node.get(part, {}) if isinstance(node, dict) else {}
+    known = set(node) if isinstance(node, dict) else set()
+    if len(parts) == 1:
+        known |= {k for k in _OPTIONAL_KEYS if k in {f.name for f in dataclasses.fields(RunConfig)}}
+        known -= set(CHOOSING_KEYS)
+    elif parts[0] in ("low", "top"):
+        known |= {f.name for f in dataclasses.fields(LevelConfig)}
+    hint = suggest(parts[-1], sorted(str(k) for k in known))
+    prefix = ".".join(parts[:-1])
+    return hint.replace("did you mean '", f"did you mean '{prefix}.") if hint and prefix else hint
 
 
 _OPTIONAL_KEYS = {f.name for cls in (RunConfig, LevelConfig) for f in dataclasses.fields(cls)
@@ -310,6 +350,9 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
     for key in ("steps", "test_frequency", "n_test_episodes", "checkpoint_every"):
         if key in data:
             _check(is_int(data[key]) and data[key] > 0, key, "a positive integer", data[key])
+    _check(is_int(data["seed"]) and data["seed"] >= 0, "seed", "a non-negative integer", data["seed"])
+    for key in ("deterministic_subgoal_tests", "eval_first"):
+        _check(isinstance(data.get(key, False), bool), key, "true or false", data.get(key))
     budget = data["top_budget"]
     _check(budget is None or (is_int(budget) and budget > 0), "top_budget", "null or a positive integer", budget)
     for key in ("testing_fraction", "fully_random_fraction"):
@@ -319,6 +362,8 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
            "a non-negative number", data["delta_t_aux_weight"])
     crit = data.get("srd_criterion", "grouped")
     _check(crit in SRD_CRITERIA, "srd_criterion", f"one of {SRD_CRITERIA}", crit)
+    rule = data.get("srd_rule", "per_group")
+    _check(rule in SRD_RULES, "srd_rule", f"one of {SRD_RULES}", rule)
     ckpt_minutes = data.get("checkpoint_minutes", 10.0)
     _check(is_num(ckpt_minutes) and ckpt_minutes >= 0, "checkpoint_minutes", "a non-negative number (0: by rounds only)",
            ckpt_minutes)
@@ -341,14 +386,17 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
     _check(isinstance(raw_members, (list, tuple)), "members", "a list of member mappings", raw_members)
     members = tuple(member(m, i) for i, m in enumerate(raw_members))
     view = envs.hierarchy_view(env, settings)
+    n_eps = view.n_groups if crit == "grouped" else sum(len(g) for g in view.norm_groups)  # one ε per group or dimension
     for i, m in enumerate(members):
         if isinstance(m.quantile, tuple):
-            _check(len(m.quantile) == view.n_groups, f"members[{i}].quantile",
-                   f"{view.n_groups} quantile orders (one per norm group of {env})", list(m.quantile))
+            _check(len(m.quantile) == n_eps, f"members[{i}].quantile",
+                   f"{n_eps} quantile orders (one per {'norm group' if crit == 'grouped' else 'dimension'} of {env} "
+                   f"under srd_criterion {crit})", list(m.quantile))
+            _check(rule != "joint" or len(set(m.quantile)) == 1, f"members[{i}].quantile",
+                   "one quantile order for all groups under srd_rule joint (equal orders in a list)", list(m.quantile))
         if info is not None and info.distance_threshold is None:
             _check(m.goal_tolerance_scale == 1.0, f"members[{i}].goal_tolerance_scale",
                    f"1 ({env} has no distance_threshold to scale)", m.goal_tolerance_scale)
-        n_eps = view.n_groups if crit == "grouped" else sum(len(g) for g in view.norm_groups)
         if m.srd_epsilon is not None:
             _check(len(m.srd_epsilon) == n_eps, f"members[{i}].srd_epsilon",
                    f"{n_eps} positive numbers (one per norm group of {env} under srd_criterion {crit})",
@@ -361,11 +409,32 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         low=low, top=top, members=members,
         low_budget=low_budget, delta_t_max=None if dtm is None else float(dtm),
         deterministic_subgoal_tests=bool(data.get("deterministic_subgoal_tests", False)),
-        srd_criterion=crit, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),
+        srd_criterion=crit, srd_rule=rule, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),
         checkpoint_minutes=float(ckpt_minutes),
         eval_first=bool(data.get("eval_first", False)), capacity_steps=cap_steps, env_settings=settings,
     )
     return cfg
+
+
+def config_differences(before: RunConfig, after: RunConfig) -> list[str]:
+    """``key: before -> after`` for every dotted key whose value differs between two configurations."""
+    flat_before, flat_after = _flatten(before.to_dict()), _flatten(after.to_dict())
+    return [f"{key}: {flat_before.get(key)!r} -> {flat_after.get(key)!r}"
+            for key in sorted(set(flat_before) | set(flat_after)) if flat_before.get(key) != flat_after.get(key)]
+
+
+def _flatten(value: Any, prefix: str = "") -> dict[str, Any]:
+    if isinstance(value, dict):
+        out: dict[str, Any] = {}
+        for key, item in value.items():
+            out.update(_flatten(item, f"{prefix}{key}."))
+        return out
+    if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):  # the members
+        out = {}
+        for i, item in enumerate(value):
+            out.update(_flatten(item, f"{prefix[:-1]}[{i}]."))
+        return out
+    return {prefix[:-1]: value}
 
 
 def resolve(env: str, algo: str, overrides: dict[str, Any] | None = None,

@@ -9,6 +9,7 @@ import numpy as np
 from PIL import Image
 
 from asrd.her import convert_time
+from asrd.runs import atomic_write
 from asrd.trainer import Trainer
 
 
@@ -38,7 +39,9 @@ def record_gif(trainer: Trainer, path: Path, member: int = 0, every: int = 2, fp
     """Render one deterministic episode of ``member`` with its current subgoal drawn; returns the frame count.
 
     The envs are rendered on a fresh copy built with ``render_mode='rgb_array'``, so the member's
-    own evaluation env keeps its state.
+    own evaluation env keeps its state. The GIF is written atomically (``asrd.runs.atomic_write``): a
+    write that fails (disk full, no permission) leaves an earlier file at ``path`` as it was and
+    raises ``RunFolderError`` naming it.
     """
     env_cls = type(trainer.members[member].eval_env)
     target = trainer.members[member]
@@ -62,6 +65,6 @@ def record_gif(trainer: Trainer, path: Path, member: int = 0, every: int = 2, fp
         target.eval_env.close()
         target.eval_env = original_env
     images = [Image.fromarray(f) for f in frames]
-    path.parent.mkdir(parents=True, exist_ok=True)
-    images[0].save(path, save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
+    atomic_write(path, lambda f: images[0].save(f, format="GIF", save_all=True, append_images=images[1:],
+                                                duration=int(1000 / fps), loop=0))
     return len(images)

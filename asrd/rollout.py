@@ -17,7 +17,10 @@ Per env step, from the top down (the original's forward pass, env step, then bac
    ε for the next subgoal. At a top-level end (``_end_episode``) the env episode's top
    transitions are relabeled and stored.
 
-A member whose training budget runs out stops at once, mid-episode, as the original does.
+A member whose training budget runs out stops at once, mid-episode, as the original does. An
+episode whose env returns a non-finite observation, goal or reward ends there, stores nothing
+more, and its result names what and where (``EpisodeResult.nonfinite``); the trainer stops that
+member, as it does one whose loss turns non-finite.
 """
 
 from __future__ import annotations
@@ -44,6 +47,7 @@ class EpisodeResult:
     n_subgoals: int
     subgoal_distances: list[float]
     budget_exhausted: bool = False
+    nonfinite: str = ""  # what the env returned non-finite, and at which env step ("" if nothing)
 
 
 @dataclass
@@ -80,14 +84,26 @@ class Running:
     distances: list = field(default_factory=list)
     done: bool = False
     budget_exhausted: bool = False
+    nonfinite: str = ""
 
     def result(self) -> EpisodeResult:
         return EpisodeResult(self.member.index, self.success, self.env_return, self.ep_step, self.n_subgoals,
-                             self.distances, self.budget_exhausted)
+                             self.distances, self.budget_exhausted, self.nonfinite)
 
 
 def _top_observation(obs: dict) -> np.ndarray:
     return np.concatenate([obs["desired_goal"], obs["observation"]])
+
+
+_OBS_PARTS = (("observation", "observation"), ("achieved_goal", "achieved goal"), ("desired_goal", "desired goal"))
+
+
+def nonfinite_part(obs: dict, reward: float = 0.0) -> str:
+    """The first of the observation's parts, or the reward, that holds a NaN or an infinity ("" if none)."""
+    for key, name in _OBS_PARTS:
+        if key in obs and not np.all(np.isfinite(obs[key])):
+            return name
+    return "" if np.isfinite(reward) else "reward"
 
 
 class Collector:
@@ -115,7 +131,19 @@ class Collector:
             member.env_seeded = True
         else:
             member.eval_env_seeded = True
-        return Running(member=member, env=env, obs=obs, training=training)
+        running = Running(member=member, env=env, obs=obs, training=training)
+        self._check_finite(running, obs, 0.0, "reset")
+        return running
+
+    def _check_finite(self, s: Running, obs: dict, reward: float, when: str) -> bool:
+        """End the episode where the env returned a non-finite value, naming it; True if it did."""
+        part = nonfinite_part(obs, reward)
+        if part:
+            episode = "a training" if s.training else "an evaluation"
+            s.nonfinite = (f"{self.cfg.env} returned a non-finite {part} at the {when} of {episode} episode "
+                           f"(after {s.member.total_step:,} training env steps)")
+            s.done = True
+        return bool(part)
 
     def run(self, members: list[Member], training: bool,
             observer: Callable[[Any], None] | None = None) -> list[EpisodeResult]:
@@ -190,6 +218,8 @@ class Collector:
         subgoal and the end of the episode are handled, in that order."""
         lv, member = self.levels, s.member
         obs, reward, terminated, truncated, _ = s.env.step(u * self.act_scale + self.act_mid)
+        if self._check_finite(s, obs, reward, f"env step {s.ep_step + 1}"):
+            return
         s.obs = obs
         s.ep_step += 1
         s.env_return += float(reward)

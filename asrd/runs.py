@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import fcntl
 import io
 import json
 import os
@@ -42,11 +43,12 @@ import zipfile
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, BinaryIO, Callable, Iterable
+from typing import Any, BinaryIO, Callable, Iterable, Iterator
 
 import numpy as np
 import yaml
 
+from asrd import yamlio
 from asrd.config import ConfigError, from_dict
 from envs import UnknownEnvError
 
@@ -157,20 +159,47 @@ def is_run_folder(path: Path) -> bool:
     return (Path(path) / "config.yaml").exists()
 
 
+RUN_LOCK = ".lock"  # the name a sweep's process folders are locked on too (asrd.experiments.store.LOCK)
+
+
+def holds_only_lock(path: Path) -> bool:
+    """A folder whose one file is a trainer's lock (a run killed before it wrote ``config.yaml``)."""
+    return Path(path).is_dir() and [p.name for p in Path(path).iterdir()] == [RUN_LOCK]
+
+
+@contextlib.contextmanager
+def training_lock(run_dir: Path) -> Iterator[None]:
+    """Hold ``run_dir/.lock`` (an exclusive ``flock``, dropped by the kernel if the process dies) while a
+    trainer works in the folder; a second trainer on the same folder gets a ``RunFolderError`` at once."""
+    make_folder(run_dir)
+    path = Path(run_dir) / RUN_LOCK
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 64, 0).decode(errors="replace").strip() or "?"
+            raise RunFolderError(Path(run_dir), f"another trainer is training this run (pid {holder}); "
+                                                "wait for it to end or stop it first") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, str(os.getpid()).encode(), 0)
+        yield
+    finally:
+        os.close(fd)  # closing drops the lock
+
+
 def write_config(run_dir: Path, config: dict[str, Any]) -> None:
     """``config.yaml``, with ``versions.run_folder_format`` set to the format written here."""
     stamped = {**config, "versions": {**config.get("versions", {}), "run_folder_format": RUN_FOLDER_FORMAT}}
     atomic_write_text(run_dir / "config.yaml", yaml.safe_dump(stamped, sort_keys=False))
 
 
-SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's, about 10x faster, where PyYAML has it
-
 
 def read_config(run_dir: Path) -> dict[str, Any]:
     """``config.yaml`` as a plain dict, checked: valid YAML, a known run-folder format, a valid run config."""
     path = Path(run_dir) / "config.yaml"
     try:
-        data = yaml.load(_ended_text(path), Loader=SAFE_LOADER)
+        data = yamlio.load(_ended_text(path))
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""

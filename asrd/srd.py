@@ -16,6 +16,35 @@ Criterion (``grouped`` or ``box``):
   norms. For 1-D groups (Drawbridge, Pendulum, UR5) this is exactly Eq. 2 per dimension.
 - ``box`` splits every group into its dimensions: a per-dimension |Δ| test with one ε per
   dimension (a box acceptance region instead of a disc), each starting from its group's ε0.
+
+Rule (``per_group`` or ``joint``, the run's ``srd_rule``):
+- ``per_group`` (default, Algorithm 1 as written): ε_j is the q_j-quantile of group j alone. With
+  several groups only about a fraction q of the window passes *each* group's test, and far fewer
+  pass all of them at once (with independent groups about q^n: UR5Reacher's six 10 % quantiles
+  let ~0–0.5 % of the subgoals count as reached).
+- ``joint`` (§4: "SRD is designated online for a given fraction of recent final episode states to
+  have got close enough to their goals"): keep the per-group thresholds' shape and scale them all
+  by one factor so that a fraction q of the window is reached in every group at once. With
+  e_j = max(Q_q(d_·j), floor) the per-group thresholds (as above) and the window's samples d_ij,
+
+      r_i = max_j d_ij / e_j,    s = Q_q(r_1, …, r_N),    ε_j = max(s·e_j, floor),
+
+  with Q_q numpy's default (linear) quantile, the one the per-group rule uses. Why: for every
+  sample i, d_ij < s·e_j for all j ⇔ max_j d_ij/e_j < s ⇔ r_i < s, so the samples reached under
+  ε are exactly those whose ratio r_i lies strictly below the q-quantile of the ratios: the
+  joint fraction is the one-dimensional fraction of the r_i, ≈ q. Precisely, with h = (N − 1)·q
+  and the r_i distinct, the linear quantile lies strictly between the ⌊h⌋-th and the next order
+  statistic (0-based) when h is fractional and equals the h-th when h is whole, so exactly ⌈h⌉ of
+  the N samples are reached: a fraction in [q − q/N, q + (1 − q)/N), the same count the per-group
+  rule gives each group alone. Ties: the test is strict, so a sample whose ratio equals s is not
+  reached; where several ratios tie at s, the reached fraction is #{i: r_i < s}/N, less than
+  ⌈h⌉/N (all ratios equal: none is reached, as with per_group and equal distances). The floor only
+  raises ε, so it only adds reached samples; s·e_j is one rounded product, so a sample whose ratio
+  equals s to the last bit may fall on either side. With one group, r_i = d_i/e is increasing in
+  d_i and the linear quantile commutes with a positive scale, so s = Q_q(d)/e = 1 (or < 1 where the
+  floor lifted e, and then s·e < floor): ε = e, the per-group rule exactly, which the code returns
+  without the rounding of s·e. Joint needs one order q for all groups. Before the window is full
+  the fixed ε0 × multiplier applies under both rules.
 """
 
 from __future__ import annotations
@@ -29,6 +58,8 @@ from envs.hierarchy import HierarchyView
 
 if TYPE_CHECKING:
     from asrd.config import MemberConfig
+
+SRD_RULES = ("per_group", "joint")
 
 
 @dataclass(frozen=True)
@@ -74,13 +105,17 @@ def make_criterion(view: HierarchyView, kind: str = "grouped") -> Criterion:
 class SubgoalThreshold:
     """ε for one member: fixed (``quantile=None``) or adaptive (paper Eq. 2).
 
-    ``quantile`` may be one order for all groups or one order per group. ``record`` takes one
-    sample of per-group distances of an ended subgoal; ``epsilon`` is the threshold now in force.
+    ``quantile`` may be one order for all groups or one order per group (``per_group`` only).
+    ``rule`` is ``per_group`` or ``joint`` (see the module docstring). ``record`` takes one sample
+    of per-group distances of an ended subgoal; ``epsilon`` is the threshold now in force.
     """
 
     def __init__(self, epsilon0: np.ndarray, multiplier: float = 1.0,
                  quantile: float | Sequence[float] | None = None, window: int = 1000,
-                 floor: float = 1e-6) -> None:
+                 floor: float = 1e-6, rule: str = "per_group") -> None:
+        if rule not in SRD_RULES:
+            raise ValueError(f"srd_rule: expected one of {SRD_RULES}, got {rule!r}")
+        self.rule = rule
         self.fixed = np.maximum(np.asarray(epsilon0, np.float64) * float(multiplier), floor)
         n = len(self.fixed)
         if quantile is None:
@@ -89,6 +124,8 @@ class SubgoalThreshold:
             q = np.broadcast_to(np.asarray(quantile, np.float64), (n,)).copy()
             if np.any(q <= 0) or np.any(q >= 1):
                 raise ValueError(f"quantile: expected orders strictly between 0 and 1, got {quantile}")
+            if rule == "joint" and np.any(q != q[0]):
+                raise ValueError(f"quantile: srd_rule joint needs one order for all groups, got {quantile}")
             self.q = q
         if window <= 0:
             raise ValueError(f"window: expected a positive integer, got {window}")
@@ -117,7 +154,11 @@ class SubgoalThreshold:
         self.count += 1
         if self.full:
             eps = np.array([np.quantile(self.samples[:, j], self.q[j]) for j in range(len(self.q))])
-            self._epsilon = np.maximum(eps, self.floor)
+            eps = np.maximum(eps, self.floor)
+            if self.rule == "joint" and len(eps) > 1:  # one group: s = 1 exactly (module docstring)
+                ratio = np.max(self.samples / eps, axis=1)
+                eps = np.maximum(np.quantile(ratio, self.q[0]) * eps, self.floor)
+            self._epsilon = eps
 
     def window_contents(self) -> np.ndarray:
         """The FIFO's samples, oldest first."""
@@ -135,8 +176,10 @@ class SubgoalThreshold:
         self._epsilon = np.asarray(state["epsilon"], np.float64).copy()
 
 
-def member_threshold(criterion: Criterion, member: MemberConfig, floor: float) -> SubgoalThreshold:
-    """A member's threshold: its explicit fixed ε (``srd_epsilon``), else ε0 × multiplier, adaptive with a quantile."""
+def member_threshold(criterion: Criterion, member: MemberConfig, floor: float,
+                     rule: str = "per_group") -> SubgoalThreshold:
+    """A member's threshold: its explicit fixed ε (``srd_epsilon``), else ε0 × multiplier, adaptive with a
+    quantile under ``rule`` (the run's ``srd_rule``)."""
     if member.srd_epsilon is not None:
-        return SubgoalThreshold(np.asarray(member.srd_epsilon, np.float64), 1.0, None, member.window, floor)
-    return SubgoalThreshold(criterion.epsilon0, member.srd_multiplier, member.quantile, member.window, floor)
+        return SubgoalThreshold(np.asarray(member.srd_epsilon, np.float64), 1.0, None, member.window, floor, rule)
+    return SubgoalThreshold(criterion.epsilon0, member.srd_multiplier, member.quantile, member.window, floor, rule)

@@ -40,7 +40,7 @@ import torch
 
 import envs
 from asrd import runs
-from asrd.config import ConfigError, RunConfig, buffer_sizes, from_dict
+from asrd.config import ConfigError, RunConfig, buffer_sizes, config_differences, from_dict
 from asrd.levels import TwoLevels, two_levels
 from asrd.learner import learn
 from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
@@ -177,7 +177,7 @@ class Trainer:
                 index=i, cfg=mc, rng=rng,
                 env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
                 eval_env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
-                srd=member_threshold(self.criterion, mc, cfg.srd_floor),
+                srd=member_threshold(self.criterion, mc, cfg.srd_floor, cfg.srd_rule),
                 replay_low=LowLevelReplay(cap_low, len(self.view.low_obs_indices), lv.subgoal_dim, lv.low_act_dim,
                                           lv.delta_t_max if lv.timed else None),
                 replay_top=ReplayBuffer(cap_top, transition_fields(lv.top_obs_dim, lv.top_act_dim)),
@@ -221,6 +221,9 @@ class Trainer:
         trained = [False] * len(self.members)
         for r in results:
             member = self.members[r.member]
+            if r.nonfinite:
+                self.stop_failed(member, r.nonfinite)
+                continue
             member.train_episodes += 1
             member.window_train.append(r)
             trained[r.member] = not r.budget_exhausted
@@ -244,8 +247,12 @@ class Trainer:
         """Deterministic episodes of the given members; nothing is stored or learned."""
         out: dict[int, list[EpisodeResult]] = {m.index: [] for m in members}
         for _ in range(episodes or self.cfg.n_test_episodes):
-            for r in self.collector.run(members, training=False):
-                out[r.member].append(r)
+            for r in self.collector.run([m for m in members if not m.stop_reason], training=False):
+                if r.nonfinite:
+                    self.stop_failed(self.members[r.member], r.nonfinite)
+                    del out[r.member]
+                else:
+                    out[r.member].append(r)
         return out
 
     def _metric_rows(self, evals: dict[int, list[EpisodeResult]]) -> list[dict[str, Any]]:
@@ -286,6 +293,10 @@ class Trainer:
         while self.training_members():
             start, cpu_start = time.perf_counter(), time.process_time()
             played = {r.member for r in self.train_round()}
+            # the round's training counts in the rows of the evaluations it makes due; their own time in the next
+            self.wall_time += time.perf_counter() - start
+            self.cpu_time += time.process_time() - cpu_start
+            start, cpu_start = time.perf_counter(), time.process_time()
             due = [m for m in self.members if m.index in played and not m.finished_eval and not m.stop_reason and
                    (m.total_step >= m.step_budget or m.train_episodes % self.cfg.test_frequency == 0)]
             if due:
@@ -342,6 +353,7 @@ class Trainer:
             "cpu_time_s": self.cpu_time,
             "peak_rss_mb": self.peak_rss_mb,
             "metric": "mean eval success over evaluations in the last 10% of training steps",
+            "config": self.cfg.to_dict(),  # what the run was trained under (check_finished_under)
         }
 
     def _status(self, member: Member) -> dict[str, Any]:
@@ -378,7 +390,8 @@ class Trainer:
 
     def state_dict(self) -> dict[str, Any]:
         return {
-            "layout": CHECKPOINT_LAYOUT, "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
+            "layout": CHECKPOINT_LAYOUT, "config": self.cfg.to_dict(),  # what it was trained under (see load_latest_checkpoint)
+            "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
             "learner_rows": self.learner_rows,
             "cpu_time": self.cpu_time, "peak_rss_mb": self.peak_rss_mb,
             "top": self.top.state_dict(), "low": self.low.state_dict(),
@@ -409,21 +422,51 @@ class Trainer:
                                                         if m.stop_reason and m.last_good_checkpoint is not None])
 
     def load_latest_checkpoint(self, warn: Callable[[str], None] = print) -> bool:
-        """Resume from the newest readable checkpoint; a corrupt one is reported and skipped."""
+        """Resume from the newest readable checkpoint; a corrupt one is reported and skipped. A checkpoint
+        trained under another configuration than this trainer's (``config.yaml`` edited after it was
+        written) is a ``ConfigError`` naming the keys that differ: resuming it would train a run that is
+        half one configuration and half another. Checkpoints written before they recorded their
+        configuration are trusted."""
         assert self.run_dir is not None
         refs = runs.list_checkpoints(self.run_dir)
         for ref in refs:
             try:
-                self.load_state_dict(read_checkpoint(ref.path))
+                state = read_checkpoint(ref.path)
             except CheckpointError as exc:  # any other error is a bug and keeps its traceback
                 warn(f"checkpoint {ref.path.name} is corrupt ({exc}); trying the previous one")
                 continue
+            check_trained_under(state, self.cfg, self.run_dir / "config.yaml", ref.path)
+            self.load_state_dict(state)
             runs.drop_subgoal_parts_after(self.run_dir, self.round)
             self.last_checkpoint = ref.round_index
             return True
         if refs:
             raise CheckpointError(f"checkpoints: no readable checkpoint in {self.run_dir / 'checkpoints'}")
         return False
+
+
+def check_trained_under(state: dict[str, Any], cfg: RunConfig, config_path: Path, checkpoint: Path) -> None:
+    """``ConfigError`` where the checkpoint ``state`` records a configuration other than ``cfg``."""
+    if "config" not in state:
+        return
+    trained = from_dict(state["config"])
+    if trained != cfg:
+        keys = ", ".join(config_differences(trained, cfg))
+        raise ConfigError(f"{config_path}: differs from what {checkpoint.name} was trained under ({keys}); "
+                          "restore it, or train the new configuration into a new --out")
+
+
+def check_finished_under(run_dir: Path, cfg: RunConfig) -> None:
+    """``ConfigError`` where a finished run's ``config.yaml`` was edited after it finished: its
+    ``summary.json`` records the configuration (or, written before it did, the steps) it was trained under."""
+    summary = runs.read_summary(run_dir)
+    config_path = Path(run_dir) / "config.yaml"
+    if "config" in summary:
+        check_trained_under(summary, cfg, config_path, Path(run_dir) / "summary.json")
+    elif summary.get("steps") not in (None, cfg.steps):
+        raise ConfigError(f"{config_path}: differs from what summary.json was trained under "
+                          f"(steps: {summary['steps']!r} -> {cfg.steps!r}); restore it, or train the new "
+                          "configuration into a new --out")
 
 
 def read_checkpoint(path: Path) -> dict[str, Any]:

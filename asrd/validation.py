@@ -19,7 +19,12 @@ def is_num(x: Any) -> bool:
     return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
-def suggest(word: str, options: list[str]) -> str:
-    """`` (did you mean 'x'?)`` for the closest option to a mistyped word, else the empty string."""
+def suggest(word: str, options: list[str], fold_case: bool = False) -> str:
+    """`` (did you mean 'x'?)`` for the closest option to a mistyped word, else the empty string;
+    ``fold_case``: compared in lower case (the option is shown as given)."""
+    if fold_case:
+        by_key = {o.lower(): o for o in reversed(options)}  # the first of options that fold alike
+        close = difflib.get_close_matches(word.lower(), list(by_key), n=1, cutoff=0.6)
+        return f" (did you mean '{by_key[close[0]]}'?)" if close else ""
     close = difflib.get_close_matches(word, options, n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""

@@ -21,6 +21,7 @@ from asrd import runs
 from asrd.config import ALGOS
 from asrd.experiments.budgets import MEMBER_AXES, replace
 from asrd.experiments.spec import cell_key, load_spec
+from asrd.validation import suggest
 from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
 
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
@@ -134,8 +135,9 @@ def print_coverage(cov: committed.Coverage, jobs: int, benchmark: cost.Speeds, m
     plan = cov.plan
     out_console.print(f"[bold]{plan.spec.artefact}[/]: {plan.budget.describe()}")
     done_ids = {r.run_id for r in cov.done}
+    stopped_ids = {r.run_id for r in cov.stopped}
     t = Table(title="runs the results hold, and what the missing ones cost")
-    for col in ("env", "algo", "cells complete", "runs done", "missing agent-env-steps",
+    for col in ("env", "algo", "cells complete", "runs done", "of them stopped", "missing agent-env-steps",
                 f"time here (-j {jobs})", "time on a cluster", "speed from"):
         t.add_column(col)
     by_pair: dict[tuple[str, str], list[grid.Run]] = {}
@@ -144,15 +146,20 @@ def print_coverage(cov: committed.Coverage, jobs: int, benchmark: cost.Speeds, m
     for (env, algo), pair_runs in by_pair.items():
         cells: dict[tuple, list[bool]] = {}
         for r in pair_runs:
-            cells.setdefault(cell_key(plan.spec, r.cell), []).append(r.run_id in done_ids)
+            cells.setdefault(cell_key(plan.spec, r.cell), []).append(r.run_id in done_ids and r.run_id not in stopped_ids)
         missing = [r for r in pair_runs if r.run_id not in done_ids]
         here, cluster = cost.estimate(grid.group(missing, plan.budget), jobs, speeds)
         t.add_row(env, algo, f"{sum(all(v) for v in cells.values())}/{len(cells)}",
-                  f"{len(pair_runs) - len(missing)}/{len(pair_runs)}", f"{sum(r.steps for r in missing):,}",
+                  f"{len(pair_runs) - len(missing)}/{len(pair_runs)}",
+                  str(sum(r.run_id in stopped_ids for r in pair_runs)), f"{sum(r.steps for r in missing):,}",
                   _hours(here), _hours(cluster),
                   "committed runs" if (env, algo) in measured else scaled if (env, algo) in benchmark else "—")
     out_console.print(t)
     here, cluster = cost.estimate(cov.missing_processes, jobs, speeds)
+    if cov.stopped:
+        out_console.print(f"{len(cov.stopped)} finished run(s) stopped before their budget (see each summary.json's "
+                          "member_status): their cells are not complete until they are trained again "
+                          "(paper/campaign.sh trains their processes again)")
     out_console.print(f"{len(cov.done)} of {len(plan.runs)} runs done; {len(cov.missing)} missing "
                       f"({cov.missing_agent_env_steps:,} agent-env-steps): about {_hours(here)} here on {jobs} "
                       f"core(s), {_hours(cluster)} on a cluster with one core per process "
@@ -243,7 +250,8 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Show which runs of an artefact the committed results hold, train the missing ones if asked, and render."""
         if artefact not in reproduce_mod.ARTEFACTS and not artefact.endswith((".yaml", ".yml")):
-            fail(f"artefact: expected one of {', '.join(reproduce_mod.ARTEFACTS)} or a spec file, got '{artefact}'")
+            fail(f"artefact: expected one of {', '.join(reproduce_mod.ARTEFACTS)} or a spec file, got "
+                 f"'{artefact}'{suggest(artefact, list(reproduce_mod.ARTEFACTS))}")
         _check_backend(backend)
         spec = reproduce_mod.load_artefact(artefact)
         plan = grid.expand(spec, spec.budget(budget))
@@ -318,6 +326,9 @@ def register(app: typer.Typer) -> None:
         if found is None:
             return
         refs, out = found
+        if not any(r.metrics() for r in refs):
+            fail(f"{paths[0]}: metrics.csv: expected at least one evaluation row to plot, got none (no member "
+                 "has reached its first evaluation)")
         text = budget_text or _budget_text_of(refs)
         for f in plots.plot_curves(refs, out.with_suffix(""), title, text, panels=panel_axes, x=x):
             out_console.print(f"wrote {f}")

@@ -14,9 +14,9 @@ from rich.table import Table
 import envs
 from asrd import runs
 from asrd.config import parse_override, resolve, validate_quantile
+from asrd.experiments import memory
 from asrd.process import configure_training_process
-from asrd.trainer import load_trainer, read_run_config
-from asrd.trainer import train as run_training
+from asrd.trainer import check_finished_under, load_trainer, open_run, read_run_config
 from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
 
 console = Console()
@@ -38,6 +38,10 @@ def parse_seeds(seed: int, seeds: str | None, option: str = "--seeds") -> list[i
         fail(f"{option}: expected a range like 0-4 or a list like 0,3,7, got '{seeds}'")
     if not out or min(out) < 0:
         fail(f"{option}: expected non-negative seeds, got '{seeds}'")
+    repeated = sorted({s for s in out if out.count(s) > 1}) if len(set(out)) < len(out) else []
+    if repeated:
+        fail(f"{option}: seed {', '.join(map(str, repeated))} given twice in '{seeds}' (two members with one seed "
+             "are one run twice)")
     return out
 
 
@@ -103,32 +107,46 @@ def register(app: typer.Typer) -> None:
         seeds: Optional[str] = typer.Option(None, help="Several members, e.g. 0-4 or 0,3,7."),
         steps: Optional[int] = typer.Option(None, help="Training env steps per member (default: the original's)."),
         out: Optional[Path] = typer.Option(None, help="Run folder (default: runs/<env>-<algo>-<srd>-s<seeds>)."),
-        set_: list[str] = typer.Option([], "--set", help="Override any preset value: key=value, e.g. low.lr=1e-3."),
+        set_: list[str] = typer.Option([], "--set", help="Override any preset value: key=value, e.g. low.lr=1e-3 or srd_rule=joint."),
         resume: Optional[Path] = typer.Option(None, help="Continue the run in this folder from its latest checkpoint."),
         quiet: bool = typer.Option(False, help="No live progress display."),
         tensorboard: bool = typer.Option(False, help="Also log metrics to RUN_DIR/tensorboard (needs tensorboard)."),
     ) -> None:
         """Train HAC or HiTS (optionally with ASRD) with the original hyperparameters."""
         if resume is not None:
+            given = [name for name, value, default in (
+                ("--env", env, "drawbridge"), ("--env-id", env_id, None), ("--algo", algo, "hits"),
+                ("--quantile", quantile, None), ("--window", window, 1000), ("--srd-multiplier", srd_multiplier, 1.0),
+                ("--goal-tolerance-scale", goal_tolerance_scale, 1.0), ("--seed", seed, 0), ("--seeds", seeds, None),
+                ("--steps", steps, None), ("--out", out, None), ("--set", set_, [])) if value != default]
+            if given:
+                fail(f"--resume: continues the run as its config.yaml says; {', '.join(given)} would change it "
+                     "(train a new run into a new --out instead)")
             if not runs.is_run_folder(resume):
                 fail(f"--resume: {resume} is not a run folder (no config.yaml)")
-            runs.check_run_folder(resume)
             cfg = read_run_config(resume)
             run_dir = resume
+            if runs.is_done(run_dir):
+                check_finished_under(run_dir, cfg)
+            runs.check_run_folder(resume)
         else:
             overrides = dict(parse_override(s) for s in set_)
             if steps is not None:
                 overrides["steps"] = steps
             q = parse_quantile(quantile)
+            member_seeds = parse_seeds(seed, seeds)
+            if window <= 0:
+                fail(f"--window: expected a positive integer, got {window}")
+            memory.check_run_fits(env_id or env, algo, overrides, len(member_seeds), window)
             members = [{"seed": s, "quantile": list(q) if isinstance(q, tuple) else q, "window": window,
                         "srd_multiplier": srd_multiplier, "goal_tolerance_scale": goal_tolerance_scale}
-                       for s in parse_seeds(seed, seeds)]
+                       for s in member_seeds]
             cfg = resolve(env_id or env, algo, overrides, members)
             srd = "fixed" if q is None else f"q{quantile}-w{window}"
             seed_tag = seeds or str(seed)
             env_tag = "".join(c if c.isalnum() or c in "._-" else "_" for c in cfg.env)
             run_dir = out or Path("runs") / f"{env_tag}-{algo}-{srd}-m{srd_multiplier:g}-s{seed_tag}"
-            check_output_folder(run_dir, "--out", runs.is_run_folder, "run folder")
+            check_output_folder(run_dir, "--out", lambda p: runs.is_run_folder(p) or runs.holds_only_lock(p), "run folder")
             if runs.is_run_folder(run_dir):
                 runs.check_run_folder(run_dir)
                 if read_run_config(run_dir) != cfg:
@@ -137,7 +155,6 @@ def register(app: typer.Typer) -> None:
         if runs.is_done(run_dir):
             console.print(f"{run_dir} is already finished (DONE); nothing to do.")
             return
-        console.print(f"run folder: {run_dir}  ({cfg.n_members} member(s), {cfg.steps:,} steps each)")
         hooks: list[Callable[[dict[str, Any]], None]] = []
         if tensorboard:
             from asrd.tensorboard import TensorBoardLogger
@@ -155,11 +172,14 @@ def register(app: typer.Typer) -> None:
             console.print(message, soft_wrap=True)
 
         configure_training_process()
-        if view is None:
-            run_training(cfg, run_dir, progress, warn=warn)
-        else:
-            with view.live:
-                run_training(cfg, run_dir, progress, warn=warn)
+        with runs.training_lock(run_dir):  # a second trainer on this folder stops here, in one line
+            trainer = open_run(cfg, run_dir, warn)  # its checkpoint must have been trained under this config
+            console.print(f"run folder: {run_dir}  ({cfg.n_members} member(s), {cfg.steps:,} steps each)")
+            if view is None:
+                trainer.run(progress)
+            else:
+                with view.live:
+                    trainer.run(progress)
         summary = runs.read_summary(run_dir)
         console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
         stopped = [s["message"] for s in summary.get("member_status", []) if s["status"] == "stopped"]
@@ -178,8 +198,12 @@ def register(app: typer.Typer) -> None:
 
         if not runs.is_run_folder(run_dir):
             fail(f"run_dir: {run_dir} is not a run folder (no config.yaml)")
+        if episodes < 1:
+            fail(f"--episodes: expected a positive number of episodes per member, got {episodes}")
         if gif is not None:
             check_output_file(gif, "--gif")
+            if gif.suffix.lower() != ".gif":
+                fail(f"--gif: expected a file name ending in .gif (only GIFs are written), got {gif}")
         runs.check_run_folder(run_dir)
         configure_training_process()  # evaluation batches its members as training does: one thread
         trainer = load_trainer(run_dir)
@@ -216,6 +240,8 @@ def register(app: typer.Typer) -> None:
         """Per member: mean eval and train success over a window of env steps (default: the paper's last 10%)."""
         if out is not None:
             check_output_file(out, "--out")
+        if from_step is not None and to_step is not None and from_step > to_step:
+            fail(f"--from-step: expected at most --to-step ({to_step:,}), got {from_step:,}: the window would be empty")
         if phases is not None and (from_step is not None or to_step is not None):
             fail("--phases: the phases span the whole run; leave out --from-step and --to-step")
         if by_method and (phases is not None or from_step is not None or to_step is not None):
@@ -251,8 +277,7 @@ def register(app: typer.Typer) -> None:
 
 def _echo_and_write(text: str, out: Path | None) -> None:
     typer.echo(text)
-    if out is not None:
-        out.parent.mkdir(parents=True, exist_ok=True)
+    if out is not None:  # atomic_write_text makes the folder; a failure is one line naming the file
         runs.atomic_write_text(out, text)
 
 

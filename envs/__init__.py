@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import gymnasium
 
+from asrd.validation import suggest
 from envs import external
 from envs.external import EnvSettings, GoalEnvInfo
 from envs.hierarchy import HierarchyView
@@ -48,7 +49,14 @@ def entry(name: str) -> EnvEntry:
     for item in ENV_TABLE.values():
         if key in (item.name, item.gym_id.lower().replace("-", "").replace("_", "")):
             return item
-    raise UnknownEnvError(f"env: unknown env '{name}'; expected one of {', '.join(ENV_TABLE)}")
+    raise UnknownEnvError(f"env: unknown env '{name}'; expected one of {', '.join(ENV_TABLE)}"
+                          f"{suggest(name, list(ENV_TABLE), fold_case=True)}")
+
+
+def suggest_env(name: str) -> str:
+    """`` (did you mean 'x'?)`` for the built-in env or registered gymnasium id closest to a mistyped
+    ``name`` (case aside), else the empty string."""
+    return suggest(name, [*ENV_TABLE, *gymnasium.registry], fold_case=True)
 
 
 def is_builtin(name: str) -> bool:

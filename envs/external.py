@@ -140,11 +140,11 @@ def _registered_id(env_id: str) -> str:
         except ImportError:
             missing.append(plugin)
     if env_id not in gymnasium.registry:
-        from envs import ENV_TABLE
+        from envs import ENV_TABLE, suggest_env
 
         hint = "; Gymnasium-Robotics ids need pip install 'asrd[robotics]'" if missing and not sep else ""
         raise GoalEnvError(f"env: unknown env '{env_id}': not a built-in env ({', '.join(ENV_TABLE)}), "
-                           f"a registered gymnasium id or module:Class{hint}")
+                           f"a registered gymnasium id or module:Class{suggest_env(env_id)}{hint}")
     return env_id
 
 

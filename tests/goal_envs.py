@@ -48,3 +48,22 @@ class UnboundedGoalEnv(PointGoalEnv):
 
 
 gymnasium.register("PointGoal-v0", entry_point="goal_envs:PointGoalEnv", max_episode_steps=20)
+
+
+class NonFiniteGoalEnv(PointGoalEnv):
+    """``PointGoalEnv`` that returns NaN in one part of its step (``observation``, ``achieved_goal``,
+    ``desired_goal`` or ``reward``) once it has taken ``nan_after`` steps over its lifetime."""
+
+    def __init__(self, render_mode: str | None = None, nan_after: int = 60, part: str = "observation") -> None:
+        super().__init__(render_mode)
+        self.nan_after, self.part, self.steps_taken = nan_after, part, 0
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = super().step(action)
+        self.steps_taken += 1
+        if self.steps_taken >= self.nan_after:
+            if self.part == "reward":
+                reward = float("nan")
+            else:
+                obs[self.part] = np.full_like(obs[self.part], np.nan)
+        return obs, reward, terminated, truncated, info

@@ -50,6 +50,21 @@ def test_coverage_finds_every_committed_run_and_names_the_missing(results_dir: P
     assert part.missing_agent_env_steps == 500 * len(lost)
 
 
+def test_coverage_counts_the_runs_whose_member_stopped_apart(results_dir: Path) -> None:
+    """A finished run whose member stopped before its budget (its summary says so) is done but not
+    complete: ``stopped`` names it, and only it."""
+    plan = smoke_plan()
+    sources = committed.committed_sweeps(results_dir)
+    assert committed.coverage(plan, sources).stopped == ()
+    loc = store.scan(sources[0])[plan.runs[0].run_id]
+    path = loc.proc.path / "summary.json"
+    summary = json.loads(path.read_text())
+    summary["member_status"][loc.index] = {"status": "stopped", "message": "member 0 (seed 0): non-finite low-level loss"}
+    path.write_text(json.dumps(summary))
+    cov = committed.coverage(plan, sources)
+    assert [r.run_id for r in cov.stopped] == [plan.runs[0].run_id] and len(cov.done) == 64
+
+
 def test_archive_copies_only_the_processes_of_the_plan(tmp_path: Path) -> None:
     plan = smoke_plan()
     drawbridge_hac = grid.Plan(plan.spec, plan.budget, tuple(r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"), ())

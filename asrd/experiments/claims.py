@@ -25,6 +25,7 @@ import yaml
 from scipy import stats
 
 from asrd import runs as asrd_runs
+from asrd import yamlio
 from asrd.experiments import grid
 from asrd.experiments.aggregate import MemberRef, plan_members
 from asrd.experiments.plots import phase_of, subgoal_distances
@@ -114,9 +115,9 @@ def load_claims(path: Path) -> Claims:
     path = Path(path)
     try:
         text = path.read_text()
-        data = yaml.safe_load(text)
+        data = yamlio.load(text)
     except (OSError, yaml.YAMLError) as err:
-        raise ClaimsError(path, "file", "a readable YAML file", type(err).__name__) from None
+        raise ClaimsError(path, "file", "a readable YAML file", getattr(err, "problem", None) or type(err).__name__) from None
     if not isinstance(data, dict):
         raise ClaimsError(path, "file", "a mapping", type(data).__name__)
     hypotheses = data.get("hypotheses") or {}

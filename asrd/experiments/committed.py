@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
+from asrd import runs
 from asrd.experiments import grid, store
 from asrd.experiments.spec import Spec
 
@@ -33,6 +34,9 @@ class Coverage:
     plan: grid.Plan
     done: tuple[grid.Run, ...]
     missing: tuple[grid.Run, ...]
+    # finished runs whose member stopped before its budget (a non-finite loss, say): their cells are
+    # not complete until they are trained again (paper/campaign.sh does not reuse their processes)
+    stopped: tuple[grid.Run, ...] = ()
 
     @property
     def missing_processes(self) -> list[grid.Process]:
@@ -53,7 +57,16 @@ def coverage(plan: grid.Plan, sweep_dirs: Sequence[Path]) -> Coverage:
     index = store.scan_all(sweep_dirs)
     done = tuple(r for r in plan.runs if r.run_id in index and index[r.run_id].proc.finished)
     ids = {r.run_id for r in done}
-    return Coverage(plan, done, tuple(r for r in plan.runs if r.run_id not in ids))
+    statuses: dict[Path, list] = {}
+    stopped = []
+    for r in done:
+        loc = index[r.run_id]
+        if loc.proc.path not in statuses:
+            statuses[loc.proc.path] = runs.read_summary(loc.proc.path).get("member_status", [])
+        member_status = statuses[loc.proc.path]
+        if loc.index < len(member_status) and member_status[loc.index].get("status") == "stopped":
+            stopped.append(r)
+    return Coverage(plan, done, tuple(r for r in plan.runs if r.run_id not in ids), tuple(stopped))
 
 
 def most_complete_budget(spec: Spec, sweep_dirs: Sequence[Path]) -> str | None:

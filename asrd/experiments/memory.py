@@ -38,6 +38,7 @@ import dataclasses
 import functools
 import json
 import math
+import os
 import re
 from dataclasses import dataclass
 from typing import Any
@@ -97,8 +98,8 @@ def field_bytes(cfg: asrd_config.RunConfig) -> dict[str, list[int]]:
     transitions (the layouts the trainer builds)."""
     key = (cfg.env, cfg.algo)
     if key not in _LAYOUTS:
-        view = envs.hierarchy_view(cfg.env)
-        probe = envs.env_class(cfg.env)()
+        view = envs.hierarchy_view(cfg.env, cfg.env_settings)
+        probe = envs.env_class(cfg.env, cfg.env_settings)()
         levels = two_levels(cfg, view, probe)
         probe.close()
         low = LowLevelReplay(1, len(view.low_obs_indices), levels.subgoal_dim, levels.low_act_dim,
@@ -144,6 +145,35 @@ def of_process(env: str, algo: str, overrides: dict[str, Any], members: int) -> 
     change the replay)."""
     one = _one_member(env, algo, json.dumps(overrides, sort_keys=True))
     return dataclasses.replace(one, members=members)
+
+
+def available_bytes() -> int:
+    """Memory available to a new process now: ``MemAvailable`` of /proc/meminfo, else the physical memory."""
+    try:
+        for line in open("/proc/meminfo"):
+            if line.startswith("MemAvailable:"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def check_run_fits(env: str, algo: str, overrides: dict[str, Any], members: int, window: int) -> None:
+    """``MemoryLimitError`` where a run of ``members`` members would need more than the memory available
+    now at its peak: the replay estimate above, plus each member's ASRD window (``window`` samples of one
+    float64 per ε, allocated when the run starts). Checked before anything is allocated or written."""
+    one = of_process(env, algo, overrides, 1)
+    probe = asrd_config.resolve(env, algo, overrides, [{"seed": 0}])
+    n_eps = envs.hierarchy_view(probe.env, probe.env_settings).subgoal_dim  # the box criterion's count, the most
+    windows = members * window * n_eps * 8
+    need = dataclasses.replace(one, members=members).peak_bytes + windows
+    free = available_bytes()
+    if need > free:
+        parts = f"{members} member(s) × {format_size(one.member_bytes)}"
+        if windows > 64 * MB:
+            parts += f", ASRD windows {format_size(windows)}"
+        raise MemoryLimitError(f"--seeds/--window/--steps: the run needs about {format_size(need)} at its peak "
+                               f"({parts}), and {format_size(free)} is available")
 
 
 def members_that_fit(one: ProcessMemory, limit_bytes: int) -> int:

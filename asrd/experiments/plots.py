@@ -1,6 +1,7 @@
 """Figures: learning curves (Figure 4 style, with the paper's final success where it is reported),
 learner diagnostics (α, Q, TD error and entropy per level), subgoal-distance histograms (Figure 5
-style, with a table of their statistics) and a plot of a table's cells. Each figure is saved as PNG and PDF; every title states the budget and the number of
+style, with a table of their statistics) and a plot of a table's cells. Each figure is saved as PNG and PDF, each
+written atomically (a failed write leaves the file as it was); every title states the budget and the number of
 seeds.
 """
 
@@ -28,7 +29,7 @@ from asrd.experiments.budgets import AXES  # noqa: E402
 from asrd.experiments.references import CellValues  # noqa: E402
 from asrd.experiments.spec import Reported  # noqa: E402
 from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
-from asrd.runs import FINAL_FRACTION, atomic_write_text  # noqa: E402
+from asrd.runs import FINAL_FRACTION, atomic_write, atomic_write_text  # noqa: E402
 
 CURVE_POINTS = 60
 X_AXES = {"env_steps": "training env steps (per agent)", "wall_time_s": "wall-clock seconds of training"}
@@ -93,11 +94,15 @@ def _group(refs: Sequence[MemberRef], axes: Sequence[str]) -> dict[tuple[Any, ..
 
 
 def _save(fig: plt.Figure, out_base: Path) -> list[Path]:
-    out_base.parent.mkdir(parents=True, exist_ok=True)
+    """``fig`` as ``out_base``.png and .pdf, each written atomically (``atomic_write``): a write that fails
+    (disk full, no permission) leaves the file as it was and raises ``RunFolderError`` naming it."""
     paths = [out_base.with_suffix(".png"), out_base.with_suffix(".pdf")]
-    for p in paths:  # no creation date in the PDF: the same runs render to the same bytes
-        fig.savefig(p, dpi=130, bbox_inches="tight", metadata={"CreationDate": None} if p.suffix == ".pdf" else None)
-    plt.close(fig)
+    try:
+        for p in paths:  # no creation date in the PDF: the same runs render to the same bytes
+            atomic_write(p, lambda f, p=p: fig.savefig(f, format=p.suffix[1:], dpi=130, bbox_inches="tight",
+                                                       metadata={"CreationDate": None} if p.suffix == ".pdf" else None))
+    finally:
+        plt.close(fig)
     return paths
 
 
@@ -363,8 +368,7 @@ def _write_stats(rows: Sequence[StatsRow], axes: Sequence[str], out_base: Path, 
         lines.append("| " + " | ".join([show(a, v) for a, v in zip(panel_axes, values)] + [variant, phase, str(st.n)]
                                        + numbers) + " |")
         w.writerow(list(values) + [variant, phase, st.n, st.mean, st.std, st.p90])
-    md_path.parent.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(md_path, "\n".join(lines) + "\n")
+    atomic_write_text(md_path, "\n".join(lines) + "\n")  # it makes the folder
     atomic_write_text(csv_path, buf.getvalue())
     return [md_path, csv_path]
 

@@ -40,6 +40,7 @@ import yaml
 
 import envs
 from asrd import config as asrd_config
+from asrd import yamlio
 from asrd.experiments import budgets as budgets_mod
 from asrd.experiments.budgets import AXES, Budget, BudgetError
 from asrd.validation import is_int, is_num, suggest
@@ -203,7 +204,7 @@ def _load_yaml(path: Path) -> Any:
     if not path.exists():
         raise SpecError(path, "file", "an existing spec file", "<missing>")
     try:
-        return yaml.safe_load(path.read_text())
+        return yamlio.load(path.read_text())
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else "yaml"

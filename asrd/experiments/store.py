@@ -56,7 +56,9 @@ def locked(path: Path) -> Iterator[None]:
 
 
 def is_sweep_folder(path: Path) -> bool:
-    return any((Path(path) / name).exists() for name in SWEEP_FILES)
+    """A folder with a sweep's files; a run folder (its ``config.yaml``) is none, though it has a ``.lock``
+    while ``asrd train`` trains it."""
+    return not asrd_runs.is_run_folder(path) and any((Path(path) / name).exists() for name in SWEEP_FILES)
 
 
 @dataclass(frozen=True)
