@@ -20,6 +20,8 @@
 # about 2,100 agent-env-steps/s, at K = 25 about 1,450. `asrd reproduce ARTEFACT --budget B` prints
 # each item's remaining cost from these measurements where they exist.
 #
+# bash reads a script as it runs it: edit this file only while no campaign.sh runs (to change a
+# running campaign, stop the driver but not its sweep, and start the edited script once that sweep ends).
 # JOBS (default 2) is the processes each item runs side by side: JOBS=1 leaves the other core to
 # paper/platforms.sh, the Platforms campaign (5 M-step runs, about 12 h of one core per 5-6-member
 # process, trained in pieces: each run checkpoints every 10 minutes of wall time).
@@ -28,7 +30,7 @@ cd "$(dirname "$0")/.."
 sweep_dir=${1:?usage: paper/campaign.sh SWEEP_DIR}
 asrd=${ASRD:-asrd}
 source paper/committed.sh
-for committed in "${RESULTS:-results}"/{table1,table2,figure4,figure5}/*/sweep; do
+for committed in "${RESULTS:-results}"/{table1,table2,figure4,figure5,asrd_gap}/*/sweep; do
     seed_sweep "$committed" "$sweep_dir"
 done
 
@@ -49,7 +51,12 @@ item table1 drawbridge-hits-m1           # 5. Table 1, Drawbridge HiTS, multipli
 item table2 hits                         # 6. Table 2, HiTS windows 50 / 500 on Drawbridge, Pendulum, UR5Reacher
 item table2 hac-pendulum-ur5reacher      # 7. Table 2, HAC windows 50 / 500 on Pendulum and UR5Reacher
 item table1 ur5reacher-m1-all            # 8. Table 1, UR5Reacher, multiplier 1, every SRD variant
-item table1 multipliers-drawbridge-hits  # 9. the multiplier columns beyond Drawbridge HAC
+# issue 33: three readings of the paper that could explain why ASRD's gain does not reproduce here
+# (criteria fixed before the runs: paper/asrd_gap_criteria.yaml)
+item asrd_gap q-order                    # 9. UR5Reacher HAC ASRD q = 0.25, 0.5 at goal tolerance x 0.1, x 0.25
+item asrd_gap joint                      # 10. srd_rule joint on UR5Reacher HAC x 0.1 and Drawbridge HAC m 1
+item asrd_gap deterministic-tests        # 11. deterministic subgoal tests on the same two cells
+item table1 multipliers-drawbridge-hits  # 12. the multiplier columns beyond Drawbridge HAC
 item table1 multipliers-pendulum-hits
 item table1 multipliers-pendulum-hac
 item table1 multipliers-ur5reacher-hits
