@@ -100,11 +100,10 @@ budgets:
     restrict: {env: [pendulum], algo: [hac], srd_multiplier: [1]}
     members_per_process: 5
   drawbridge-hits-m1:
-    description: "paper steps; Drawbridge HiTS, SRD multiplier 1 only, first 3 seeds"
+    description: "paper steps; Drawbridge HiTS, SRD multiplier 1 only, 5 seeds"
     steps_scale: 1.0
-    seeds: 3
     restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [1]}
-    members_per_process: 3
+    members_per_process: 5
   platforms-m1:
     description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.5, first 3 seeds"
     steps_scale: 1.0
@@ -115,4 +114,45 @@ budgets:
     description: "paper steps; UR5Reacher HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.1 (Figure 4's tolerance x 1 runs), 5 seeds"
     steps_scale: 1.0
     restrict: {env: [ur5reacher], srd_multiplier: [1], quantile: [null, 0.1]}
+    members_per_process: 5
+  # Issue 32 (the rest of the paper two cores afford), items 5 and 6, at the paper's step counts. A run's id
+  # does not depend on its budget: the runs another budget already trained are found, not trained again.
+  ur5reacher-m1-all:
+    description: "paper steps; UR5Reacher HAC and HiTS, SRD multiplier 1, every SRD variant, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [ur5reacher], srd_multiplier: [1]}
+    members_per_process: 5
+  # The multiplier columns (0.25, 0.5, 2, 4) beyond Drawbridge HAC: fixed SRD and the quantile of
+  # each block's Table 2 row (paper/table2.yaml), the paper's robustness claims for the other blocks.
+  multipliers-drawbridge-hits:
+    description: "paper steps; Drawbridge HiTS, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.1, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [0.25, 0.5, 2, 4], quantile: [null, 0.1]}
+    members_per_process: 5
+  multipliers-pendulum-hac:
+    description: "paper steps; Pendulum HAC, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.25, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [pendulum], algo: [hac], srd_multiplier: [0.25, 0.5, 2, 4], quantile: [null, 0.25]}
+    members_per_process: 5
+  multipliers-pendulum-hits:
+    description: "paper steps; Pendulum HiTS, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.1, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [pendulum], algo: [hits], srd_multiplier: [0.25, 0.5, 2, 4], quantile: [null, 0.1]}
+    members_per_process: 5
+  multipliers-ur5reacher-hac:
+    description: "paper steps; UR5Reacher HAC, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.5, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [ur5reacher], algo: [hac], srd_multiplier: [0.25, 0.5, 2, 4], quantile: [null, 0.5]}
+    members_per_process: 5
+  multipliers-ur5reacher-hits:
+    description: "paper steps; UR5Reacher HiTS, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.1, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [ur5reacher], algo: [hits], srd_multiplier: [0.25, 0.5, 2, 4], quantile: [null, 0.1]}
+    members_per_process: 5
+  # Issue 30, item 4: Table 1's Platforms cells at multiplier 1, every SRD variant, 5 seeds (the
+  # fixed SRD and q = 0.5 runs are Figure 5's, same ids).
+  platforms-m1-all:
+    description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, every SRD variant, 5 seeds"
+    steps_scale: 1.0
+    restrict: {env: [platforms], srd_multiplier: [1]}
     members_per_process: 5
