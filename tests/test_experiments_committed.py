@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from asrd import runs
 from asrd.experiments import committed, cost, grid, report, reproduce, store
 from asrd.experiments.spec import load_spec
 from asrd_cli.main import app
@@ -174,20 +175,40 @@ def test_the_committed_report_is_rebuilt_from_the_committed_results(monkeypatch:
     assert folders and all((ROOT / f).is_dir() for f in folders), [f for f in folders if not (ROOT / f).is_dir()]
 
 
-def test_a_member_stopped_before_its_last_tenth_is_left_out_of_its_cell() -> None:
-    """Pendulum HiTS at m 1: seeds 1 and 2 of the fixed-SRD process stopped (non-finite low-level
-    networks) at 146 k and 255 k of 300 k steps, seed 4 at 275 k, inside its last 10 %."""
+def test_a_member_stopped_before_its_last_tenth_is_left_out_of_its_cell(tmp_path: Path) -> None:
+    """Pendulum HiTS at m 1, fixed SRD, as first trained: seeds 1 and 2 stopped (non-finite low-level
+    networks) at 146 k and 255 k of 300 k steps, seed 4 at 275 k, inside its last 10 %. The committed
+    process was trained again since (the σ fix); its stops are restored here as the first run had
+    them: each stopped member's evaluation rows after its stop removed, its status set to stopped."""
     from asrd.experiments import aggregate
 
     spec = load_spec(ROOT / "paper" / "table1.yaml")
     plan = grid.expand(spec, spec.budget("pendulum-m1"))
-    sweep = ROOT / "results" / "table1" / "pendulum-m1" / "sweep"
-    summary = json.loads((sweep / "procs" / "pendulum-hits-834fc7e406" / "summary.json").read_text())
-    assert [s["status"] for s in summary["member_status"]] == ["finished", "stopped", "stopped", "finished", "stopped"]
+    sweep = tmp_path / "sweep"
+    shutil.copytree(ROOT / "results" / "table1" / "pendulum-m1" / "sweep", sweep)
+    proc = sweep / "procs" / "pendulum-hits-834fc7e406"
+    stops = {1: 145_549, 2: 254_839, 4: 275_323}  # env steps of the first run's stops
+    summary = json.loads((proc / "summary.json").read_text())
+    for member, step in stops.items():
+        summary["member_status"][member] = {"status": "stopped", "message": f"member {member}: non-finite low-level loss"}
+        summary["final_success"][member] = None
+        summary["env_steps"][member] = step
+    (proc / "summary.json").write_text(json.dumps(summary))
+    lines = (proc / "metrics.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    member_col, steps_col = header.index("member"), header.index("env_steps")
+
+    def kept(line: str) -> bool:
+        fields = line.split(",")
+        member = int(fields[member_col])
+        return member not in stops or float(fields[steps_col]) <= stops[member]
+
+    (proc / "metrics.csv").write_text("\n".join([lines[0], *filter(kept, lines[1:])]) + "\n")
     fixed = next(r for r in aggregate.aggregate(plan, [sweep])
                  if r.cell["algo"] == "hits" and r.cell["quantile"] is None)
     assert fixed.stats.seeds == (0, 3, 4) and fixed.missing_seeds == (1, 2)
     assert [int(m.member["seed"]) for m in fixed.members] == [0, 3, 4]
     # every member it reads has evaluations in its last 10 %, so no count of the metric section is empty
     assert all(report.window_counts(m)[0] > 0 for m in fixed.members)
-    assert fixed.stats.mean == pytest.approx(100 * sum(summary["final_success"][i] for i in (0, 3, 4)) / 3)
+    rows = runs.read_metrics(proc)  # seed 4's final success is that of its last 10 % up to its stop
+    assert fixed.stats.mean == pytest.approx(100 * sum(runs.final_success(rows, i, 300_000) for i in (0, 3, 4)) / 3)

@@ -15,7 +15,7 @@ import pytest
 
 from asrd import config
 from asrd.experiments import grid
-from asrd.experiments.spec import load_spec
+from asrd.experiments.spec import SpecError, load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 MANIFESTS = sorted(ROOT.glob("results/*/*/sweep/procs/*/process.json"))
@@ -31,6 +31,16 @@ def planned() -> dict[str, grid.Run]:
         for name in info["budgets"]:
             if name in spec.budget_names:
                 out.update({r.run_id: r for r in grid.expand(spec, spec.budget(name)).runs})
+    # a campaign's progress snapshot (results/progress) holds processes of several specs in one folder:
+    # each process names its budget, and every paper spec that has a budget of that name plans it
+    budgets = {json.loads(m.read_text()).get("budget") for m in MANIFESTS}
+    for spec_file in sorted((ROOT / "paper").glob("*.yaml")):
+        try:
+            spec = load_spec(spec_file)
+        except SpecError:  # claims and criteria files sit beside the specs
+            continue
+        for name in sorted(budgets & set(spec.budget_names)):
+            out.update({r.run_id: r for r in grid.expand(spec, spec.budget(name)).runs})
     # the final-ε controls of `asrd ablate`: derived from the committed ASRD runs they control
     from asrd.experiments import ablate, committed, other_envs
     from asrd.experiments.aggregate import discover
