@@ -193,8 +193,7 @@ def _closest_key(data: dict[str, Any], parts: list[str]) -> str:
         node = node.get(part, {}) if isinstance(node, dict) else {}
     known = set(node) if isinstance(node, dict) else set()
     if len(parts) == 1:
-        known |= {k for k in _OPTIONAL_KEYS if k in {f.name for f in dataclasses.fields(RunConfig)}}
-        known -= set(CHOOSING_KEYS)
+        known = (known | {f.name for f in dataclasses.fields(RunConfig)}) - set(CHOOSING_KEYS)
     elif parts[0] in ("low", "top"):
         known |= {f.name for f in dataclasses.fields(LevelConfig)}
     hint = suggest(parts[-1], sorted(str(k) for k in known))

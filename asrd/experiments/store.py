@@ -39,7 +39,7 @@ from asrd.runs import RunFolderError, shown
 MANIFEST = "process.json"
 FAILED = "FAILED"
 LOG = "train.log"
-LOCK = ".lock"
+LOCK = asrd_runs.RUN_LOCK  # one name for the lock of a sweep folder, a process folder and a run folder
 SWEEP_FILES = ("spec.yaml", "sweep.json", "procs", LOCK)
 
 
