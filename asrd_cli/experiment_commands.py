@@ -297,7 +297,7 @@ def register(app: typer.Typer) -> None:
 
         check_output_file(out, "--out")
         path = claims_file or reproduce_mod.paper_dir() / "claims.yaml"
-        text = report.build_report(path, reproduce_mod.paper_dir(), results_dir)
+        text = report.build_report(path, reproduce_mod.paper_dir(), results_dir, out_dir=out.parent, figures=True)
         out.write_text(text)
         out_console.print(f"wrote {out}")
 

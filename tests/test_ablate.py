@@ -108,8 +108,11 @@ def test_ablate_trains_the_controls_and_writes_the_table(source: Path, tmp_path:
                                 expected_seeds=(1,), reported=None, members=tuple(refs))
     spec = load_spec(Path(__file__).resolve().parents[1] / "paper" / "table1.yaml")
     block = report.TableBlock("table1", "smoke", grid.expand(spec, spec.budget("smoke")), [cell])
-    assert report.final_eps_section([block], [out / ablate.SWEEP], 0.05)[-2].startswith("| not run")  # 1500 steps
-    lines = report.final_eps_section([block], [same_length / ablate.SWEEP], 0.05)
+    def section(sources: list[Path]) -> list[str]:
+        return report.final_eps_section(report.final_eps_rows([block], sources, 0.05), 0.05)
+
+    assert section([out / ablate.SWEEP])[-2].startswith("| not run")  # 1500 steps
+    lines = section([same_length / ablate.SWEEP])
     rows = [ln for ln in lines if ln.startswith("| Drawbridge HAC q = 0.3")]
     assert len(rows) == 1, lines
     cells = [c.strip() for c in rows[0].strip("|").split("|")]
@@ -121,7 +124,7 @@ def test_ablate_trains_the_controls_and_writes_the_table(source: Path, tmp_path:
     assert cells[5] == f"{p:.3f}"
     # one seed each: p is 0.5 at best, so a higher ASRD mean is "not shown", an equal or lower one "no"
     assert cells[6] == ("**not shown**" if asrd_pct > control_pct else "**no**")
-    assert report.final_eps_section([block], [], 0.05)[-2].startswith("| not run")
+    assert section([])[-2].startswith("| not run")
 
 
 def test_ablate_refuses_an_unknown_folder_and_a_fixed_srd_run(tmp_path: Path) -> None:

@@ -1,5 +1,6 @@
 """Committed results: finding runs across archived sweep folders, cost estimates, and the
-``asrd reproduce`` plan that trains nothing without consent."""
+``asrd reproduce`` plan that trains nothing without consent, and reproducing a committed budget, which
+rewrites none of its files."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import json
 import re
 import shutil
 from pathlib import Path
+from typing import Any
 
 import pytest
 from typer.testing import CliRunner
@@ -173,6 +175,52 @@ def test_the_committed_report_is_rebuilt_from_the_committed_results(monkeypatch:
     assert built == (ROOT / "results" / "REPORT.md").read_text(), "REPORT.md is stale: run `asrd report`"
     folders = re.findall(r"Tables and figures: `([^`]+)/`", built)
     assert folders and all((ROOT / f).is_dir() for f in folders), [f for f in folders if not (ROOT / f).is_dir()]
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", built)
+    assert len(images) == 3 and all((ROOT / "results" / i).is_file() for i in images), images
+
+
+def test_the_committed_heat_map_is_redrawn_byte_for_byte(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """REPORT.md's Table 1 heat map is what ``asrd report`` draws from the committed runs."""
+    from asrd.experiments import aggregate, claims, first_screen, heatmap
+
+    monkeypatch.chdir(ROOT)
+    spec = load_spec(ROOT / "paper" / "table1.yaml")
+    results = aggregate.aggregate(grid.expand(spec, spec.budget("paper")), committed.committed_sweeps(Path("results")))
+    slack = claims.load_claims(ROOT / "paper" / "claims.yaml").cell_slack
+    drawn = heatmap.write_table1_minus_paper(results, spec, tmp_path / "heat.png", slack)
+    assert drawn.read_bytes() == (ROOT / "results" / first_screen.HEATMAP).read_bytes(), "run `asrd report`"
+
+
+# rendered in every test run (2-10 s each); the other committed budgets (10-15 s each, about a minute
+# together) are marked slow
+QUICK_BUDGETS = {("figure4", "paper"), ("figure4", "short"), ("table1", "drawbridge-hac"), ("table2", "drawbridge-hac"),
+                 ("figure5", "smoke")}
+
+
+def committed_budgets() -> list[Any]:
+    """(artefact, budget) of every folder ``asrd reproduce`` rendered into the committed results, as test parameters."""
+    return [pytest.param(artefact, folder.name, id=f"{artefact}-{folder.name}",
+                         marks=() if (artefact, folder.name) in QUICK_BUDGETS else pytest.mark.slow)
+            for artefact in reproduce.ARTEFACTS
+            for folder in sorted((ROOT / "results" / artefact).glob("*/")) if (folder / "budget.txt").exists()]
+
+
+@pytest.mark.parametrize("artefact, budget", committed_budgets())
+def test_reproducing_a_committed_budget_rewrites_none_of_its_files(artefact: str, budget: str, tmp_path: Path,
+                                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    """``asrd reproduce <artefact> --budget <budget>`` from the committed results writes the bytes
+    committed in ``results/<artefact>/<budget>/`` (rendered here beside them, to leave them as they
+    are): no dates in the figures, the same sweep folders in ``budget.txt``, every file rewritten."""
+    monkeypatch.chdir(ROOT)  # the committed folders are named as the command names them, from the root
+    spec = reproduce.load_artefact(artefact)
+    plan = grid.expand(spec, spec.budget(budget))
+    committed_dir = Path("results") / artefact / budget
+    rendered = reproduce.render_artefact(plan, reproduce.result_sources(Path("results"), None), Path("results"),
+                                         out_dir=tmp_path / budget)
+    changed = [f.name for f in rendered.files if f.read_bytes() != (committed_dir / f.name).read_bytes()]
+    assert not changed, f"{changed} are stale: run `asrd reproduce {artefact} --budget {budget}`"
+    stale = {f.name for f in committed_dir.iterdir()} - {f.name for f in rendered.files} - {"sweep"}
+    assert not stale, f"{committed_dir} holds files reproduce no longer writes: {sorted(stale)}"
 
 
 def test_a_member_stopped_before_its_last_tenth_is_left_out_of_its_cell(tmp_path: Path) -> None:

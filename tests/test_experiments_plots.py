@@ -112,6 +112,21 @@ def test_curves_draw_the_paper_value_only_where_it_is_reported(synthetic: tuple[
     plt.close(wall)
 
 
+def test_each_panel_s_legend_lies_below_it_and_covers_no_curve(synthetic: tuple[grid.Plan, Path]) -> None:  # noqa: F811
+    plan, sweep = synthetic
+    refs = list(aggregate.plan_members(plan, sweep).values())
+    fig = plots.curves_figure(refs, references=references.reported_cells(plan.spec), panels=["quantile"])
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    panels = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(panels) == 2
+    for ax in panels:
+        legend, box = ax.get_legend().get_window_extent(renderer), ax.get_window_extent(renderer)
+        below = min(a.get_window_extent(renderer).y0 for a in (ax.xaxis.label, *ax.get_xticklabels()))
+        assert legend.y1 < min(box.y0, below) and legend.x0 >= 0 and legend.y0 >= 0  # inside the figure
+    plt.close(fig)
+
+
 def test_env_step_ticks_read_in_thousands_and_millions() -> None:
     assert [plots.step_label(v) for v in (0, 500, 25_000, 200_000, 1_000_000, 1_500_000)] == \
         ["0", "500", "25k", "200k", "1M", "1.5M"]

@@ -6,10 +6,18 @@ an artefact's plan (or the seed-matched difference of two cells), on a per-seed 
 - ``final_success``: mean evaluation success over the last 10 % of training steps (percent);
 - ``final_train_success``: mean training-episode success over the same window (percent);
 - ``subgoal_distance_mean`` / ``_std`` / ``_p90``: statistics of the l2 distance between the
-  achieved state and the subgoal at the end of every high-level action in one training phase.
+  achieved state and the subgoal at the end of every high-level action in one training phase;
+- ``steps_to_final``: env steps until the member's evaluation success, over a window of
+  ``CONVERGED_WINDOW`` evaluations, first reaches ``CONVERGED_SHARE`` of its final success.
+
+A side's per-seed values are one cell's, or combine several cells seed by seed: ``difference``
+(a − b), ``range`` (largest − smallest) or ``mean_of``. Each claim names its source: a quoted
+sentence of the paper (a *paper claim*, what hypothesis verdicts rest on) or a table whose cells
+it compares (a *cell comparison*, shown beside them).
 
 The test is a one-sided exact permutation test over seeds of the difference of means
-(``scipy.stats.permutation_test``); the verdict rules are stated in the claims file itself.
+(``scipy.stats.permutation_test``), with a percentile-bootstrap CI of the difference beside it;
+the verdict rules are stated in the claims file itself.
 """
 
 from __future__ import annotations
@@ -27,14 +35,20 @@ from scipy import stats
 from asrd import runs as asrd_runs
 from asrd import yamlio
 from asrd.experiments import grid
-from asrd.experiments.aggregate import MemberRef, plan_members
+from asrd.experiments.aggregate import BOOTSTRAP_SEED, CONFIDENCE, N_RESAMPLES, MemberRef, plan_members
 from asrd.experiments.plots import phase_of, subgoal_distances
 from asrd.experiments.spec import SpecError, cell_key
 
 METRICS = ("final_success", "final_train_success", "subgoal_distance_mean", "subgoal_distance_std",
-           "subgoal_distance_p90")
+           "subgoal_distance_p90", "steps_to_final")
+PERCENT_METRICS = ("final_success", "final_train_success")
 PHASES = 3
-VERDICTS = ("reproduced", "partly", "not reproduced", "not run")
+VERDICTS = ("reproduced", "partly", "negligible", "not reproduced", "not run")
+SIDE_KINDS = ("difference", "range", "mean_of")  # besides a single cell
+SOURCE_KINDS = ("quote", "table")
+CONVERGED_WINDOW = 5       # evaluations averaged by steps_to_final
+CONVERGED_SHARE = 0.9      # of the member's final success
+NOT_CONVERGED_BELOW = 10.0  # final success (%) under which a member counts as never converging
 
 
 class ClaimsError(SpecError):
@@ -43,13 +57,26 @@ class ClaimsError(SpecError):
 
 @dataclass(frozen=True)
 class Side:
-    """One side of a comparison: a cell, or the seed-matched difference of two cells (a − b)."""
+    """One side of a comparison: a cell, or several cells combined seed by seed.
+
+    ``kind`` is ``cell`` (one cell), ``difference`` (a − b), ``range`` (largest − smallest) or
+    ``mean_of``; left empty it is ``cell`` for one cell and ``difference`` for two.
+    """
 
     cells: tuple[dict[str, Any], ...]
+    kind: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.kind:
+            object.__setattr__(self, "kind", "cell" if len(self.cells) == 1 else "difference")
 
     @property
     def is_difference(self) -> bool:
-        return len(self.cells) == 2
+        return self.kind == "difference"
+
+    def with_axes(self, overrides: dict[str, Any]) -> "Side":
+        """The same side with ``overrides`` applied to each of its cells (one part of an ``each`` claim)."""
+        return Side(tuple({**c, **overrides} for c in self.cells), self.kind)
 
 
 @dataclass(frozen=True)
@@ -65,6 +92,13 @@ class Claim:
     smaller: Side | None = None
     at_least: float | None = None
     at_least_cells: tuple[dict[str, Any], ...] = ()
+    source_kind: str = "quote"  # quote: a sentence of the paper (a paper claim); table: a cell comparison
+    source: str = ""
+    each: tuple[dict[str, Any], ...] = ()
+
+    @property
+    def is_paper_claim(self) -> bool:
+        return self.source_kind == "quote"
 
 
 @dataclass(frozen=True)
@@ -92,6 +126,14 @@ class Claims:
     items: tuple[Item, ...]
     tables: tuple[Table, ...] = ()
     criteria_text: str = ""
+    negligible_points: float = 1.0
+    negligible_relative: float = 0.01
+
+    def negligible(self, metric: str, larger_mean: float) -> float:
+        """The smallest difference in the paper's direction that is not negligible, for ``metric``."""
+        if metric in PERCENT_METRICS:
+            return self.negligible_points
+        return self.negligible_relative * abs(larger_mean)
 
 
 def _cell(path: Path, raw: Any, fieldname: str) -> dict[str, Any]:
@@ -102,12 +144,24 @@ def _cell(path: Path, raw: Any, fieldname: str) -> dict[str, Any]:
 
 
 def _side(path: Path, raw: Any, fieldname: str) -> Side:
-    if isinstance(raw, dict) and "difference" in raw:
-        pair = raw["difference"]
-        if not isinstance(pair, list) or len(pair) != 2:
-            raise ClaimsError(path, f"{fieldname}.difference", "a list of two cells", pair)
-        return Side((_cell(path, pair[0], f"{fieldname}.difference[0]"), _cell(path, pair[1], f"{fieldname}.difference[1]")))
-    return Side((_cell(path, raw, fieldname),))
+    kind = next((k for k in SIDE_KINDS if isinstance(raw, dict) and k in raw), None)
+    if kind is None:
+        return Side((_cell(path, raw, fieldname),))
+    cells = raw[kind]
+    if kind == "difference" and (not isinstance(cells, list) or len(cells) != 2):
+        raise ClaimsError(path, f"{fieldname}.difference", "a list of two cells", cells)
+    if not isinstance(cells, list) or len(cells) < 2:
+        raise ClaimsError(path, f"{fieldname}.{kind}", "a list of at least two cells", cells)
+    return Side(tuple(_cell(path, c, f"{fieldname}.{kind}[{j}]") for j, c in enumerate(cells)), kind)
+
+
+def _source(path: Path, raw: Any, fieldname: str) -> tuple[str, str]:
+    """(kind, text) of a claim's ``source``: ``{quote: "a sentence of the paper"}`` or ``{table: "Table 1"}``."""
+    if (not isinstance(raw, dict) or len(raw) != 1 or next(iter(raw)) not in SOURCE_KINDS
+            or not isinstance(next(iter(raw.values())), str) or not next(iter(raw.values())).strip()):
+        raise ClaimsError(path, fieldname, "{quote: <a sentence of the paper>} or {table: <the table it reads>}", raw)
+    kind, text = next(iter(raw.items()))
+    return kind, text
 
 
 def load_claims(path: Path) -> Claims:
@@ -137,20 +191,26 @@ def load_claims(path: Path) -> Claims:
         phases = tuple(raw.get("phases") or ())
         if any(p not in range(1, PHASES + 1) for p in phases):
             raise ClaimsError(path, f"{prefix}.phases", f"phases among 1..{PHASES}", list(phases))
+        source_kind, source = _source(path, raw.get("source"), f"{prefix}.source")
+        each_raw = raw.get("each") or []
+        if not isinstance(each_raw, list) or (each_raw and phases):
+            raise ClaimsError(path, f"{prefix}.each", "a list of axis values (and no phases beside it)", each_raw)
+        each = tuple(_cell(path, e, f"{prefix}.each[{j}]") for j, e in enumerate(each_raw))
+        common = dict(source_kind=source_kind, source=source, each=each)
         if "at_least" in raw:
             block = raw["at_least"]
             if not isinstance(block, dict) or not isinstance(block.get("value"), (int, float)):
                 raise ClaimsError(path, f"{prefix}.at_least", "{value: number, cells: [...]}", block)
             cells = tuple(_cell(path, c, f"{prefix}.at_least.cells[{j}]") for j, c in enumerate(block.get("cells") or []))
             claims.append(Claim(raw["id"], raw["hypothesis"], raw["text"], raw["artefact"], raw["budget"], metric,
-                                phases, at_least=float(block["value"]), at_least_cells=cells))
+                                phases, at_least=float(block["value"]), at_least_cells=cells, **common))
             continue
         for key in ("larger", "smaller"):
             if key not in raw:
                 raise ClaimsError(path, f"{prefix}.{key}", "a cell (or at_least)", None)
         claims.append(Claim(raw["id"], raw["hypothesis"], raw["text"], raw["artefact"], raw["budget"], metric, phases,
                             larger=_side(path, raw["larger"], f"{prefix}.larger"),
-                            smaller=_side(path, raw["smaller"], f"{prefix}.smaller")))
+                            smaller=_side(path, raw["smaller"], f"{prefix}.smaller"), **common))
     items = tuple(Item(str(it["label"]), str(it["artefact"]), str(it["budget"])) for it in data.get("items") or [])
     tables = tuple(Table(str(t["hypothesis"]), str(t["artefact"]), str(t["budget"])) for t in data.get("tables") or [])
     header = []
@@ -159,8 +219,13 @@ def load_claims(path: Path) -> Claims:
             break
         header.append(line[2:] if line.startswith("# ") else line[1:])
     criteria = "\n".join(header)
+    negligible = data.get("negligible") or {}
+    if not isinstance(negligible, dict) or not all(
+            isinstance(negligible.get(k, 0.0), (int, float)) for k in ("points", "relative")):
+        raise ClaimsError(path, "negligible", "{points: number, relative: number}", negligible)
     return Claims(path, float(data.get("cell_slack", 1.0)), float(data.get("alpha", 0.05)),
-                  str(data.get("metric_reading", "eval")), dict(hypotheses), tuple(claims), items, tables, criteria)
+                  str(data.get("metric_reading", "eval")), dict(hypotheses), tuple(claims), items, tables, criteria,
+                  float(negligible.get("points", 1.0)), float(negligible.get("relative", 0.01)))
 
 
 # ----------------------------------------------------------------------------- per-seed metrics
@@ -188,11 +253,31 @@ def distance_statistic(ref: MemberRef, metric: str, phase: int) -> float:
     return float(np.quantile(d, 0.9))
 
 
+def steps_to_final(ref: MemberRef) -> float:
+    """Env steps at the first evaluation from which the mean evaluation success of it and the next
+    ``CONVERGED_WINDOW - 1`` evaluations (fewer at the end) is at least ``CONVERGED_SHARE`` of the
+    member's final success; the member's whole training where its final success is below
+    ``NOT_CONVERGED_BELOW`` percent or no window reaches it. NaN before its first evaluation."""
+    final = 100.0 * ref.final_success()
+    if math.isnan(final):
+        return math.nan
+    if final < NOT_CONVERGED_BELOW:
+        return float(ref.steps)
+    rows = sorted((r for r in ref.metrics() if r["eval_success"] == r["eval_success"]), key=lambda r: r["env_steps"])
+    success = [100.0 * r["eval_success"] for r in rows]
+    for i, row in enumerate(rows):
+        if np.mean(success[i:i + CONVERGED_WINDOW]) >= CONVERGED_SHARE * final:
+            return float(row["env_steps"])
+    return float(ref.steps)
+
+
 def member_metric(ref: MemberRef, metric: str, phase: int | None) -> float:
     if metric == "final_success":
         return 100.0 * ref.final_success()
     if metric == "final_train_success":
         return 100.0 * final_train_success(ref)
+    if metric == "steps_to_final":
+        return steps_to_final(ref)
     return distance_statistic(ref, metric, phase or PHASES)
 
 
@@ -237,14 +322,21 @@ def cell_values(plan: grid.Plan, found: dict[str, MemberRef], want: dict[str, An
     return out
 
 
+_COMBINE: dict[str, Callable[[list[float]], float]] = {
+    "difference": lambda v: v[0] - v[1],
+    "range": lambda v: max(v) - min(v),
+    "mean_of": lambda v: float(np.mean(v)),
+}
+
+
 def side_values(plan: grid.Plan, found: dict[str, MemberRef], side: Side, metric: str, phase: int | None) -> np.ndarray:
-    first = cell_values(plan, found, side.cells[0], metric, phase)
-    if not side.is_difference:
-        return first.values
-    second = cell_values(plan, found, side.cells[1], metric, phase)
-    seeds = sorted(set(first.by_seed) & set(second.by_seed))
-    return np.array([first.by_seed[s] - second.by_seed[s] for s in seeds
-                     if not (math.isnan(first.by_seed[s]) or math.isnan(second.by_seed[s]))], dtype=float)
+    """Per-seed values of a side: its cell's, or its cells' combined seed by seed over the seeds all of them have."""
+    per_cell = [cell_values(plan, found, c, metric, phase) for c in side.cells]
+    if side.kind == "cell":
+        return per_cell[0].values
+    seeds = sorted(set.intersection(*(set(cv.by_seed) for cv in per_cell)))
+    rows = [[cv.by_seed[s] for cv in per_cell] for s in seeds]
+    return np.array([_COMBINE[side.kind](row) for row in rows if not any(math.isnan(v) for v in row)], dtype=float)
 
 
 def permutation_p(larger: np.ndarray, smaller: np.ndarray) -> float:
@@ -279,15 +371,32 @@ def _enumerated_p(larger: np.ndarray, smaller: np.ndarray) -> float:
     return at_least / len(splits)
 
 
+def difference_ci(larger: np.ndarray, smaller: np.ndarray) -> tuple[float, float]:
+    """95 % percentile-bootstrap CI of mean(larger) − mean(smaller), each side resampled on its own
+    (10 000 resamples, fixed random state); NaN with fewer than two seeds on a side."""
+    larger, smaller = np.asarray(larger, dtype=float), np.asarray(smaller, dtype=float)
+    if min(len(larger), len(smaller)) < 2:
+        return (math.nan, math.nan)
+    diff = float(larger.mean() - smaller.mean())
+    if np.ptp(larger) == 0 and np.ptp(smaller) == 0:
+        return (diff, diff)
+    res = stats.bootstrap((larger, smaller), lambda x, y, axis: np.mean(x, axis=axis) - np.mean(y, axis=axis),
+                          confidence_level=CONFIDENCE, n_resamples=N_RESAMPLES, method="percentile",
+                          random_state=np.random.default_rng(BOOTSTRAP_SEED), vectorized=True)
+    return (float(res.confidence_interval.low), float(res.confidence_interval.high))
+
+
 @dataclass(frozen=True)
 class Comparison:
-    """One test of a claim (one phase, or the claim itself)."""
+    """One test of a claim (one part: a phase, a setting of ``each``, or the claim itself)."""
 
     phase: int | None
     larger: tuple[float, ...]
     smaller: tuple[float, ...]
     p: float
     verdict: str
+    ci: tuple[float, float] = (math.nan, math.nan)
+    label: str = ""  # the part: "phase 2", "srd_multiplier 0.5"; empty for a claim of one part
 
     @property
     def difference(self) -> float:
@@ -303,17 +412,26 @@ class ClaimResult:
     note: str = ""
 
 
-def compare(larger: np.ndarray, smaller: np.ndarray, alpha: float, phase: int | None = None) -> Comparison:
+def compare(larger: np.ndarray, smaller: np.ndarray, alpha: float, phase: int | None = None,
+            negligible: float = 0.0, label: str = "") -> Comparison:
+    """The test of one part: reproduced, partly, negligible (the paper's sign, below ``negligible``
+    and not significant), not reproduced, or not run (no seed on a side)."""
     if len(larger) == 0 or len(smaller) == 0:
-        return Comparison(phase, tuple(larger), tuple(smaller), math.nan, "not run")
+        return Comparison(phase, tuple(larger), tuple(smaller), math.nan, "not run", label=label)
     p = permutation_p(larger, smaller)
     diff = float(np.mean(larger) - np.mean(smaller))
-    verdict = "reproduced" if p <= alpha and diff > 0 else "partly" if diff > 0 else "not reproduced"
-    return Comparison(phase, tuple(map(float, larger)), tuple(map(float, smaller)), p, verdict)
+    if diff > 0 and p <= alpha:
+        verdict = "reproduced"
+    elif diff > 0:
+        verdict = "partly" if diff >= negligible else "negligible"
+    else:
+        verdict = "not reproduced"
+    return Comparison(phase, tuple(map(float, larger)), tuple(map(float, smaller)), p, verdict,
+                      difference_ci(larger, smaller), label)
 
 
 def combine(verdicts: Sequence[str]) -> str:
-    """A claim over phases, or a hypothesis over claims: the rule of the claims file."""
+    """A claim over parts, or a hypothesis over claims: the rule of the claims file (negligible counts as partly)."""
     have = [v for v in verdicts if v != "not run"]
     if not have:
         return "not run"
@@ -324,8 +442,14 @@ def combine(verdicts: Sequence[str]) -> str:
     return "partly"
 
 
-def evaluate(claim: Claim, plan: grid.Plan, found: dict[str, MemberRef], alpha: float) -> ClaimResult:
-    """The verdict of one claim on the finished runs ``found`` of ``plan``."""
+def _axis_label(overrides: dict[str, Any]) -> str:
+    return ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in overrides.items())
+
+
+def evaluate(claim: Claim, plan: grid.Plan, found: dict[str, MemberRef], alpha: float,
+             negligible: Callable[[str, float], float] = lambda metric, mean: 0.0) -> ClaimResult:
+    """The verdict of one claim on the finished runs ``found`` of ``plan``; ``negligible(metric,
+    mean of the larger side)`` is the smallest difference that is not negligible."""
     if claim.at_least is not None:
         means = []
         for want in claim.at_least_cells:
@@ -337,11 +461,18 @@ def evaluate(claim: Claim, plan: grid.Plan, found: dict[str, MemberRef], alpha: 
         verdict = "reproduced" if held == len(means) else "not reproduced" if held == 0 else "partly"
         return ClaimResult(claim, verdict, at_least_means=tuple(means))
     assert claim.larger is not None and claim.smaller is not None
-    phases: Sequence[int | None] = claim.phases or (None,)
-    comps = tuple(compare(side_values(plan, found, claim.larger, claim.metric, ph),
-                          side_values(plan, found, claim.smaller, claim.metric, ph), alpha, ph) for ph in phases)
+    parts: list[tuple[int | None, dict[str, Any], str]] = (
+        [(ph, {}, f"phase {ph}") for ph in claim.phases] if claim.phases
+        else [(None, o, _axis_label(o)) for o in claim.each] if claim.each else [(None, {}, "")])
+    comps = []
+    for phase, overrides, label in parts:
+        larger = side_values(plan, found, claim.larger.with_axes(overrides), claim.metric, phase)
+        smaller = side_values(plan, found, claim.smaller.with_axes(overrides), claim.metric, phase)
+        threshold = negligible(claim.metric, float(np.mean(larger))) if len(larger) else 0.0
+        comps.append(compare(larger, smaller, alpha, phase, threshold, label))
     verdicts = [c.verdict for c in comps]
-    return ClaimResult(claim, "not run" if "not run" in verdicts else combine(verdicts), comps)
+    verdict = "not run" if "not run" in verdicts else verdicts[0] if len(verdicts) == 1 else combine(verdicts)
+    return ClaimResult(claim, verdict, tuple(comps))
 
 
 def evaluate_all(claims: Claims, plan_of: Callable[[str, str], grid.Plan],
@@ -355,5 +486,5 @@ def evaluate_all(claims: Claims, plan_of: Callable[[str, str], grid.Plan],
             plan = plan_of(*key)
             cache[key] = (plan, plan_members(plan, sources))
         plan, found = cache[key]
-        out.append(evaluate(claim, plan, found, claims.alpha))
+        out.append(evaluate(claim, plan, found, claims.alpha, claims.negligible))
     return out

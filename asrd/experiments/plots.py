@@ -20,6 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import FuncFormatter  # noqa: E402
+from matplotlib.transforms import ScaledTranslation  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
@@ -154,6 +155,34 @@ def paper_reference(refs: Sequence[MemberRef], references: Mapping[CellValues, R
     return references.get(cells.pop()) if len(cells) == 1 else None
 
 
+LEGEND_FONTSIZE = 7
+LEGEND_GAP_PT = 32  # from the bottom of a panel to its legend: room for the tick labels and the x label
+LEGEND_WIDTH_CHARS = 74  # about as many characters of 7 pt text as a 5.2 inch panel holds in a row
+
+
+def _legend_columns(labels: Sequence[str]) -> int:
+    """As many legend columns (1 to 3) as fit the width of a panel with its longest label."""
+    longest = max((len(t) for t in labels), default=0)
+    return max(1, min(3, LEGEND_WIDTH_CHARS // (longest + 6)))
+
+
+def _legend_below(ax: plt.Axes) -> int:
+    """The legend of ``ax`` under its x label, where it covers no curve; returns its number of rows."""
+    handles, labels = ax.get_legend_handles_labels()
+    if not labels:
+        return 0
+    ncol = _legend_columns(labels)
+    anchor = ax.transAxes + ScaledTranslation(0, -LEGEND_GAP_PT / 72, ax.figure.dpi_scale_trans)
+    ax.legend(handles, labels, fontsize=LEGEND_FONTSIZE, loc="upper center", bbox_to_anchor=(0.5, 0),
+              bbox_transform=anchor, ncol=ncol)
+    return math.ceil(len(labels) / ncol)
+
+
+def _legend_height(rows: int) -> float:
+    """Inches a panel row grows by to hold a legend of ``rows`` rows below its panels."""
+    return 0.0 if rows == 0 else 0.3 + rows * LEGEND_FONTSIZE * 1.5 / 72
+
+
 def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env steps", budget_text: str = "",
                   panels: Sequence[str] | None = None, lines: Sequence[str] | None = None, x: str = "env_steps",
                   references: Mapping[CellValues, Reported] | None = None) -> plt.Figure:
@@ -162,7 +191,8 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
 
     With ``references`` (``asrd.experiments.references.paper_finals``), a line whose cell has the
     paper's final success gets it as a dashed horizontal line in its colour over the last 10 % of its
-    x range: the window the paper's metric averages when x is env steps.
+    x range: the window the paper's metric averages when x is env steps. Each panel's legend stands
+    under it (``_legend_below``), where it covers no curve; the figure grows by its height.
     """
     if not refs:
         raise ValueError("no runs to plot")
@@ -175,6 +205,7 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
     nrows = math.ceil(n / ncols)
     fig, axs = plt.subplots(nrows, ncols, figsize=(5.2 * ncols, 3.8 * nrows), squeeze=False)
     drawn_paper = False
+    legend_rows = 0
     for ax, (pkey, prefs) in zip(axs.flat, by_panel.items()):
         for lkey, lrefs in _group(prefs, line_axes).items():
             series = []
@@ -213,9 +244,10 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
         ax.set_ylabel("eval success rate (%)")
         ax.set_ylim(-3, 103)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="best")
+        legend_rows = max(legend_rows, _legend_below(ax))
     for ax in list(axs.flat)[n:]:
         ax.set_visible(False)
+    fig.set_size_inches(5.2 * ncols, (3.8 + _legend_height(legend_rows)) * nrows)
     paper_text = "; dashed = the paper's final success (last 10% of steps)" if drawn_paper else ""
     fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; "
                        f"line = mean over seeds, band = 95% bootstrap CI{paper_text}", 110 * ncols // 2 + 40),

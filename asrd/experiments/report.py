@@ -152,23 +152,71 @@ def cell_table(block: TableBlock, slack: float) -> list[str]:
 
 # ----------------------------------------------------------------------------- claims
 
-def claim_row(result: claims_mod.ClaimResult) -> str:
+CLAIM_HEADER = ["| claim | source | the paper says | ours: larger vs smaller side (mean over seeds) | "
+                "difference [95 % CI] | one-sided p | verdict |",
+                "|---|---|---|---|---|---|---|"]
+
+
+def _value(x: float, metric: str, sign: str = "") -> str:
+    """A claim's value in its metric's unit: env steps in thousands, distances to 3 decimals, percent to 1;
+    ``sign="+"`` writes the sign of a difference."""
+    if math.isnan(x):
+        return "n/a"
+    if metric == "steps_to_final":
+        return f"{x / 1000:{sign}.0f} k"
+    return f"{x:{sign}.{3 if metric.startswith('subgoal') else 1}f}"
+
+
+def claim_row(result: claims_mod.ClaimResult, source: str = "") -> str:
+    """One claim: each part's means, difference with its CI and p, and the verdict; ``source`` is
+    the claim's source as the table cites it (a quote's letter, or its table)."""
     c = result.claim
+    source = source or (c.source if c.source_kind == "table" else "quote")
     if c.at_least is not None:
         ours = ", ".join(_fmt(m) for m in result.at_least_means)
-        return f"| {c.id} | {c.text} | cell means {ours} (≥ {c.at_least:g}?) | — | **{result.verdict}** |"
-    parts, ps = [], []
+        return f"| {c.id} | {source} | {c.text} | cell means {ours} (≥ {c.at_least:g}?) | — | — | **{result.verdict}** |"
+    parts, diffs, ps = [], [], []
     for comp in result.comparisons:
-        tag = f"phase {comp.phase}: " if comp.phase is not None else ""
+        tag = f"{comp.label}: " if comp.label else ""
         if comp.verdict == "not run":
             parts.append(f"{tag}not run")
             continue
-        digits = 3 if c.metric.startswith("subgoal") else 1
-        parts.append(f"{tag}{_fmt(float(np.mean(comp.larger)), digits)} vs {_fmt(float(np.mean(comp.smaller)), digits)} "
+        parts.append(f"{tag}{_value(float(np.mean(comp.larger)), c.metric)} vs {_value(float(np.mean(comp.smaller)), c.metric)} "
                      f"(n = {len(comp.larger)}, {len(comp.smaller)})")
+        low, high = comp.ci
+        diffs.append(f"{tag}{_value(comp.difference, c.metric, '+')} [{_value(low, c.metric)}, {_value(high, c.metric)}]")
         ps.append(f"{comp.p:.3f}")
     metric = "" if c.metric == "final_success" else f" [{c.metric}]"
-    return f"| {c.id} | {c.text}{metric} | {'; '.join(parts)} | {', '.join(ps) or '—'} | **{result.verdict}** |"
+    return (f"| {c.id} | {source} | {c.text}{metric} | {'; '.join(parts)} | {'; '.join(diffs) or '—'} | "
+            f"{', '.join(ps) or '—'} | **{result.verdict}** |")
+
+
+def quote_letters(results: Sequence[claims_mod.ClaimResult]) -> dict[str, str]:
+    """Quote -> its letter (a, b, ...), in the order the claims cite them."""
+    letters: dict[str, str] = {}
+    for r in results:
+        if r.claim.is_paper_claim and r.claim.source not in letters:
+            letters[r.claim.source] = chr(ord("a") + len(letters)) if len(letters) < 26 else f"q{len(letters) + 1}"
+    return letters
+
+
+def claims_section(h: str, results: Sequence[claims_mod.ClaimResult]) -> list[str]:
+    """A hypothesis's paper claims (with the sentences they quote), then its cell comparisons, then its verdict."""
+    paper = [r for r in results if r.claim.is_paper_claim]
+    cells = [r for r in results if not r.claim.is_paper_claim]
+    letters = quote_letters(paper)
+    lines = ["*The sentences of the paper its claims test:*", ""]
+    lines += [f"- ({letter}) “{quote}”" for quote, letter in letters.items()]
+    lines += ["", f"**Paper claims** ({len(paper)}):", ""] + CLAIM_HEADER
+    lines += [claim_row(r, f"({letters[r.claim.source]})") for r in paper]
+    if cells:
+        lines += ["", f"**Cell comparisons** ({len(cells)}; read from the paper's tables, not counted in {h}'s verdict):", ""]
+        lines += CLAIM_HEADER + [claim_row(r) for r in cells]
+    verdict = claims_mod.combine([r.verdict for r in paper])
+    n_run = sum(r.verdict != "not run" for r in paper)
+    lines += ["", f"**{h}: {verdict}.** {sum(r.verdict == 'reproduced' for r in paper)} of the {n_run} paper claims "
+              f"with results are reproduced ({len(paper) - n_run} not run yet).", ""]
+    return lines
 
 
 # ----------------------------------------------------------------------------- compute
@@ -215,9 +263,15 @@ def _relative(path: Path) -> str:
         return Path(path).as_posix()
 
 
-def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
+def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir: Path | None = None,
+                 figures: bool = False) -> str:
+    """The report's text, its links relative to ``out_dir`` (default ``results_dir``, where REPORT.md
+    lives); with ``figures``, also the figures it embeds that it draws itself (``first_screen.HEATMAP``,
+    beside the report)."""
+    from asrd.experiments import first_screen, heatmap
     from asrd.experiments.spec import load_spec
 
+    out_dir = Path(results_dir) if out_dir is None else Path(out_dir)
     cl = claims_mod.load_claims(claims_path)
     sources = committed.committed_sweeps(results_dir)
     findings_path = Path(results_dir) / FINDINGS
@@ -232,25 +286,28 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
     results = claims_mod.evaluate_all(cl, plan_of, sources)
     blocks = [TableBlock(t.artefact, t.budget, plan_of(t.artefact, t.budget),
                          aggregate.aggregate(plan_of(t.artefact, t.budget), sources)) for t in cl.tables]
+    table1 = plan_of("table1", "paper")
+    table1_results = aggregate.aggregate(table1, sources)
+    if figures:
+        heatmap.write_table1_minus_paper(table1_results, table1.spec, out_dir / first_screen.HEATMAP, cl.cell_slack)
+    headline = next(r.claim for r in results if r.claim.id == first_screen.HEADLINE_CLAIM)
+    headline_blocks = [(b.budget, b.plan, b.results) for b in blocks]
+    tighter_rows = final_eps_rows(blocks, sources, cl.alpha)
+    headline_label = cell_label(plan_of(headline.artefact, headline.budget).spec, headline.larger.cells[0]) \
+        if headline.larger else ""
     lines = ["# Reproduction report",
              "",
-             "Each claim of the paper (§5), our numbers beside the paper's, and a verdict by criteria fixed before "
-             f"the results came in (`{_relative(claims_path)}`). Rebuilt by `asrd report` from the committed run "
-             "folders under `results/`; nothing here is copied from the paper except the numbers marked *paper*. "
-             "Cells and claims without committed runs say *not run*.",
-             "",
-             "## Verdicts",
-             "",
-             "| hypothesis | verdict | claims: reproduced / partly / not reproduced / not run |",
-             "|---|---|---|"]
-    by_h: dict[str, list[claims_mod.ClaimResult]] = {}
-    for r in results:
-        by_h.setdefault(r.claim.hypothesis, []).append(r)
-    for h, text in cl.hypotheses.items():
-        rs = by_h.get(h, [])
-        counts = " / ".join(str(sum(r.verdict == v for r in rs)) for v in claims_mod.VERDICTS)
-        lines.append(f"| {h}: {text} | **{claims_mod.combine([r.verdict for r in rs])}** | {counts} |")
-    lines += ["", "## Criteria", "", "```text", cl.criteria_text.strip(), "```", ""]
+             "Each claim of the paper (§5-§7), our numbers beside the paper's, and a verdict by criteria fixed before "
+             f"the results came in (`{_relative(claims_path)}`, amended once, openly: see its header). Rebuilt by "
+             "`asrd report` from the committed run folders under `results/`; nothing here is copied from the paper "
+             "except the numbers marked *paper*. Cells and claims without committed runs say *not run*.",
+             ""]
+    lines += first_screen.screen(
+        cl, results, first_screen.coverage_lines(plan_of, sources),
+        first_screen.headline_lines(headline, headline_blocks, lambda c: cell_label(table1.spec, c)),
+        first_screen.tighter_sentence([(label, row, word) for label, row, word in tighter_rows], headline_label),
+        first_screen.figure_lines(results_dir, out_dir))
+    lines += ["## Criteria", "", "```text", cl.criteria_text.strip(), "```", ""]
     lines += metric_section(blocks)
     for h, text in cl.hypotheses.items():
         lines += [f"## {h}", "", f"*The paper:* {text}", ""]
@@ -267,19 +324,12 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path) -> str:
                       f"{block.plan.budget.describe()}; {len(block.plan.runs)} runs planned, {n_done} finished; "
                       f"seeds {', '.join(map(str, block.plan.seeds()))}; {compute}. {where}.", ""]
             lines += cell_table(block, cl.cell_slack) + [""]
-        rs = by_h.get(h, [])
-        lines += ["| claim | the paper says | ours: larger vs smaller side (mean over seeds) | one-sided p | verdict |",
-                  "|---|---|---|---|---|"]
-        lines += [claim_row(r) for r in rs]
-        verdict = claims_mod.combine([r.verdict for r in rs])
-        n_run = sum(r.verdict != "not run" for r in rs)
-        lines += ["", f"**{h}: {verdict}.** {sum(r.verdict == 'reproduced' for r in rs)} of the {n_run} claims "
-                  f"with results are reproduced ({len(rs) - n_run} not run yet).", ""]
+        lines += claims_section(h, [r for r in results if r.claim.hypothesis == h])
         if findings.get(h):
             lines += [f"*What we found, looking for the causes* (written after the results came in, from "
                       f"`{_relative(findings_path)}`; not a criterion):", "", findings[h], ""]
     lines += reach_section(blocks)
-    lines += final_eps_section(blocks, sources, cl.alpha)
+    lines += final_eps_section(tighter_rows, cl.alpha)
     lines += tune_section(blocks, results_dir)
     lines += other_envs.section(results_dir, findings.get(OTHER_ENVS_FINDINGS))
     lines += outside_section(blocks, cl.cell_slack)
@@ -328,20 +378,11 @@ def reach_section(blocks: Sequence[TableBlock], min_cells: int = 5) -> list[str]
     return lines
 
 
-def final_eps_section(blocks: Sequence[TableBlock], sources: Sequence[Path], alpha: float) -> list[str]:
-    """Adaptive, or just tighter: every ASRD cell with committed controls of ``asrd ablate final-eps``."""
-    lines = ["## Adaptive, or just tighter?", "",
-             "Beyond the paper. ASRD usually ends below ε0, so a gain may come from the smaller threshold it "
-             "settles on rather than from adapting it. The control of an ASRD run is a fixed-SRD run with the "
-             "same env, algorithm, seed and hyperparameters whose ε is, from step 0, the ASRD run's final ε (per "
-             "norm group, the median ε over its last 10 % of steps): `asrd ablate final-eps`. Criterion, fixed "
-             f"before the controls ran: adaptation beats its own final threshold when the one-sided exact "
-             f"permutation test over seeds that ASRD's mean exceeds the control's gives p ≤ {alpha:g} (**yes**); "
-             "a higher ASRD mean with p above that is **not shown**; an equal or lower one is **no**.", "",
-             "| cell | final ε (mean over seeds) | ASRD | fixed at ε0 × multiplier | fixed at ASRD's final ε | p | "
-             "adaptation beats its final ε? |",
-             "|---|---|---|---|---|---|---|"]
-    n_rows = 0
+def final_eps_rows(blocks: Sequence[TableBlock], sources: Sequence[Path], alpha: float) -> list[tuple[str, ablate.Row, str]]:
+    """(cell label, row, word) for every ASRD cell with committed controls of ``asrd ablate final-eps``,
+    each cell once: word is **yes** where adaptation beats its own final ε (p ≤ alpha), **not shown**
+    where its mean is higher but p is not, **no** otherwise."""
+    out = []
     seen: set[tuple[Any, ...]] = set()
     controls = ablate.finished_controls(sources)
     for block in blocks:
@@ -354,13 +395,30 @@ def final_eps_section(blocks: Sequence[TableBlock], sources: Sequence[Path], alp
             if row.control.n == 0 or ablate.axes_key(row.cell) in seen:
                 continue
             seen.add(ablate.axes_key(row.cell))
-            n_rows += 1
             diff = row.asrd.mean - row.control.mean
-            word = "**yes**" if row.p <= alpha and diff > 0 else "**not shown**" if diff > 0 else "**no**"
-            lines.append(f"| {cell_label(block.plan.spec, row.cell)} | {', '.join(f'{e:.4g}' for e in row.final_epsilon)} | "
-                         f"{ablate.stats_text(row.asrd, row.asrd.n)} | {ablate.stats_text(row.fixed, row.asrd.n)} | "
-                         f"{ablate.stats_text(row.control, row.asrd.n)} | {row.p:.3f} | {word} |")
-    if n_rows == 0:
+            word = "yes" if row.p <= alpha and diff > 0 else "not shown" if diff > 0 else "no"
+            out.append((cell_label(block.plan.spec, row.cell), row, word))
+    return out
+
+
+def final_eps_section(rows: Sequence[tuple[str, ablate.Row, str]], alpha: float) -> list[str]:
+    """Adaptive, or just tighter: the rows of ``final_eps_rows``."""
+    lines = ["## Adaptive, or just tighter?", "",
+             "Beyond the paper. ASRD usually ends below ε0, so a gain may come from the smaller threshold it "
+             "settles on rather than from adapting it. The control of an ASRD run is a fixed-SRD run with the "
+             "same env, algorithm, seed and hyperparameters whose ε is, from step 0, the ASRD run's final ε (per "
+             "norm group, the median ε over its last 10 % of steps): `asrd ablate final-eps`. Criterion, fixed "
+             f"before the controls ran: adaptation beats its own final threshold when the one-sided exact "
+             f"permutation test over seeds that ASRD's mean exceeds the control's gives p ≤ {alpha:g} (**yes**); "
+             "a higher ASRD mean with p above that is **not shown**; an equal or lower one is **no**.", "",
+             "| cell | final ε (mean over seeds) | ASRD | fixed at ε0 × multiplier | fixed at ASRD's final ε | p | "
+             "adaptation beats its final ε? |",
+             "|---|---|---|---|---|---|---|"]
+    for label, row, word in rows:
+        lines.append(f"| {label} | {', '.join(f'{e:.4g}' for e in row.final_epsilon)} | "
+                     f"{ablate.stats_text(row.asrd, row.asrd.n)} | {ablate.stats_text(row.fixed, row.asrd.n)} | "
+                     f"{ablate.stats_text(row.control, row.asrd.n)} | {row.p:.3f} | **{word}** |")
+    if not rows:
         lines.append("| not run: no committed controls yet | | | | | | |")
     return lines + [""]
 
@@ -456,6 +514,7 @@ def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
              "window starts.", ""]
     n_cells = 0
     shown_before: dict[frozenset[tuple[Path, int]], str] = {}
+    tables_shown: dict[frozenset[tuple[Path, int]], str] = {}  # runs -> the cell whose section holds their phases
     for block in blocks:
         by_key = {tuple(sorted(r.cell.items())): r for r in block.results}
         for res in block.results:
@@ -493,6 +552,12 @@ def outside_section(blocks: Sequence[TableBlock], slack: float) -> list[str]:
                 if fixed is not None and fixed.members:
                     compared.append((cell_label(block.plan.spec, fixed.cell), fixed))
             for name, r in compared:
+                runs_of_table = runs_of(r.members)
+                if runs_of_table in tables_shown:  # a fixed SRD beside two ASRD cells, say: its tables once
+                    lines += [f"{name} ({len(r.members)} seeds): its tables are under "
+                              f"{tables_shown[runs_of_table]}, above.", ""]
+                    continue
+                tables_shown[runs_of_table] = shown_before[runs_of_cell]
                 lines += [f"{name} ({len(r.members)} seeds):", ""] + diagnose.PHASE_TABLE_HEADER
                 lines += diagnose.phase_table(diagnose.cell_phases(r.members)) + [""]
                 learner = diagnose.cell_learner_phases(r.members)

@@ -5,7 +5,9 @@ plot of the cells (``cells.png``/``.pdf``) plus the learning curves behind them 
 Curve figures give ``curves.*``; histogram figures give ``histograms.*``, the statistics of their
 panels (``histograms_stats.md``/``.csv``) and ``curves.*``. Learning curves carry the paper's final
 success of every cell a paper spec reports, as a dashed line.
-Every output states the budget; ``budget.txt`` repeats it with the run counts.
+Every output states the budget; ``budget.txt`` repeats it with the run counts and the sweep folders that
+hold the runs. Rendering the same runs again writes the same bytes (no dates in the files), so
+reproducing a committed budget leaves its folder as committed.
 """
 
 from __future__ import annotations
@@ -97,9 +99,17 @@ def render(plan: grid.Plan, sweep_dirs: Path | Sequence[Path], out_dir: Path) ->
     n_done = sum(len(c.members) for c in results)
     (out_dir / "budget.txt").write_text(
         f"{budget_text}\nruns planned: {len(plan.runs)}; runs finished and aggregated: {n_done}\n"
-        f"seeds: {', '.join(map(str, plan.seeds()))}\nsweep folders: {', '.join(map(str, sources))}\n")
+        f"seeds: {', '.join(map(str, plan.seeds()))}\n"
+        f"sweep folders: {', '.join(map(str, holding_sources(refs, sources))) or 'none'}\n")
     files.append(out_dir / "budget.txt")
     return Rendered(out_dir, files, results)
+
+
+def holding_sources(refs: Sequence[aggregate.MemberRef], sources: Sequence[Path]) -> list[Path]:
+    """The sweep folders of ``sources`` that hold a process of ``refs``, in their order: what
+    ``budget.txt`` names, so that committing another budget's sweep folder leaves it as it is."""
+    procs = {Path(r.run_dir).resolve().parent for r in refs}
+    return [s for s in sources if store.procs_dir(s).resolve() in procs]
 
 
 def archive_sweep(plan: grid.Plan, sweep_dir: Path, archive_dir: Path,
@@ -150,14 +160,14 @@ def train_missing(cov: Coverage, sweep_dir: Path, **sweep_kwargs: Any) -> SweepR
 
 
 def render_artefact(plan: grid.Plan, sources: Sequence[Path], results_dir: Path,
-                    trained_in: Path | None = None) -> Rendered:
-    """Render ``results/<artefact>/<budget>/`` from the finished runs in ``sources``.
+                    trained_in: Path | None = None, out_dir: Path | None = None) -> Rendered:
+    """Render ``results/<artefact>/<budget>/`` (or ``out_dir``) from the finished runs in ``sources``.
 
     The finished runs of the plan in the local sweep folder (``trained_in``: trained in this call
     or by an earlier ``asrd sweep``) are archived into the output's ``sweep/`` first, so that the
     committed results alone rebuild the outputs.
     """
-    out_dir = results_folder(results_dir, plan.spec, plan.budget.name)
+    out_dir = out_dir or results_folder(results_dir, plan.spec, plan.budget.name)
     archive = out_dir / "sweep"
     dirs = [d for d in sources if trained_in is None or d.resolve() != trained_in.resolve()]
     if trained_in is not None:
