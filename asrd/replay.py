@@ -6,6 +6,10 @@ Platforms). Here each field is a numpy array that grows as data arrives (doublin
 (``realloc``, which remaps large blocks instead of copying them), so a buffer never holds two
 copies of its data. Sampling is uniform with replacement, as in the original, using the member's
 own random generator.
+
+A buffer can also keep a copy of its rows on a torch device (``keep_on``): every write goes to
+both, and ``sample_on_device`` gathers a batch there. The row indices are drawn from the member's
+stream exactly as ``sample`` draws them, and the batch holds the same values bit for bit.
 """
 
 from __future__ import annotations
@@ -37,6 +41,8 @@ class ReplayBuffer:
         self.data = {k: np.zeros((0, *shape), dtype) for k, (shape, dtype) in self.fields.items()}
         self.size = 0    # rows holding data
         self.cursor = 0  # next row to write once the ring is full
+        self.device: torch.device | None = None  # where a copy of the rows lives (None: host only)
+        self.device_data: dict[str, torch.Tensor] = {}
 
     def __len__(self) -> int:
         return self.size
@@ -52,6 +58,10 @@ class ReplayBuffer:
         new = min(self.capacity, max(needed, 2 * allocated, MIN_CHUNK))
         for arr in self.data.values():
             arr.resize((new, *arr.shape[1:]), refcheck=False)  # in place; new rows are zero
+        for k, t in self.device_data.items():
+            grown = t.new_zeros((new, *t.shape[1:]))
+            grown[: len(t)] = t
+            self.device_data[k] = grown
 
     def add(self, rows: dict[str, np.ndarray]) -> None:
         """Append rows (every field with the same leading length); the oldest rows go first when full."""
@@ -66,6 +76,7 @@ class ReplayBuffer:
             self._grow(self.size + take)
             for k in self.fields:
                 self.data[k][self.size: self.size + take] = rows[k][:take]
+            self._copy_rows(slice(self.size, self.size + take))
             self.size += take
             self.cursor = self.size % self.capacity
             rows = {k: v[take:] for k, v in rows.items()}
@@ -74,11 +85,38 @@ class ReplayBuffer:
             idx = (self.cursor + np.arange(n)) % self.capacity
             for k in self.fields:
                 self.data[k][idx] = rows[k]
+            self._copy_rows(idx)
             self.cursor = int((self.cursor + n) % self.capacity)
+
+    def keep_on(self, device: torch.device) -> None:
+        """From now on, also keep a copy of the rows on ``device`` (the rows held now are copied)."""
+        self.device = torch.device(device)
+        self.device_data = {k: torch.from_numpy(v).to(self.device, copy=True) for k, v in self.data.items()}
+
+    def _copy_rows(self, rows: slice | np.ndarray) -> None:
+        """Write the host rows ``rows`` (just written) into the device copy, if there is one."""
+        if self.device is None:
+            return
+        at = rows if isinstance(rows, slice) else torch.from_numpy(rows).to(self.device)
+        for k, t in self.device_data.items():
+            t[at] = torch.from_numpy(np.ascontiguousarray(self.data[k][rows])).to(self.device)
+
+    def draw(self, rng: np.random.Generator, n: int) -> np.ndarray:
+        """``n`` row indices, uniform with replacement, from ``rng`` (the draw ``sample`` makes)."""
+        return rng.integers(0, self.size, size=n)
+
+    def gather(self, idx: np.ndarray) -> dict[str, torch.Tensor]:
+        """The rows ``idx`` of every field, from the device copy (``keep_on``)."""
+        at = torch.from_numpy(np.asarray(idx, np.int64)).to(self.device)
+        return {k: t.index_select(0, at) for k, t in self.device_data.items()}
+
+    def sample_on_device(self, rng: np.random.Generator, n: int) -> dict[str, torch.Tensor]:
+        """``sample`` of ``n`` rows gathered on the device copy: the same draw, the same values."""
+        return self.gather(self.draw(rng, n))
 
     def sample(self, rng: np.random.Generator, out: dict[str, np.ndarray]) -> None:
         """Uniform with replacement, as the original, into ``out`` (arrays of the batch's shapes)."""
-        idx = rng.integers(0, self.size, size=len(out["obs"]))
+        idx = self.draw(rng, len(out["obs"]))
         for k, v in self.data.items():
             np.take(v, idx, axis=0, out=out[k])
 
@@ -102,6 +140,8 @@ class ReplayBuffer:
         self.size = int(state["size"])
         self.cursor = int(state["cursor"])
         self.data = {k: _to_numpy(state["data"].pop(k)) for k in self.fields}
+        if self.device is not None:
+            self.keep_on(self.device)
 
 
 class LowLevelReplay:
@@ -143,6 +183,11 @@ class LowLevelReplay:
     def data(self) -> dict[str, np.ndarray]:
         return {**self.transitions.data, "table": self.table.data["obs"]}
 
+    @property
+    def device(self) -> torch.device | None:
+        """Where a copy of the rows lives (``keep_on``); None: the host only."""
+        return self.transitions.device
+
     def add_episode(self, partial_obs: np.ndarray, transitions: dict[str, np.ndarray]) -> None:
         """Store one subgoal episode: its n + 1 partial observations and its transitions.
 
@@ -160,10 +205,15 @@ class LowLevelReplay:
             rows["time"] = transitions["obs"][:, 0]
         self.transitions.add(rows)
 
+    def keep_on(self, device: torch.device) -> None:
+        """Also keep a copy of the table and the transitions on ``device`` (``ReplayBuffer.keep_on``)."""
+        self.table.keep_on(device)
+        self.transitions.keep_on(device)
+
     def sample(self, rng: np.random.Generator, out: dict[str, np.ndarray]) -> None:
         """Uniform with replacement, as the original, into ``out`` (float32 arrays of the batch's
         shapes); the observations are reassembled as ``take`` does."""
-        idx = rng.integers(0, len(self), size=len(out["obs"]))
+        idx = self.transitions.draw(rng, len(out["obs"]))
         data, table = self.transitions.data, self.table.data["obs"]
         rows = data["row"][idx]
         obs, obs_next = out["obs"], out["obs_next"]
@@ -180,6 +230,22 @@ class LowLevelReplay:
         np.take(data["act"], idx, axis=0, out=out["act"])
         out["rew"][:] = data["rew"][idx]
         out["done"][:] = data["done"][idx]
+
+    def sample_on_device(self, rng: np.random.Generator, n: int) -> dict[str, torch.Tensor]:
+        """``sample`` of ``n`` transitions gathered and reassembled on the device copy (``keep_on``):
+        the same draw and the same float32 values as ``sample``."""
+        t = self.transitions.gather(self.transitions.draw(rng, n))
+        table = self.table.device_data["obs"]
+        rows = t["row"].long()
+        now, nxt = table.index_select(0, rows), table.index_select(0, rows + 1)
+        parts_now, parts_next = [t["goal"], now], [t["goal"], nxt]
+        if self.timed:
+            time = t["time"][:, None]
+            parts_now.insert(0, time)
+            step = torch.tensor(np.float32(self.time_step), device=time.device)  # float32 - float32, as in sample
+            parts_next.insert(0, time - step)
+        return {"obs": torch.cat(parts_now, dim=1), "act": t["act"], "rew": t["rew"].float(),
+                "done": t["done"].float(), "obs_next": torch.cat(parts_next, dim=1)}
 
     def take(self, idx: np.ndarray) -> dict[str, np.ndarray]:
         """The transitions ``idx`` with their observations reassembled."""

@@ -17,6 +17,11 @@ Per env step, from the top down (the original's forward pass, env step, then bac
    ε for the next subgoal. At a top-level end (``_end_episode``) the env episode's top
    transitions are relabeled and stored.
 
+Where the members' envs live in worker processes (``asrd.env_workers``), step 2 steps all of them
+at once, after every member's action is known; the rest is done per member as before. Each
+member's random draws are its own stream's and its env gets the same calls in the same order, so
+this changes nothing of any member's episode.
+
 A member whose training budget runs out stops at once, mid-episode, as the original does. An
 episode whose env returns a non-finite observation, goal or reward ends there, stores nothing
 more, and its result names what and where (``EpisodeResult.nonfinite``); the trainer stops that
@@ -32,6 +37,7 @@ import numpy as np
 
 from asrd import her
 from asrd.config import RunConfig
+from asrd.env_workers import EnvPool
 from asrd.levels import TwoLevels
 from asrd.member import Member
 from asrd.sac import BatchedSAC
@@ -110,9 +116,10 @@ class Collector:
     """Runs lockstep episodes of all members with the current policies of both levels."""
 
     def __init__(self, cfg: RunConfig, levels: TwoLevels, criterion: Criterion,
-                 top: BatchedSAC, low: BatchedSAC) -> None:
+                 top: BatchedSAC, low: BatchedSAC, env_pool: EnvPool | None = None) -> None:
         self.cfg, self.levels, self.criterion = cfg, levels, criterion
         self.top, self.low = top, low
+        self.env_pool = env_pool  # where the members' envs live, if not in this process
         self.k = cfg.n_members
         self.act_scale = (levels.env_act_high - levels.env_act_low) / 2
         self.act_mid = (levels.env_act_high + levels.env_act_low) / 2
@@ -183,11 +190,32 @@ class Collector:
             self.low_noise[i] = s.member.rng.standard_normal(lv.low_act_dim) if stochastic else 0.0
         low_actions = self.low.act(self.low_obs_buf, self.low_noise)
         # 2. the envs step; 3./4. who ended, and what each level records
+        if self.env_pool is not None:
+            self._pooled_env_steps(running, low_actions, observer)
+            return
         for s in running:
-            u = low_actions[s.member.index]
-            if s.training and not s.deterministic_child and s.member.rng.random() < self.cfg.fully_random_fraction:
-                u = s.member.rng.uniform(-1.0, 1.0, lv.low_act_dim)
-            self._env_step(s, np.asarray(u, np.float64))
+            u = self._low_action(s, low_actions[s.member.index])
+            self._env_step(s, u)
+            if observer is not None:
+                observer(s)
+
+    def _low_action(self, s: Running, u: np.ndarray) -> np.ndarray:
+        """The member's low action: the policy's, or in training a uniform random one with probability
+        ``fully_random_fraction`` (drawn from the member's stream)."""
+        if s.training and not s.deterministic_child and s.member.rng.random() < self.cfg.fully_random_fraction:
+            u = s.member.rng.uniform(-1.0, 1.0, self.levels.low_act_dim)
+        return np.asarray(u, np.float64)
+
+    def _pooled_env_steps(self, running: list[Running], low_actions: np.ndarray,
+                          observer: Callable[[Any], None] | None) -> None:
+        """Steps 2-4 with the envs in worker processes: every member's action, then all envs at once,
+        then each member's end tests and records."""
+        assert self.env_pool is not None
+        moves = [self._low_action(s, low_actions[s.member.index]) for s in running]
+        results = self.env_pool.step_all([s.env for s in running],
+                                         [u * self.act_scale + self.act_mid for u in moves])
+        for s, u, result in zip(running, moves, results):
+            self._after_env_step(s, u, result)
             if observer is not None:
                 observer(s)
 
@@ -216,8 +244,12 @@ class Collector:
     def _env_step(self, s: Running, u: np.ndarray) -> None:
         """One env step of one member: the env steps, the subgoal is tested, then the end of the
         subgoal and the end of the episode are handled, in that order."""
+        self._after_env_step(s, u, s.env.step(u * self.act_scale + self.act_mid))
+
+    def _after_env_step(self, s: Running, u: np.ndarray, result: tuple) -> None:
+        """``_env_step`` after the env stepped with ``u`` (normalised) and returned ``result``."""
         lv, member = self.levels, s.member
-        obs, reward, terminated, truncated, _ = s.env.step(u * self.act_scale + self.act_mid)
+        obs, reward, terminated, truncated, _ = result
         if self._check_finite(s, obs, reward, f"env step {s.ep_step + 1}"):
             return
         s.obs = obs

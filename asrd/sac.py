@@ -21,6 +21,11 @@ parameters *and* optimiser state are never touched, and the step costs only what
 members need. After each step, ``nonfinite`` names the members whose values are no longer finite
 (the learner stops them).
 
+All tensors live on one torch device (``asrd.device``; the CPU by default). The parameters are
+drawn on the CPU from each member's generator and then moved, so a member starts from the same
+parameters on every device, and a checkpoint (``state_dict``) holds CPU tensors, so a run resumes
+on any device. On the CPU every operation is the one it was before devices existed.
+
 Each step also adds, per member, what the learner diagnostics report (``LEARNER_STATS``): the α it
 used, the mean Q(s, a) of both critics on the batch, the mean target y, the mean squared TD error
 and the mean log π(ã|s) of the actor-loss actions. ``take_stats`` returns their means over the
@@ -66,13 +71,15 @@ class FlatParams:
     gradient step then spends no operations on slicing.
     """
 
-    def __init__(self, tensors: Sequence[torch.Tensor]) -> None:
+    def __init__(self, tensors: Sequence[torch.Tensor], device: torch.device | None = None) -> None:
         self.shapes = [tuple(t.shape[1:]) for t in tensors]
         self.sizes = [int(np.prod(s)) for s in self.shapes]
         m = tensors[0].shape[0]
         self.pad = -sum(self.sizes) % ROW_ALIGN
         parts = [t.reshape(m, -1) for t in tensors] + [torch.zeros(m, self.pad)]
         self.flat = torch.cat(parts, dim=1).contiguous()
+        if device is not None:
+            self.flat = self.flat.to(device)  # the same tensor where it is there already
         self._cache: dict[int, tuple[torch.Tensor, list[torch.Tensor], list[torch.Tensor]]] = {}
 
     def flatten_grads(self, grads: Sequence[torch.Tensor]) -> torch.Tensor:
@@ -123,7 +130,7 @@ class RowAdam:
         self.lr, self.b1, self.b2, self.eps = lr, betas[0], betas[1], eps
         self.m = torch.zeros_like(param)
         self.v = torch.zeros_like(param)
-        self.step_count = torch.zeros(param.shape[0], 1, dtype=torch.float64)
+        self.step_count = torch.zeros(param.shape[0], 1, dtype=torch.float64, device=param.device)
 
     @torch.no_grad()
     def step(self, grad: torch.Tensor) -> None:
@@ -148,37 +155,54 @@ class RowAdam:
         self.m[idx], self.v[idx], self.step_count[idx] = other.m, other.v, other.step_count
 
     def state_dict(self) -> dict:
-        return {"m": self.m.clone(), "v": self.v.clone(), "step": self.step_count.clone()}
+        """The moments and step counts as CPU tensors."""
+        return {"m": self.m.clone().cpu(), "v": self.v.clone().cpu(), "step": self.step_count.clone().cpu()}
 
     def load_state_dict(self, state: dict) -> None:
-        self.m, self.v, self.step_count = state["m"].clone(), state["v"].clone(), state["step"].clone()
+        device = self.param.device
+        self.m, self.v = state["m"].clone().to(device), state["v"].clone().to(device)
+        self.step_count = state["step"].clone().to(device)
+
+
+ACTING = ("host", "device")
 
 
 class BatchedSAC:
-    """SAC for one level of K members. Inputs are ``(K, B, ·)`` float32 tensors."""
+    """SAC for one level of K members. Inputs are ``(K, B, ·)`` float32 tensors on ``device``.
+
+    ``device`` is where every tensor lives (default: the CPU). ``acting`` is how ``act`` computes:
+    ``host`` from a numpy copy of the actors, ``device`` in one torch forward pass of all members on
+    the device (see ``asrd.device`` for which is the default and why).
+    """
 
     def __init__(self, n_members: int, obs_dim: int, act_dim: int, cfg: LevelConfig,
-                 generators: Sequence[torch.Generator]) -> None:
+                 generators: Sequence[torch.Generator], device: torch.device | None = None,
+                 acting: str = "host") -> None:
+        if acting not in ACTING:
+            raise ValueError(f"acting: expected one of {ACTING}, got {acting!r}")
         self.k, self.obs_dim, self.act_dim, self.cfg = n_members, obs_dim, act_dim, cfg
+        self.device = torch.device("cpu") if device is None else torch.device(device)
+        self.acting = acting
+        dev = self.device
         hidden = list(cfg.hidden)
-        self.actor = FlatParams(init_mlp(generators, [obs_dim, *hidden, 2 * act_dim]))
+        self.actor = FlatParams(init_mlp(generators, [obs_dim, *hidden, 2 * act_dim]), dev)
         critic_gens = [g for g in generators for _ in range(2)]
-        self.critic = FlatParams(init_mlp(critic_gens, [obs_dim + act_dim, *hidden, 1]))
+        self.critic = FlatParams(init_mlp(critic_gens, [obs_dim + act_dim, *hidden, 1]), dev)
         self.critic_target = self.critic.flat.detach().clone()
         self.actor_opt = RowAdam(self.actor.flat, cfg.lr)
         self.critic_opt = RowAdam(self.critic.flat, cfg.lr)
         if isinstance(cfg.alpha, tuple):
             target, log_alpha0, alpha_lr = cfg.alpha  # type: ignore[misc]
             self.target_entropy = float(target)
-            self.log_alpha = torch.full((n_members, 1), float(log_alpha0))
+            self.log_alpha = torch.full((n_members, 1), float(log_alpha0), device=dev)
             self.alpha_opt: RowAdam | None = RowAdam(self.log_alpha, float(alpha_lr))
             self.alpha = self.log_alpha.exp()
         else:
-            self.log_alpha = torch.full((n_members, 1), math.log(max(float(cfg.alpha), 1e-300)))
+            self.log_alpha = torch.full((n_members, 1), math.log(max(float(cfg.alpha), 1e-300)), device=dev)
             self.alpha_opt = None
-            self.alpha = torch.full((n_members, 1), float(cfg.alpha))
-        self.stat_sums = torch.zeros(n_members, len(LEARNER_STATS), dtype=torch.float64)
-        self.stat_steps = torch.zeros(n_members, dtype=torch.int64)
+            self.alpha = torch.full((n_members, 1), float(cfg.alpha), device=dev)
+        self.stat_sums = torch.zeros(n_members, len(LEARNER_STATS), dtype=torch.float64, device=dev)
+        self.stat_steps = torch.zeros(n_members, dtype=torch.int64, device=dev)
         self._numpy_actor: list[np.ndarray] | None = None
 
     # ----- forward passes -----
@@ -217,8 +241,9 @@ class BatchedSAC:
     # ----- acting -----
 
     def numpy_actor(self) -> list[np.ndarray]:
+        """The actors' parameters as numpy arrays on the host, copied once after each change."""
         if self._numpy_actor is None:
-            self._numpy_actor = [p.detach().numpy().copy() for p in self.actor.views()]
+            self._numpy_actor = [p.detach().cpu().numpy().copy() for p in self.actor.views()]
         return self._numpy_actor
 
     def act(self, obs: np.ndarray, noise: np.ndarray | None) -> np.ndarray:
@@ -227,12 +252,26 @@ class BatchedSAC:
         ``noise`` is standard normal ``(K, act_dim)`` for the stochastic policy, or None for the
         deterministic tanh(μ). Rows of members that do not act may hold anything.
         """
+        if self.acting == "device":
+            return self._act_on_device(obs, noise)
         out = mlp_forward_numpy(self.numpy_actor(), np.asarray(obs, np.float32)[:, None, :])[:, 0, :]
         mu = np.clip(out[:, : self.act_dim], -MU_CLAMP, MU_CLAMP)
         if noise is None:
             return np.tanh(mu)
         sigma = np.clip(np.exp(np.minimum(out[:, self.act_dim:], np.float32(LOG_SIGMA_CAP))), SIGMA_MIN, SIGMA_MAX)
         return np.clip(np.tanh(mu + sigma * np.asarray(noise, np.float32)), -1.0, 1.0)
+
+    @torch.no_grad()
+    def _act_on_device(self, obs: np.ndarray, noise: np.ndarray | None) -> np.ndarray:
+        """``act`` as one torch forward pass of all members on the device, with the same clamps."""
+        x = torch.from_numpy(np.ascontiguousarray(obs, np.float32)).to(self.device)[:, None, :]
+        out = mlp_forward(self.actor.views(), x)[:, 0, :]
+        mu = out[:, : self.act_dim].clamp(-MU_CLAMP, MU_CLAMP)
+        if noise is None:
+            return torch.tanh(mu).cpu().numpy()
+        sigma = self.sigma_exp(out[:, self.act_dim:]).clamp(SIGMA_MIN, SIGMA_MAX)
+        eps = torch.from_numpy(np.ascontiguousarray(noise, np.float32)).to(self.device)
+        return torch.tanh(mu + sigma * eps).clamp(-1.0, 1.0).cpu().numpy()
 
     # ----- learning -----
 
@@ -264,7 +303,7 @@ class BatchedSAC:
         if len(members) == self.k:
             self._step(batch, noise_next, noise_now)
             return members[self.nonfinite()]
-        idx = torch.as_tensor(members)
+        idx = torch.as_tensor(members).to(self.device)
         sub = self.rows(idx)
         sub._step(batch, noise_next, noise_now)
         self.set_rows(idx, sub)
@@ -280,14 +319,17 @@ class BatchedSAC:
         a diverged member's do); the members are told apart only when a sum is not finite.
         """
         tensors = (self.actor.flat, self.actor_opt.v, self.critic.flat, self.critic_opt.v, self.log_alpha)
-        if math.isfinite(sum(float(np.add.reduce(t.numpy(), axis=None)) for t in tensors)):
+        if self.device.type == "cpu":
+            if math.isfinite(sum(float(np.add.reduce(t.numpy(), axis=None)) for t in tensors)):
+                return np.zeros(0, np.int64)
+        elif bool(torch.isfinite(torch.stack([t.sum() for t in tensors]).sum()).item()):  # one synchronisation
             return np.zeros(0, np.int64)
         rows = torch.cat([t.reshape(self.k, -1) for t in tensors], dim=1)  # critic rows 2k, 2k + 1: member k
-        return np.flatnonzero(~torch.isfinite(rows.sum(dim=1)).numpy())
+        return np.flatnonzero(~torch.isfinite(rows.sum(dim=1)).cpu().numpy())
 
     def clear_members(self, members: np.ndarray) -> None:
         """Set the network rows and optimiser state of ``members`` to zero (a stopped member's)."""
-        idx = torch.as_tensor(members, dtype=torch.int64)
+        idx = torch.as_tensor(members, dtype=torch.int64).to(self.device)
         idx2 = self._critic_rows(idx)
         with torch.no_grad():
             for tensor, rows in ((self.actor.flat, idx), (self.critic.flat, idx2), (self.critic_target, idx2),
@@ -445,14 +487,15 @@ class BatchedSAC:
     # ----- checkpointing -----
 
     def state_dict(self) -> dict:
+        """Every tensor of the state, as CPU tensors (a checkpoint resumes on any device)."""
         state = {
-            "actor": self.actor.flat.detach().clone(),
-            "critic": self.critic.flat.detach().clone(),
-            "critic_target": self.critic_target.clone(),
+            "actor": self.actor.flat.detach().clone().cpu(),
+            "critic": self.critic.flat.detach().clone().cpu(),
+            "critic_target": self.critic_target.clone().cpu(),
             "actor_opt": self.actor_opt.state_dict(),
             "critic_opt": self.critic_opt.state_dict(),
-            "log_alpha": self.log_alpha.detach().clone(),
-            "stat_sums": self.stat_sums.clone(), "stat_steps": self.stat_steps.clone(),
+            "log_alpha": self.log_alpha.detach().clone().cpu(),
+            "stat_sums": self.stat_sums.clone().cpu(), "stat_steps": self.stat_steps.clone().cpu(),
         }
         if self.alpha_opt is not None:
             state["alpha_opt"] = self.alpha_opt.state_dict()
@@ -462,7 +505,7 @@ class BatchedSAC:
         with torch.no_grad():
             self.actor.flat.copy_(state["actor"])
             self.critic.flat.copy_(state["critic"])
-        self.critic_target = state["critic_target"].clone()
+        self.critic_target = state["critic_target"].clone().to(self.device)
         self.actor_opt.load_state_dict(state["actor_opt"])
         self.critic_opt.load_state_dict(state["critic_opt"])
         if self.alpha_opt is not None:
@@ -471,6 +514,6 @@ class BatchedSAC:
             self.alpha_opt.load_state_dict(state["alpha_opt"])
             self.alpha = self.log_alpha.exp()
         # a checkpoint written before the learner statistics existed starts them from zero
-        self.stat_sums = state.get("stat_sums", torch.zeros_like(self.stat_sums)).clone()
-        self.stat_steps = state.get("stat_steps", torch.zeros_like(self.stat_steps)).clone()
+        self.stat_sums = state.get("stat_sums", torch.zeros_like(self.stat_sums)).clone().to(self.device)
+        self.stat_steps = state.get("stat_steps", torch.zeros_like(self.stat_steps)).clone().to(self.device)
         self._numpy_actor = None

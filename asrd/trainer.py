@@ -13,6 +13,14 @@ A round is one training episode of every member that still has budget and is not
    loses at most that much), and at the end; always between rounds, so a resumed run continues
    from a round boundary and ends bit-identical to an uninterrupted one.
 
+Where it computes is the start's ``asrd.device.Runtime``: the torch device of both levels'
+networks, whether the replays keep a copy there, how the policies act, and how many worker
+processes step the envs (``asrd.env_workers``). None of it is part of the configuration; each start
+records its runtime in ``starts.jsonl``, and a resumed run keeps its recorded device unless the
+start names one. On the default runtime (``cpu``, all on the host, no env workers) a run is the
+one it was before runtimes existed, bit for bit; env workers and a device copy of the replay never
+change a result.
+
 Per member, the timeline is exactly the original's: an episode, then its learning burst, then,
 every ``test_frequency`` episodes, an evaluation. A driver may *hold* the members at an env-step
 count (``hold_at``, successive halving's rungs): a member that has reached it sits out the rounds,
@@ -39,8 +47,11 @@ import numpy as np
 import torch
 
 import envs
+from asrd import device as devices
 from asrd import runs
 from asrd.config import ConfigError, RunConfig, buffer_sizes, config_differences, from_dict
+from asrd.device import Runtime
+from asrd.env_workers import EnvPool
 from asrd.levels import TwoLevels, two_levels
 from asrd.learner import learn
 from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
@@ -152,14 +163,20 @@ def _seed_streams(seed: int) -> tuple[np.random.Generator, torch.Generator]:
 class Trainer:
     """All state of one run: members, both levels' batched SAC, metrics and the run folder.
 
+    ``runtime`` says where it computes (``asrd.device``; default: the CPU, all on the host, no env
+    workers); settings it leaves unset take their defaults. With env workers, ``close`` ends them.
     The process-wide settings (one torch thread, the heap) are the entry point's to set
     (``asrd.process.configure_training_process``).
     """
 
-    def __init__(self, cfg: RunConfig, run_dir: Path | None = None, warn: Callable[[str], None] = print) -> None:
+    def __init__(self, cfg: RunConfig, run_dir: Path | None = None, warn: Callable[[str], None] = print,
+                 runtime: Runtime | None = None) -> None:
         self.cfg = cfg
         self.run_dir = None if run_dir is None else Path(run_dir)
         self.warn = warn  # tells the user of a member that stopped
+        self.runtime = devices.for_start(runtime, None)
+        device = self.runtime.torch_device()
+        self.env_pool = EnvPool(self.runtime.env_workers, cfg.env, cfg.env_settings) if self.runtime.env_workers else None
         self.view = envs.hierarchy_view(cfg.env, cfg.env_settings)
         self.criterion: Criterion = make_criterion(self.view, cfg.srd_criterion)
         env_cls = envs.env_class(cfg.env, cfg.env_settings)
@@ -175,18 +192,23 @@ class Trainer:
             gens.append(gen)
             self.members.append(Member(
                 index=i, cfg=mc, rng=rng,
-                env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
-                eval_env=env_cls(goal_tolerance_scale=mc.goal_tolerance_scale),
+                env=self._make_env(env_cls, i, mc.goal_tolerance_scale),
+                eval_env=self._make_env(env_cls, i, mc.goal_tolerance_scale),
                 srd=member_threshold(self.criterion, mc, cfg.srd_floor, cfg.srd_rule),
                 replay_low=LowLevelReplay(cap_low, len(self.view.low_obs_indices), lv.subgoal_dim, lv.low_act_dim,
                                           lv.delta_t_max if lv.timed else None),
                 replay_top=ReplayBuffer(cap_top, transition_fields(lv.top_obs_dim, lv.top_act_dim)),
                 step_budget=cfg.steps,
             ))
+        if self.runtime.replay == "device":
+            for m in self.members:
+                m.replay_low.keep_on(device)
+                m.replay_top.keep_on(device)
         k = cfg.n_members
-        self.top = BatchedSAC(k, lv.top_obs_dim, lv.top_act_dim, cfg.top, gens)
-        self.low = BatchedSAC(k, lv.low_obs_dim, lv.low_act_dim, cfg.low, gens)
-        self.collector = Collector(cfg, lv, self.criterion, self.top, self.low)
+        acting = self.runtime.acting or devices.DEFAULT.acting
+        self.top = BatchedSAC(k, lv.top_obs_dim, lv.top_act_dim, cfg.top, gens, device, acting)
+        self.low = BatchedSAC(k, lv.low_obs_dim, lv.low_act_dim, cfg.low, gens, device, acting)
+        self.collector = Collector(cfg, lv, self.criterion, self.top, self.low, self.env_pool)
         self.round = 0
         self.metrics: list[dict[str, Any]] = []
         self.learner_rows: list[dict[str, Any]] = []  # learner.csv: one row per metric row and level
@@ -197,6 +219,17 @@ class Trainer:
         self.hold_at: int | None = None  # members with this many env steps sit out rounds (a driver's pause)
         self._reported_rows = 0
         self._latest_row: dict[int, dict[str, Any]] = {}
+
+    def _make_env(self, env_cls: type, member: int, goal_tolerance_scale: float) -> Any:
+        """A member's env: in this process, or in env worker ``member`` mod the worker count."""
+        if self.env_pool is None:
+            return env_cls(goal_tolerance_scale=goal_tolerance_scale)
+        return self.env_pool.make(member, goal_tolerance_scale=goal_tolerance_scale)
+
+    def close(self) -> None:
+        """End the env workers, if any (the trainer can no longer step its envs)."""
+        if self.env_pool is not None:
+            self.env_pool.close()
 
     # ----- the loop -----
 
@@ -472,7 +505,7 @@ def check_finished_under(run_dir: Path, cfg: RunConfig) -> None:
 def read_checkpoint(path: Path) -> dict[str, Any]:
     """A checkpoint's trainer state; CheckpointError where the file is truncated, garbled or not a state."""
     try:
-        state = torch.load(path, weights_only=False)
+        state = torch.load(path, weights_only=False, map_location="cpu")  # a GPU run's resumes anywhere
     except _UNREADABLE as exc:
         raise CheckpointError(f"{type(exc).__name__}: {exc}") from exc
     if not isinstance(state, dict) or "round" not in state:
@@ -490,15 +523,21 @@ def _json_safe(value: Any) -> Any:
     return value
 
 
-def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print) -> Trainer:
+def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print,
+             runtime: Runtime | None = None) -> Trainer:
     """The trainer of ``run_dir`` for ``cfg``, at its newest checkpoint if it has one.
 
     A new folder gets ``config.yaml``; an existing one must hold the same configuration. Every
     start, the first and each resume, is recorded in ``starts.jsonl`` with the round it starts
-    from and the versions (commit, CPU, kernels) it trains with, since a resumed run may be
-    continued by other code or on another host than the one ``config.yaml`` names.
+    from, the versions (commit, CPU, kernels, libraries) it trains with and its runtime (device,
+    the device's name, replay and acting placement, env workers), since a resumed run may be
+    continued by other code, on another host or on another device than the one ``config.yaml``
+    names. The settings ``runtime`` leaves unset are those the run's last start recorded
+    (``asrd.device.for_start``): a resumed run keeps its device. A device this machine lacks is a
+    ``DeviceError`` before anything is written.
     """
     run_dir = Path(run_dir)
+    runtime = devices.for_start(runtime, devices.recorded_runtime(runs.read_starts(run_dir)))
     runs.make_folder(run_dir)
     trained_with = versions()
     if (run_dir / "config.yaml").exists():
@@ -506,20 +545,28 @@ def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print)
             raise ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
     else:
         runs.write_config(run_dir, {**cfg.to_dict(), "versions": trained_with})
-    trainer = Trainer(cfg, run_dir, warn)
-    trainer.load_latest_checkpoint(warn)
-    runs.record_start(run_dir, {"round": trainer.round, "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-                                "versions": trained_with})
+    trainer = Trainer(cfg, run_dir, warn, runtime)
+    try:
+        trainer.load_latest_checkpoint(warn)
+        runs.record_start(run_dir, {"round": trainer.round, "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+                                    "versions": trained_with, "runtime": devices.record(trainer.runtime)})
+    except BaseException:
+        trainer.close()
+        raise
     return trainer
 
 
 def train(cfg: RunConfig, run_dir: Path, progress: ProgressHook | None = None,
-          warn: Callable[[str], None] = print) -> Trainer | None:
-    """Train all members of ``cfg`` into ``run_dir``; resumes from its checkpoint, returns at once if DONE."""
+          warn: Callable[[str], None] = print, runtime: Runtime | None = None) -> Trainer | None:
+    """Train all members of ``cfg`` into ``run_dir`` on ``runtime`` (see ``open_run``); resumes from its
+    checkpoint, returns at once if DONE. The env workers, if any, end with the training."""
     if runs.is_done(run_dir):
         return None
-    trainer = open_run(cfg, run_dir, warn)
-    trainer.run(progress)
+    trainer = open_run(cfg, run_dir, warn, runtime)
+    try:
+        trainer.run(progress)
+    finally:
+        trainer.close()
     return trainer
 
 

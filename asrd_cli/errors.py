@@ -1,8 +1,9 @@
 """The one-line path for user errors, shared by every command, and the checks of output paths.
 
 A command decorated with ``one_line_errors`` turns the project's own error types (a bad option,
-config, spec, budget, run or sweep folder, checkpoint, or a failed part of a split run) into
-``error: <message>`` on stderr and exit code 2. Any other exception is a bug and keeps its traceback.
+config, spec, budget, run or sweep folder, checkpoint, a failed part of a split run, or a device
+this machine lacks) into ``error: <message>`` on stderr and exit code 2. Any other exception is a
+bug and keeps its traceback.
 
 An output file may replace an existing file (the same command run again), never a folder; an
 output folder must be new, empty, or of the kind the command writes (a run folder, a sweep
@@ -28,6 +29,7 @@ from typing import Any, Callable, NoReturn, TypeVar
 import typer
 
 from asrd.config import ConfigError
+from asrd.device import DeviceError
 from asrd.experiments.budgets import BudgetError
 from asrd.experiments.memory import MemoryLimitError
 from asrd.experiments.slurm import SlurmError
@@ -38,7 +40,7 @@ from asrd.trainer import CheckpointError
 from envs import UnknownEnvError
 
 USER_ERRORS = (ConfigError, UnknownEnvError, SpecError, BudgetError, MemoryLimitError, SlurmError, RunFolderError,
-               CheckpointError, SplitRunError)
+               CheckpointError, SplitRunError, DeviceError)
 Command = TypeVar("Command", bound=Callable[..., Any])
 
 

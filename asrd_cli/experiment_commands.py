@@ -23,6 +23,7 @@ from asrd.experiments.budgets import MEMBER_AXES, replace
 from asrd.experiments.spec import cell_key, load_spec
 from asrd.validation import suggest
 from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
+from asrd_cli.runtime_options import acting_option, device_option, env_workers_option, replay_option, runtime_of
 
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
 out_console = Console(width=None if sys.stdout.isatty() else 160)
@@ -211,9 +212,15 @@ def register(app: typer.Typer) -> None:
             None, "--max-mem-per-process", help="e.g. 4G: fewer members per process where one would need more."),
         slurm_param: list[str] = typer.Option([], "--slurm-param",
                                               help="submitit parameter key=value, repeatable (e.g. slurm_partition=cpu)."),
+        device: Optional[str] = device_option(),
+        env_workers: int = env_workers_option(),
+        replay_on: Optional[str] = replay_option(),
+        act_on: Optional[str] = acting_option(),
     ) -> None:
         """Expand a spec into runs and train what is not finished yet (resume is the default)."""
         _check_backend(backend)
+        # with slurm the jobs' machines are not this one: each trainer start checks its device there
+        runtime = runtime_of(device, env_workers, replay_on, act_on, here=backend == "local")
         spec = load_spec(spec_path)
         b = spec.budget(budget)
         if members_per_process is not None:
@@ -231,7 +238,7 @@ def register(app: typer.Typer) -> None:
             return
         params = _parse_params(slurm_param)
         result = sweep_mod.run_sweep(plan, sweep_dir, jobs=jobs, backend=backend, retry_failed=retry_failed,
-                                     console=console, slurm_parameters=params)
+                                     console=console, slurm_parameters=params, runtime=runtime)
         if not result.ok:
             raise typer.Exit(1)
 

@@ -18,6 +18,7 @@ from asrd.config import parse_override
 from asrd.experiments import ablate, split_run, store, tune
 from asrd.process import configure_training_process
 from asrd_cli.errors import check_output_folder, fail, one_line_errors
+from asrd_cli.runtime_options import acting_option, device_option, env_workers_option, replay_option, runtime_of
 from asrd_cli.train_commands import parse_seeds
 
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
@@ -124,9 +125,14 @@ def register(app: typer.Typer) -> None:
             show_default="no confirmation"),
         jobs: int = typer.Option(1, "--jobs", "-j", min=1, help="Processes side by side (one core each); the "
                                  "members are split over them and merged into one run folder."),
+        device: Optional[str] = device_option(),
+        env_workers: int = env_workers_option(),
+        replay_on: Optional[str] = replay_option(),
+        act_on: Optional[str] = acting_option(),
     ) -> None:
         """Choose ASRD's q by successive halving: every candidate × seed is a member of one process (or of
         one of -j processes)."""
+        runtime = runtime_of(device, env_workers, replay_on, act_on)
         plan = tune.TunePlan(env=env, algo=algo, quantiles=tune.check_quantiles(_floats(quantiles, "--quantiles")),
                              seeds=tuple(parse_seeds(0, seeds)), rungs=tune.check_rungs(_floats(rungs, "--rungs")),
                              steps=steps, overrides=dict(parse_override(s) for s in set_),
@@ -147,5 +153,5 @@ def register(app: typer.Typer) -> None:
         console.print(f"tune-q {cfg.env} {algo}: {len(plan.quantiles)} orders × {len(plan.seeds)} seeds, "
                       f"{cfg.steps:,} steps, rungs {list(plan.rungs)}{split if jobs > 1 else ''} -> {out_dir}")
         configure_training_process()
-        res = tune.tune(plan, out_dir, confirm_seeds=confirm, processes=jobs)
+        res = tune.tune(plan, out_dir, confirm_seeds=confirm, processes=jobs, runtime=runtime)
         console.print(tune.markdown(res))

@@ -18,6 +18,7 @@ from asrd.experiments import memory
 from asrd.process import configure_training_process
 from asrd.trainer import check_finished_under, load_trainer, open_run, read_run_config
 from asrd_cli.errors import check_output_file, check_output_folder, fail, one_line_errors
+from asrd_cli.runtime_options import acting_option, device_option, env_workers_option, replay_option, runtime_of
 
 console = Console()
 
@@ -111,8 +112,13 @@ def register(app: typer.Typer) -> None:
         resume: Optional[Path] = typer.Option(None, help="Continue the run in this folder from its latest checkpoint."),
         quiet: bool = typer.Option(False, help="No live progress display."),
         tensorboard: bool = typer.Option(False, help="Also log metrics to RUN_DIR/tensorboard (needs tensorboard)."),
+        device: Optional[str] = device_option(),
+        env_workers: int = env_workers_option(),
+        replay_on: Optional[str] = replay_option(),
+        act_on: Optional[str] = acting_option(),
     ) -> None:
         """Train HAC or HiTS (optionally with ASRD) with the original hyperparameters."""
+        runtime = runtime_of(device, env_workers, replay_on, act_on)  # first: a missing device writes nothing
         if resume is not None:
             given = [name for name, value, default in (
                 ("--env", env, "drawbridge"), ("--env-id", env_id, None), ("--algo", algo, "hits"),
@@ -173,13 +179,19 @@ def register(app: typer.Typer) -> None:
 
         configure_training_process()
         with runs.training_lock(run_dir):  # a second trainer on this folder stops here, in one line
-            trainer = open_run(cfg, run_dir, warn)  # its checkpoint must have been trained under this config
-            console.print(f"run folder: {run_dir}  ({cfg.n_members} member(s), {cfg.steps:,} steps each)")
-            if view is None:
-                trainer.run(progress)
-            else:
-                with view.live:
+            trainer = open_run(cfg, run_dir, warn, runtime)  # its checkpoint must have been trained under this config
+            where = trainer.runtime
+            workers = f", {where.env_workers} env workers" if where.env_workers else ""
+            console.print(f"run folder: {run_dir}  ({cfg.n_members} member(s), {cfg.steps:,} steps each; "
+                          f"device {where.device}{workers})")
+            try:
+                if view is None:
                     trainer.run(progress)
+                else:
+                    with view.live:
+                        trainer.run(progress)
+            finally:
+                trainer.close()
         summary = runs.read_summary(run_dir)
         console.print(f"final success (mean eval success over the last 10% of steps): {summary['final_success']}")
         stopped = [s["message"] for s in summary.get("member_status", []) if s["status"] == "stopped"]

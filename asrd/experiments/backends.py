@@ -1,7 +1,8 @@
 """Where trainer processes run: a local process pool here, Slurm job arrays in ``slurm``.
 
-Both call ``run_process(proc_dir)``, which trains the members listed in ``proc_dir/process.json``
-with ``asrd.trainer.train`` under an exclusive ``flock`` on ``proc_dir/.lock`` (so a sweep that was
+Both call ``run_process(proc_dir, runtime)``, which trains the members listed in ``proc_dir/process.json``
+with ``asrd.trainer.train`` on the sweep's runtime (``asrd.device.Runtime``; None: each process
+folder's recorded one, else the CPU) under an exclusive ``flock`` on ``proc_dir/.lock`` (so a sweep that was
 killed and restarted never has two trainers writing one folder), with its output in
 ``train.log``, and records an exception in ``FAILED`` instead of raising.
 """
@@ -22,6 +23,7 @@ from typing import Any, Callable, Iterator
 
 from asrd import config as asrd_config
 from asrd import runs as asrd_runs
+from asrd.device import Runtime
 from asrd.experiments import store
 
 Outcome = dict[str, Any]
@@ -54,8 +56,8 @@ def process_config(manifest: dict[str, Any]) -> asrd_config.RunConfig:
                                [r["member"] for r in manifest["runs"]])
 
 
-def run_process(proc_dir: str) -> Outcome:
-    """Train one process folder to completion (or resume it); never raises."""
+def run_process(proc_dir: str, runtime: Runtime | None = None) -> Outcome:
+    """Train one process folder to completion (or resume it) on ``runtime``; never raises."""
     path = Path(proc_dir)
     t0 = time.time()
     try:
@@ -70,7 +72,7 @@ def run_process(proc_dir: str) -> Outcome:
             cfg = process_config(manifest)
             with redirect_output(path / store.LOG):
                 print(f"[asrd sweep] {time.strftime('%H:%M:%S')} start {manifest['process_id']} pid={os.getpid()}", flush=True)
-                trainer.train(cfg, path)
+                trainer.train(cfg, path, runtime=runtime)
                 print(f"[asrd sweep] {time.strftime('%H:%M:%S')} end", flush=True)
             if not asrd_runs.is_done(path):
                 raise RuntimeError("trainer returned without writing DONE")
@@ -104,9 +106,10 @@ def die_with_parent() -> None:
 
 @dataclass
 class LocalBackend:
-    """A pool of ``jobs`` worker processes, each one trainer at a time, one torch thread each."""
+    """A pool of ``jobs`` worker processes, each one trainer at a time, one torch thread each, on ``runtime``."""
 
     jobs: int = 1
+    runtime: Runtime | None = None
 
     def run(self, proc_dirs: list[str], on_start: Callable[[str], None], on_done: OnDone) -> None:
         if not proc_dirs:
@@ -119,7 +122,7 @@ class LocalBackend:
             while queue or pending:
                 while queue and len(pending) < max(1, self.jobs):
                     d = queue.pop(0)
-                    pending[pool.submit(run_process, d)] = d
+                    pending[pool.submit(run_process, d, self.runtime)] = d
                     on_start(d)
                 finished, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
                 for fut in finished:

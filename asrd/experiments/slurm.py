@@ -25,6 +25,7 @@ from typing import Any, Callable
 
 from asrd import runs as asrd_runs
 from asrd.experiments import memory, store
+from asrd.device import Runtime
 from asrd.experiments.backends import OnDone, Outcome, process_config, run_process
 
 JOB_FILE = "slurm_job"
@@ -84,6 +85,7 @@ class SlurmBackend:
     parameters: dict[str, Any] = field(default_factory=dict)
     say: Callable[[str], None] = print
     poll_seconds: float = 2.0    # between looks at the process folders
+    runtime: Runtime | None = None  # each job's (a GPU is asked for with --slurm-param, e.g. slurm_gres=gpu:1)
     queue_seconds: float = 30.0  # between looks at the queue
 
     def submit(self, proc_dirs: list[str]) -> dict[str, str]:
@@ -105,7 +107,7 @@ class SlurmBackend:
             if request is not None:
                 params["mem_gb"] = request / 2**30
             executor.update_parameters(**{**params, **self.parameters})
-            for d, job in zip(dirs, executor.map_array(run_process, dirs)):
+            for d, job in zip(dirs, executor.map_array(run_process, dirs, [self.runtime] * len(dirs))):
                 asrd_runs.atomic_write_text(Path(d) / JOB_FILE, job.job_id)
                 jobs[d] = job.job_id
             ask = (f"{request // memory.MB}M each (expected peak up to {memory.format_size(peak)})"

@@ -37,6 +37,7 @@ import numpy as np
 
 from asrd import runs
 from asrd.config import ConfigError, RunConfig, from_dict
+from asrd.device import Runtime
 from asrd.experiments import backends, store
 from asrd.process import configure_training_process
 from asrd.trainer import ProgressHook, Trainer, open_run
@@ -66,17 +67,23 @@ def in_parts(run_dir: Path, processes: int) -> bool:
     return processes > 1
 
 
-def train_run(cfg: RunConfig, run_dir: Path, processes: int = 1, progress: ProgressHook | None = None) -> None:
-    """Train (or resume) ``cfg`` to the end into the run folder ``run_dir``: in one process, or in
-    ``processes`` parts side by side that are then merged into it (``progress`` is one process's)."""
+def train_run(cfg: RunConfig, run_dir: Path, processes: int = 1, progress: ProgressHook | None = None,
+              runtime: Runtime | None = None) -> None:
+    """Train (or resume) ``cfg`` to the end into the run folder ``run_dir`` on ``runtime``: in one
+    process, or in ``processes`` parts side by side that are then merged into it (``progress`` is one
+    process's)."""
     if runs.is_done(run_dir):
         return
     if in_parts(run_dir, processes):
-        split = SplitRun(cfg, parts_folder(run_dir), processes)
+        split = SplitRun(cfg, parts_folder(run_dir), processes, runtime)
         split.train([], None)
         split.merge(run_dir)
     else:
-        open_run(cfg, run_dir).run(progress)
+        trainer = open_run(cfg, run_dir, runtime=runtime)
+        try:
+            trainer.run(progress)
+        finally:
+            trainer.close()
 
 
 def check_split(cfg: RunConfig, folder: Path, processes: int) -> list[list[int]]:
@@ -104,9 +111,10 @@ def part_config(cfg: RunConfig, members: Sequence[int]) -> RunConfig:
     return dataclasses.replace(cfg, members=tuple(cfg.members[i] for i in members))
 
 
-def train_segment(part_dir: str, config: dict[str, Any], ended: list[int], until: int | None) -> None:
-    """In a worker process: one segment of one part (see the module docstring). ``ended`` are the
-    part's own member indices."""
+def train_segment(part_dir: str, config: dict[str, Any], ended: list[int], until: int | None,
+                  runtime: Runtime | None = None) -> None:
+    """In a worker process: one segment of one part (see the module docstring), on ``runtime``.
+    ``ended`` are the part's own member indices."""
     path = Path(part_dir)
     runs.make_folder(path)
     with store.locked(path / store.LOCK):
@@ -115,7 +123,11 @@ def train_segment(part_dir: str, config: dict[str, Any], ended: list[int], until
         configure_training_process()
         with backends.redirect_output(path / store.LOG):
             try:
-                _segment(open_run(from_dict(config), path), ended, until)
+                trainer = open_run(from_dict(config), path, runtime=runtime)
+                try:
+                    _segment(trainer, ended, until)
+                finally:
+                    trainer.close()
             except BaseException:
                 traceback.print_exc()
                 raise
@@ -146,6 +158,7 @@ class SplitRun:
     cfg: RunConfig
     folder: Path
     processes: int
+    runtime: Runtime | None = None  # what every part trains on (None: its recorded one, else the CPU)
 
     def __post_init__(self) -> None:
         self.folder = Path(self.folder)
@@ -166,7 +179,7 @@ class SplitRun:
         with cf.ProcessPoolExecutor(max_workers=len(self.parts), mp_context=ctx,
                                     initializer=backends.die_with_parent) as pool:
             futures = {pool.submit(train_segment, str(self.part_dir(p)), part_config(self.cfg, members).to_dict(),
-                                   [j for j, i in enumerate(members) if i in stop], until): p
+                                   [j for j, i in enumerate(members) if i in stop], until, self.runtime): p
                        for p, members in enumerate(self.parts)}
             for fut in cf.as_completed(futures):
                 p = futures[fut]

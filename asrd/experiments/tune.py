@@ -46,6 +46,7 @@ from typing import Any, Sequence
 
 from asrd import config as asrd_config
 from asrd import runs as asrd_runs
+from asrd.device import Runtime
 from asrd.experiments import split_run
 from asrd.trainer import ProgressHook, Trainer, open_run, read_run_config
 
@@ -219,10 +220,12 @@ class Tuner:
 
 
 def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None,
-         confirm_seeds: Sequence[int] | None = None, processes: int = 1) -> TuneResult:
+         confirm_seeds: Sequence[int] | None = None, processes: int = 1,
+         runtime: Runtime | None = None) -> TuneResult:
     """Run (or resume) the successive halving into ``out_dir/run``, then (with ``confirm_seeds``) the
     confirmation of its choice into ``out_dir/confirm``, and write the tables beside them. With
-    ``processes`` > 1 both train in that many processes side by side (``tune_in_parts``).
+    ``processes`` > 1 both train in that many processes side by side (``tune_in_parts``). Every
+    trainer trains on ``runtime`` (``asrd.device.Runtime``; None: its folder's recorded one, else the CPU).
 
     A finished tuning trains nothing: its decisions are read back from its run folder alone
     (``read_back``), so the tables can be rebuilt where the checkpoints have been deleted. A
@@ -234,21 +237,25 @@ def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None,
             raise asrd_config.ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
         result = read_back(run_dir, plan)
     elif split_run.in_parts(run_dir, processes):
-        tune_in_parts(plan, run_dir, processes)
+        tune_in_parts(plan, run_dir, processes, runtime)
         result = read_back(run_dir, plan)
     else:
-        tuner = Tuner(plan, open_run(plan.config(), run_dir))
-        tuner.run(progress)
+        tuner = Tuner(plan, open_run(plan.config(), run_dir, runtime=runtime))
+        try:
+            tuner.run(progress)
+        finally:
+            tuner.trainer.close()
         result = tuner.result()
     if confirm_seeds is not None:
-        result.confirmation = confirm(plan, result.chosen_q, confirm_seeds, out_dir / CONFIRM, progress, processes)
+        result.confirmation = confirm(plan, result.chosen_q, confirm_seeds, out_dir / CONFIRM, progress, processes,
+                                      runtime)
     else:
         result.confirmation = read_confirmation(out_dir / CONFIRM, result.chosen_q)
     write_outputs(result, out_dir)
     return result
 
 
-def tune_in_parts(plan: TunePlan, run_dir: Path, processes: int) -> None:
+def tune_in_parts(plan: TunePlan, run_dir: Path, processes: int, runtime: Runtime | None = None) -> None:
     """The successive halving with the members split over ``processes`` processes
     (``split_run.SplitRun``), merged into the run folder ``run_dir`` at the end.
 
@@ -258,7 +265,7 @@ def tune_in_parts(plan: TunePlan, run_dir: Path, processes: int) -> None:
     Every member, kept or stopped, takes the env steps it takes in one process. Killed, it resumes
     from the parts' checkpoints and decides the rungs again from their evaluations."""
     cfg = plan.config()
-    split = split_run.SplitRun(cfg, split_run.parts_folder(run_dir), processes)
+    split = split_run.SplitRun(cfg, split_run.parts_folder(run_dir), processes, runtime)
     rung_steps = rung_steps_of(plan, cfg.steps)
     alive, ended = list(range(len(plan.quantiles))), []
     for r in range(len(rung_steps)):
@@ -276,15 +283,15 @@ def confirm_config(plan: TunePlan, quantile: float, seeds: Sequence[int]) -> asr
 
 
 def confirm(plan: TunePlan, quantile: float, seeds: Sequence[int], run_dir: Path,
-            progress: ProgressHook | None = None, processes: int = 1) -> Confirmation:
-    """Train (or resume, or read back) the chosen q on ``seeds`` to the end in ``run_dir``."""
+            progress: ProgressHook | None = None, processes: int = 1, runtime: Runtime | None = None) -> Confirmation:
+    """Train (or resume, or read back) the chosen q on ``seeds`` to the end in ``run_dir``, on ``runtime``."""
     cfg = confirm_config(plan, quantile, seeds)
     if asrd_runs.is_done(run_dir):
         if read_run_config(run_dir) != cfg:
             raise asrd_config.ConfigError(f"--confirm-seeds: {run_dir} holds a confirmation of another q, seeds or "
                                           "configuration; use a new --out")
     else:
-        split_run.train_run(cfg, run_dir, processes, progress)
+        split_run.train_run(cfg, run_dir, processes, progress, runtime)
     found = read_confirmation(run_dir, quantile)
     assert found is not None  # the run above ended with DONE
     return found
