@@ -138,6 +138,42 @@ def test_render():
     assert DrawbridgeEnv().render() is None
 
 
+def _columns(img: np.ndarray, row: int, colour: tuple[int, int, int]) -> np.ndarray:
+    """The columns of ``row`` drawn exactly in ``colour``."""
+    return np.flatnonzero((img[row] == colour).all(axis=-1))
+
+
 def test_render_frame(tmp_path):
+    """The saved PNG shows the frame's state: the ship where 254 steps of a = -1 and then 306 of a = +1
+    put it (short of the bridge), the subgoal's ship and timer, and the progress bar at step 560."""
+    from PIL import Image
+
     path = checks.render_frame(tmp_path / "drawbridge.png")
-    assert path.exists() and path.stat().st_size > 1000
+    with Image.open(path) as png:
+        assert png.format == "PNG" and png.mode == "RGB"
+        img = np.asarray(png)
+    assert img.shape == (240, 640, 3)
+    # The state, by hand: a = -1 keeps sails, position and velocity at 0 for steps 0-253. From step 254
+    # on a = +1: after n steps sails = min(0.03 n, 1) (1 from n = 34), velocity = 1e-4 * (sum of the
+    # sails) = 1e-4 * (0.03 * 33 * 34 / 2 + (n - 33)) = 1e-4 * (n - 16.17) for n >= 33, and the position
+    # adds the velocity of the step before: after the n = 306 steps up to step 560,
+    # pos = 1e-4 * 0.03 * (33 * 34 * 35 / 6) + 1e-4 * sum_{j=34}^{305} (j - 16.17)
+    #     = 0.019635 + 1e-4 * (46104 - 272 * 16.17) = 4.190211 < 4.3 (no bounce yet).
+    # Pixels: x = 30 + 58 * pos, so the bow is at 273.03 and the stern 60 px behind at 213.03. On row 165
+    # (9 of the hull's 18 rows down from its top at 156) the hull's outline is at stern + 6 * 9 / 18 =
+    # 216.03 and bow - 10 * 9 / 18 = 268.03: its fill colour covers columns 217 to 267.
+    hull = _columns(img, 165, (31, 119, 180))
+    assert len(hull) and abs(hull.min() - 217) <= 1 and abs(hull.max() - 267) <= 1
+    assert np.array_equal(hull, np.arange(hull.min(), hull.max() + 1))  # one ship, one unbroken hull
+    assert not any(len(_columns(img, row, (31, 119, 180))) for row in (150, 180))  # above and below it: none
+    # The subgoal (0.9, 0.1, 0.8): a translucent orange ship with its bow at (0.1 + 1) / 2 * 10 = 5.5,
+    # pixel 30 + 58 * 5.5 = 349; over the white sky its hull's colour is 255 * (1 - 100/255) + c * 100/255
+    # for c = (255, 127, 14): (255, 205, 160) (rounded), between its outline columns 292 and 344 on row 165.
+    ghost = _columns(img, 165, (255, 205, 160))
+    assert len(ghost) and ghost.min() >= 292 and ghost.max() <= 344 and ghost.max() - ghost.min() >= 40
+    # its timer bar: time left 0.4 -> fraction (0.4 + 1) / 2 = 0.7 of 60 px from bow - 30 = 319, to 361
+    timer = _columns(img, 11, (200, 90, 0))
+    assert (timer.min(), timer.max()) == (319, 361)
+    # the progress bar: step 560 of 1000 -> 640 * 0.56 = 358.4 px
+    progress = _columns(img, 237, (220, 50, 50))
+    assert (progress.min(), progress.max()) == (0, 358)

@@ -192,5 +192,45 @@ def test_render():
 
 
 def test_render_frame(tmp_path):
+    """The saved PNG shows the controller's run at step 240: the ball riding the triggered (green)
+    platform1 upwards, and the timed subgoal where its values put it."""
+    from PIL import Image
+
     path = checks.render_frame(tmp_path / "platforms.png")
-    assert path.exists() and path.stat().st_size > 1000
+    with Image.open(path) as png:
+        assert png.format == "PNG" and png.mode == "RGB"
+        img = np.asarray(png)
+    assert img.shape == (450, 600, 3)
+    # world (x, y) -> pixel (column, row) = ((x + 1) * 300, (0.75 - y) * 300)
+    # platform1: x = 0.25 always, width 0.5 -> columns 300 to 450; green because the ball crossed the trigger
+    # (at step ~100, and it stays active for 60 pi = 188 steps)
+    assert not (img == (204, 51, 51)).all(axis=-1).any()  # no inactive (red) platform1
+    rows1, cols1 = np.nonzero((img == (51, 204, 51)).all(axis=-1))
+    assert (cols1.min(), cols1.max()) == (300, 450)
+    assert rows1.max() - rows1.min() == 30  # its height 0.1 -> 30 px
+    top1 = rows1.min()
+    # the ball: the black disc over platform1's columns (the goal ring and the subgoal's outline lie left
+    # of column 250), 0.1 wide -> 31 px, resting on platform1's top: a gap of under 10 px (0.033) between
+    # them (the 0.01 skin, the 0.005 slop, and the moving platform's one-step offset 0.65 / 60 = 0.011)
+    black = (img == (0, 0, 0)).all(axis=-1)
+    black[:, :300] = False
+    assert black.any(), "no ball over platform1"
+    rows_b, cols_b = np.nonzero(black)
+    assert rows_b.max() - rows_b.min() == 30 and cols_b.max() - cols_b.min() == 30
+    assert 300 < cols_b.min() and cols_b.max() < 450
+    assert 0 < top1 - rows_b.max() < 10
+    # riding it up: the velocity arrow (0.2 s of motion) points up from the ball's centre, past its top
+    centre_row, centre_col = (rows_b.min() + rows_b.max()) / 2, (cols_b.min() + cols_b.max()) / 2
+    rows_v, cols_v = np.nonzero((img == (30, 30, 200)).all(axis=-1))
+    assert rows_v.max() <= centre_row and rows_v.min() < rows_b.min()
+    assert np.abs(cols_v - centre_col).max() <= 3  # straight up
+    # the subgoal (-0.3, 0.455) -> pixel (210, 88.5): an orange disc of radius 0.05 = 15 px centred there
+    rows_s, cols_s = np.nonzero((img == (255, 127, 14)).all(axis=-1))
+    assert abs(rows_s.mean() - 88.5) <= 1 and abs(cols_s.mean() - 210) <= 1
+    assert rows_s.max() - rows_s.min() <= 30 and cols_s.max() - cols_s.min() <= 30
+    # its timer: time left 0.3 -> fraction 0.65 of 0.1 * 300 = 30 px from px(-0.35, 0.535) = (195, 64.5),
+    # rows 60.5 to 64.5, columns 195 to 214.5 (the same colour's velocity arrow runs along row 88.5)
+    bar = (img == (200, 90, 0)).all(axis=-1)
+    bar[75:] = False
+    rows_t, cols_t = np.nonzero(bar)
+    assert (rows_t.min(), rows_t.max(), cols_t.min(), cols_t.max()) == (60, 64, 195, 214)

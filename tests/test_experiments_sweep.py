@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -18,6 +19,7 @@ from rich.console import Console
 from asrd import runs
 from asrd.experiments import grid, store, sweep
 from asrd.experiments.spec import load_spec
+from lock_waiters import unlocked
 
 ROOT = Path(__file__).resolve().parents[1]
 ASRD = [sys.executable, "-m", "asrd_cli.main"]
@@ -58,28 +60,68 @@ def _snapshot(proc: Path) -> dict[str, int]:
     return {f.name: f.stat().st_mtime_ns for f in proc.iterdir() if f.is_file() and not f.name.startswith(".")}
 
 
+def _wait_for(condition, what: str, seconds: float) -> None:
+    """Look at ``condition`` until it holds. The deadline only bounds a hang: nothing here depends on
+    how long a step takes, and the pause between looks only sets how often it looks."""
+    deadline = time.monotonic() + seconds
+    while not condition():
+        assert time.monotonic() < deadline, f"gave up waiting for {what} after {seconds} s"
+        time.sleep(0.05)
+
+
+def _trainer_pid(proc_dir: Path) -> int:
+    """The pid of the worker training ``proc_dir``: ``run_process`` logs it in its start line."""
+    starts = re.findall(r"^\[asrd sweep\] \S+ start \S+ pid=(\d+)$", (proc_dir / "train.log").read_text(), re.MULTILINE)
+    assert starts, (proc_dir / "train.log").read_text()
+    return int(starts[-1])
+
+
 @pytest.mark.slow
 def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> None:
     spec_path = tmp_path / "kill.yaml"
     spec_path.write_text(KILL_SPEC)
     out = tmp_path / "sweep"
     cmd = ASRD + ["sweep", str(spec_path), "--budget", "tiny", "--out", str(out), "-j", "1"]
-    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 900  # only bounds a hang: on a loaded machine the first run alone takes minutes
-    killed_with_partial = False
-    while time.time() < deadline and proc.poll() is None:
+
+    def runs_now() -> tuple[list[Path], list[Path]]:
+        """(finished process folders, unfinished ones with a checkpoint)."""
         dirs = sorted((out / "procs").glob("*")) if (out / "procs").exists() else []
-        done = [d for d in dirs if runs.is_done(d)]
-        partial = [d for d in dirs if not runs.is_done(d) and runs.list_checkpoints(d)]
-        if done and partial:
-            os.kill(proc.pid, signal.SIGKILL)  # the sweep only; its worker must die with it
+        return ([d for d in dirs if runs.is_done(d)],
+                [d for d in dirs if not runs.is_done(d) and runs.list_checkpoints(d)])
+
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        # Kill once one run is finished and another has a checkpoint but is unfinished. The worker
+        # training that one is stopped (SIGSTOP) first and the state looked at again, so the sweep dies
+        # in exactly the state seen, however fast the run goes on; if the run finished between the two
+        # looks, the worker goes on and the next run gives the next chance.
+        while True:
+            _wait_for(lambda: all(runs_now()) or proc.poll() is not None,  # 900 s: on a loaded machine the
+                      "a finished and an unfinished run with a checkpoint", 900)  # first run alone takes minutes
+            assert proc.poll() is None, "the sweep finished before it could be killed mid-run"
+            partial = runs_now()[1]
+            if not partial:
+                continue  # it finished after the first look: wait for the next one
+            assert len(partial) == 1, partial  # -j 1: one run trains at a time
+            unfinished = partial[0]
+            worker = _trainer_pid(unfinished)
+            os.kill(worker, signal.SIGSTOP)
+            if unfinished in runs_now()[1]:
+                break
+            os.kill(worker, signal.SIGCONT)
+        os.kill(proc.pid, signal.SIGKILL)  # the sweep only; its (stopped) worker must die with it
+        proc.wait()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
             proc.wait()
-            killed_with_partial = True
-            break
-        time.sleep(0.02)
-    assert killed_with_partial, ("the sweep finished before it could be killed mid-run" if proc.poll() is not None
-                                 else "no run finished within the deadline")
-    time.sleep(0.5)
+    # the worker is gone once the kernel has dropped its process folder's lock (it never returns otherwise)
+    locks = [d / store.LOCK for d in (out / "procs").iterdir() if (d / store.LOCK).exists()]
+    try:
+        _wait_for(lambda: all(unlocked(lock) for lock in locks), "the killed sweep's worker to die with it", 120)
+    except AssertionError:
+        os.kill(worker, signal.SIGKILL)  # it still holds its lock, so it is alive: do not leave it stopped
+        raise
     before = {d.name: _snapshot(d) for d in (out / "procs").iterdir() if runs.is_done(d)}
     partial_dirs = [d for d in (out / "procs").iterdir() if not runs.is_done(d) and runs.list_checkpoints(d)]
     assert before and partial_dirs

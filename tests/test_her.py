@@ -106,13 +106,15 @@ def test_hac_low_transitions_by_value(strategy: str, k: int) -> None:
 
 
 def test_hac_future_last_transition_gets_no_copy() -> None:
+    """future, k = 3, n = 4: min(k, n − 1 − i) = 3, 2, 1, 0 copies of i = 0..3, each with j > i;
+    so 6 copies, none of the last transition, beside the 4 originals."""
     for seed in range(20):
         out = her.hac_low_transitions(low_episode(), CRIT, EPS, "future", 3, np.random.default_rng(seed))
-        for row in rows(out):
-            i, j = decode_hac(row)
-            if j is not None:
-                assert i != N - 1
-                assert j > i  # the current transition is excluded
+        decoded = [decode_hac(row) for row in rows(out)]
+        copies = [(i, j) for i, j in decoded if j is not None]
+        assert sorted(i for i, j in decoded if j is None) == [0, 1, 2, 3]
+        assert Counter(i for i, _ in copies) == Counter({0: 3, 1: 2, 2: 1})  # i = N − 1 = 3: none
+        assert all(j > i for i, j in copies), copies  # the current transition is excluded
 
 
 def test_hac_index_draws_cover_range_with_replacement() -> None:
@@ -510,7 +512,28 @@ def test_top_her_episode_strategy_counts() -> None:
 
 
 def test_top_hac_no_time_penalty() -> None:
-    """HAC top (timed=False) ignores the Δt weight: rewards are exactly 0/−1."""
+    """HAC top (timed=False) ignores the Δt weight: each reward is exactly 0/−1 from the env goal alone.
+
+    By hand (the timed formula would subtract W·(a₀ + 1)/2 = a₀ + 1, between 0.5 and 1.5 for these actions):
+    hindsight-action rows: SUCCESS = (F, F, T) -> −1, −1, 0;
+    HER copies (future, k = 3, m = 3 -> 2 copies of i = 0, 1 of i = 1, j > i): (0, 1) -> 0 (|0 − 0.05| ≤ 0.1),
+    (0, 2) -> −1 (|0 − 0.95|), (1, 2) -> −1 (|0.05 − 0.95|)."""
     ep = top_episode(False, [False, False, False])
-    out = her.top_transitions(ep, env_goal_reached, "future", 3, np.random.default_rng(0), PENALTY, W, timed=False)
-    assert set(out["rew"].tolist()) <= {0.0, -1.0}
+    expected = {(0, 1): 0.0, (0, 2): -1.0, (1, 2): -1.0}
+    seen: set = set()
+    for seed in range(10):  # the draws of j differ by seed; together they cover every (i, j) pair
+        out = her.top_transitions(ep, env_goal_reached, "future", 3, np.random.default_rng(seed), PENALTY, W,
+                                  timed=False)
+        testing, hind, copies = classify_top(out)
+        assert testing == []   # nothing test-flagged
+        assert [(i, row["rew"]) for i, row in hind] == [(0, -1.0), (1, -1.0), (2, 0.0)]
+        assert sorted(i for i, _, _ in copies) == [0, 0, 1]
+        for i, j, row in copies:
+            assert row["rew"] == expected[(i, j)], (seed, i, j, row["rew"])
+            assert row["done"] == (1.0 if expected[(i, j)] == 0.0 else 0.0), (seed, i, j)
+            seen.add((i, j))
+        # the weight changes nothing at all: the same rows as with W = 0
+        plain = her.top_transitions(ep, env_goal_reached, "future", 3, np.random.default_rng(seed), PENALTY, 0.0,
+                                    timed=False)
+        assert out.keys() == plain.keys() and all(np.array_equal(out[key], plain[key]) for key in out)
+    assert seen == set(expected)

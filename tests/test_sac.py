@@ -313,26 +313,41 @@ def _leaves(params: list[torch.Tensor]) -> list[torch.Tensor]:
 
 
 def _assert_grads(flat: FlatParams, mine: torch.Tensor, theirs: list[torch.Tensor]) -> None:
-    """Each parameter's gradient within float32 rounding of autograd's (1e−4 of the block's largest entry)."""
-    for got, expected in zip(flat.views(mine), theirs):
-        scale = float(expected.abs().max())
-        assert scale > 0
-        torch.testing.assert_close(got, expected.reshape(got.shape), rtol=1e-4, atol=1e-4 * scale)
+    """Every parameter block of every network (member, or member's critic) equals autograd's within
+    float32 rounding: 1e−4 of that network's largest entry of the block. (The measured gap is below
+    2e−5 of it; one tolerance for the whole block would let a network whose gradients are ten times
+    smaller than another's, as some critics' are here, be off by 1e−3 of its own.)"""
+    blocks = flat.views(mine)
+    assert len(blocks) == len(theirs)
+    for got, expected in zip(blocks, theirs):
+        expected = expected.reshape(got.shape)
+        for net in range(got.shape[0]):
+            scale = float(expected[net].abs().max())
+            assert scale > 0, f"network {net}: autograd's gradient is all zero, nothing is compared"
+            torch.testing.assert_close(got[net], expected[net], rtol=1e-4, atol=1e-4 * scale)
+
+
+def _assert_clamps_act_on_some_rows_and_not_on_others(sac: BatchedSAC, obs: torch.Tensor) -> None:
+    """μ beyond ±3 and σ outside [1e−3, 6] somewhere in ``obs`` and not everywhere: the gradient tests
+    compare both sides of each clamp on the very inputs they use."""
+    out = _ref_mlp(list(sac.actor.views()), obs)
+    mu_raw, sigma_raw = out[..., :ACT_DIM], out[..., ACT_DIM:].exp()
+    for name, outside in (("mu > 3", mu_raw > 3), ("mu < -3", mu_raw < -3), ("sigma < 1e-3", sigma_raw < 1e-3),
+                          ("sigma > 6", sigma_raw > 6)):
+        assert outside.any() and not outside.all(), name
 
 
 def test_the_clamps_act_on_some_rows_and_not_on_others() -> None:
     """Precondition of the gradient tests below: each clamp is active somewhere and inactive somewhere."""
     sac = _clamping_sac(True)
-    out = _ref_mlp(list(sac.actor.views()), _batch_k3(0)[0]["obs"])
-    mu_raw, sigma_raw = out[..., :ACT_DIM], out[..., ACT_DIM:].exp()
-    for outside in (mu_raw > 3, mu_raw < -3, sigma_raw < 1e-3, sigma_raw > 6):
-        assert outside.any() and not outside.all()
+    _assert_clamps_act_on_some_rows_and_not_on_others(sac, _batch_k3(0)[0]["obs"])
 
 
 @pytest.mark.parametrize("force_negative", [True, False])
 def test_critic_grad_equals_autograd(force_negative: bool) -> None:
     sac = _clamping_sac(force_negative)
     batch, noise_next, _ = _batch_k3(10)
+    _assert_clamps_act_on_some_rows_and_not_on_others(sac, batch["obs_next"])  # the target's next actions
     critic = _leaves(sac.critic.views())
     with torch.no_grad():
         a_next, logp_next = _policy(list(sac.actor.views()), batch["obs_next"], noise_next)
@@ -347,6 +362,7 @@ def test_critic_grad_equals_autograd(force_negative: bool) -> None:
 def test_actor_and_alpha_grads_equal_autograd(force_negative: bool) -> None:
     sac = _clamping_sac(force_negative)
     batch, _, noise_now = _batch_k3(20)
+    _assert_clamps_act_on_some_rows_and_not_on_others(sac, batch["obs"])
     actor = _leaves(sac.actor.views())
     log_alpha = sac.log_alpha.detach().clone().requires_grad_(True)
     a, logp = _policy(actor, batch["obs"], noise_now)
@@ -355,10 +371,12 @@ def test_actor_and_alpha_grads_equal_autograd(force_negative: bool) -> None:
     alpha_loss = -(log_alpha * (logp.detach() + sac.target_entropy)).mean(dim=-1).sum()
     grad_actor, log_prob = sac.actor_grad(batch["obs"], noise_now)
     _assert_grads(sac.actor, grad_actor, list(torch.autograd.grad(actor_loss, actor)))
-    assert log_prob is not None
+    assert log_prob is not None and log_prob.shape == logp.shape == (K3, BATCH)
     torch.testing.assert_close(log_prob, logp.detach(), rtol=1e-5, atol=1e-4)
     (expected_alpha,) = torch.autograd.grad(alpha_loss, log_alpha)
-    torch.testing.assert_close(sac.alpha_grad(log_prob), expected_alpha, rtol=1e-5, atol=1e-6)
+    alpha_grad = sac.alpha_grad(log_prob)
+    assert alpha_grad.shape == expected_alpha.shape and bool((expected_alpha != 0).all())  # one per member
+    torch.testing.assert_close(alpha_grad, expected_alpha, rtol=1e-5, atol=1e-6)
 
 
 def test_mlp_backward_equals_autograd() -> None:
@@ -373,9 +391,14 @@ def test_mlp_backward_equals_autograd() -> None:
     leaves, x_leaf = _leaves(params), x.clone().requires_grad_(True)
     expected = torch.autograd.grad((_ref_mlp(leaves, x_leaf) * grad_out).sum(), [*leaves, x_leaf])
     assert grads is not None and grad_input is not None
-    assert (inputs[1] == 0).any(), "some ReLUs must be off"
+    # every hidden layer of every network has ReLUs off and on, so each layer's mask is compared
+    for layer in (1, 2, 3):
+        for net in range(K3):
+            assert (inputs[layer][net] == 0).any() and (inputs[layer][net] > 0).any(), (layer, net)
+    assert len(grads) == len(params) == 2 * len(sizes) - 2  # dW and db of each of the 4 layers
     for got, want in zip(grads, expected[:-1]):
         torch.testing.assert_close(got, want.reshape(K3, -1), rtol=1e-5, atol=1e-6)
+    assert grad_input.shape == (K3, 16, 3)
     torch.testing.assert_close(grad_input, expected[-1][..., 2:5], rtol=1e-5, atol=1e-6)
 
 

@@ -180,23 +180,53 @@ def test_killed_driver_rerun_watches_its_queued_and_running_jobs(slurm: None, tm
 
 
 def test_two_drivers_at_once_submit_once(slurm: None, tmp_path: Path) -> None:
+    """The jobs are submitted held and released only once both drivers have submitted or found them,
+    so the second finds every job still queued whatever the machine's speed (a job that had already
+    finished would be neither watched nor submitted again, and the counts below would change)."""
     spec_path, out = _spec(tmp_path), tmp_path / "sweep"
+    spec = load_spec(spec_path)
+    n_procs = len(grid.expand(spec, spec.budget("tiny")).processes)
     out.mkdir()
     logs = [tmp_path / f"driver{i}.log" for i in range(2)]
     drivers = []
-    with store.locked(out / store.LOCK):  # hold both at the sweep lock, then let them in together
-        for log in logs:
-            with log.open("w") as err:
-                drivers.append(subprocess.Popen(_sweep_cmd(spec_path, "tiny", out, "-j", "2"), cwd=ROOT,
-                                                stdout=subprocess.DEVNULL, stderr=err))
-        _until(lambda: waiting_on(out / store.LOCK) == 2 or any(d.poll() is not None for d in drivers),
-               "both drivers to wait for the sweep lock")
-        assert waiting_on(out / store.LOCK) == 2, [log.read_text() for log in logs]
-    codes = [d.wait(timeout=600) for d in drivers]
+
+    def passed_submission(log: Path) -> bool:
+        return "slurm: submitted" in log.read_text() or "watching them" in log.read_text()
+
+    try:
+        with store.locked(out / store.LOCK):  # hold both at the sweep lock, then let them in together
+            for log in logs:
+                with log.open("w") as err:
+                    drivers.append(subprocess.Popen(_sweep_cmd(spec_path, "tiny", out, "-j", "2", *HOLD), cwd=ROOT,
+                                                    stdout=subprocess.DEVNULL, stderr=err))
+            _until(lambda: waiting_on(out / store.LOCK) == 2 or any(d.poll() is not None for d in drivers),
+                   "both drivers to wait for the sweep lock")
+            assert waiting_on(out / store.LOCK) == 2, [log.read_text() for log in logs]
+        _until(lambda: all(passed_submission(log) for log in logs) or any(d.poll() is not None for d in drivers),
+               "both drivers to submit the jobs or find them queued")
+        texts = [log.read_text() for log in logs]
+        jobs = _job_ids(out)
+        assert len(jobs) == n_procs and all(jobs.values()), (jobs, texts)
+        assert [_state(j) for j in jobs.values()] == ["PENDING"] * n_procs, texts  # held: none can have run
+        submitted = [t for t in texts if "slurm: submitted" in t]
+        watched = [t for t in texts if "watching them" in t]
+        assert len(submitted) == len(watched) == 1 and submitted != watched, texts  # one each
+        assert f"slurm: {n_procs} processes are already queued or running" in watched[0], texts
+        assert "slurm: submitted" not in watched[0]
+        assert submitted[0].count("slurm: submitted") == len({j.split("_")[0] for j in jobs.values()})
+        subprocess.run(["scontrol", "release", ",".join(jobs.values())], check=True)
+        codes = [d.wait(timeout=600) for d in drivers]
+    except BaseException:
+        for d in drivers:
+            d.kill()
+        held = [j for j in _job_ids(out).values() if j] if (out / "procs").exists() else []
+        if held:
+            subprocess.run(["scancel", *held])
+        raise
     texts = [log.read_text() for log in logs]
     assert codes == [0, 0], texts
-    assert sum(t.count("slurm: submitted") for t in texts) == len({j.split("_")[0] for j in _job_ids(out).values()})
-    assert sum("slurm: submitted" in t for t in texts) == 1, texts  # one driver submitted, the other watched
+    assert _job_ids(out) == jobs  # nothing submitted later either
+    assert sum(t.count("slurm: submitted") for t in texts) == len({j.split("_")[0] for j in jobs.values()})
     _assert_all_trained_once(spec_path, "tiny", out)
 
 

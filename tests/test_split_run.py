@@ -17,6 +17,7 @@ from typer.testing import CliRunner
 from asrd import runs
 from asrd.experiments import report, split_run, tune
 from asrd_cli.main import app
+from lock_waiters import unlocked
 from test_tune import TIMING, TINY
 
 SPLIT = {**TINY, "steps": 6000, "checkpoint_every": 2}  # rounds of up to 1000 steps: rungs 1.8 k steps apart
@@ -91,16 +92,43 @@ def test_a_tuning_in_two_processes_decides_and_trains_as_one_process(tmp_path: P
     assert again.exit_code == 0 and (out / "tune.json").read_text() == tables
 
 
-def _kill_when(proc: subprocess.Popen, ready) -> None:
-    deadline = time.time() + 300
-    while not ready():
-        assert proc.poll() is None, "the tuning ended before it could be killed"
-        assert time.time() < deadline
-        time.sleep(0.2)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
+def _wait_for(condition, what: str, seconds: float) -> None:
+    """Look at ``condition`` until it holds. The deadline only bounds a hang: nothing here depends on
+    how long a step takes, and the pause between looks only sets how often it looks."""
+    deadline = time.monotonic() + seconds
+    while not condition():
+        assert time.monotonic() < deadline, f"gave up waiting for {what} after {seconds} s"
+        time.sleep(0.05)
 
 
+def _kill_when(proc: subprocess.Popen, ready, parts: Path) -> None:
+    """SIGKILL the tuning's process group (its driver and trainers) in a state where ``ready()`` holds,
+    and return once every trainer is gone: the kernel has dropped its part folder's lock.
+
+    The group is stopped (SIGSTOP) before ``ready()`` is looked at again, so it dies in exactly the state
+    seen however fast it trains; if it moved past that state between the two looks, it goes on and the
+    wait starts again."""
+    try:
+        while True:
+            _wait_for(lambda: ready() or proc.poll() is not None, "the tuning to reach the state to kill it in",
+                      900)  # on a loaded machine the parts' first rounds alone take minutes
+            assert proc.poll() is None, "the tuning ended before it could be killed"
+            os.killpg(proc.pid, signal.SIGSTOP)
+            if ready():
+                break
+            os.killpg(proc.pid, signal.SIGCONT)
+    finally:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)  # stopped or not, nothing of it is left running
+        except ProcessLookupError:  # the whole group had ended already
+            pass
+        proc.wait()
+    locks = [part / runs.RUN_LOCK for part in parts.glob("part_*") if (part / runs.RUN_LOCK).exists()]
+    assert locks
+    _wait_for(lambda: all(unlocked(lock) for lock in locks), "the killed trainers to be gone", 120)
+
+
+@pytest.mark.slow  # a tuning in two processes, killed, then resumed to the end: well over half a minute
 def test_a_killed_split_tuning_resumes_to_the_same_result_and_a_broken_part_is_named(
         tmp_path: Path, one_process: Path) -> None:
     out = tmp_path / "tune"
@@ -108,7 +136,7 @@ def test_a_killed_split_tuning_resumes_to_the_same_result_and_a_broken_part_is_n
     part0 = split_run.parts_folder(out / tune.RUN) / "part_0"
     # killed (driver and both trainers) once part 0 has a checkpoint past its first one
     proc = subprocess.Popen(command, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    _kill_when(proc, lambda: len(runs.list_checkpoints(part0)) >= 2)
+    _kill_when(proc, lambda: len(runs.list_checkpoints(part0)) >= 2, part0.parent)
     assert not runs.is_done(out / tune.RUN)
     # rerun with another split: refused, nothing changed
     other = CliRunner().invoke(app, ARGS + ["-j", "3", "--out", str(out)])
