@@ -13,6 +13,10 @@ It reproduces the SAC the original runs used:
   then a Polyak update of the target critics with τ, once per gradient step;
 - evaluation acts with tanh(μ).
 
+The batched step must equal ``asrd.sac_reference.step``, the same SAC step for one member written
+plainly with autograd, member by member within float32 rounding; tests/test_sac.py checks it, and
+checks the hand-written gradients here against autograd gradient by gradient.
+
 All networks of all members live in flat ``(M, P)`` parameter tensors (critics: M = 2K, the two
 critics of member k in rows 2k and 2k+1), and Adam runs on them row by row. Each member's loss is
 its own batch mean and its gradient involves only its own rows, so members stay independent. A

@@ -1,10 +1,9 @@
 """Value tests of asrd.sac and asrd.learner.grad_steps against the SAC the original runs used.
 
 Each gradient of the hand-written backward pass (critics, actor, α, and ``mlp_backward``) is
-compared with ``torch.autograd.grad`` on the same inputs. The whole SAC step is compared with an
-independent reference written with plain torch tensors and torch.optim.Adam, in the original
-order (critic 1 and 2 on MSE, then the actor with the just-updated critics, then α, then Polyak
-once per gradient step).
+compared with ``torch.autograd.grad`` on the same inputs. The whole SAC step is compared with the
+plain one-member step ``asrd.sac_reference.step`` (autograd, in the original order: critic 1 and 2
+on MSE, then the actor with the just-updated critics, then α, then Polyak once per gradient step).
 """
 
 from __future__ import annotations
@@ -22,6 +21,8 @@ from asrd.replay import ReplayBuffer
 from asrd.member import Member
 from asrd.nets import init_mlp, mlp_backward, mlp_forward_cached
 from asrd.sac import LEARNER_STATS, LOG_SIGMA_CAP, BatchedSAC, FlatParams, RowAdam
+from asrd.sac_reference import MemberSAC
+from asrd.sac_reference import step as reference_step
 from asrd.srd import SubgoalThreshold
 
 OBS_DIM, ACT_DIM, BATCH = 5, 2, 16
@@ -170,7 +171,7 @@ def test_nonfinite_names_the_members_with_a_nan_or_inf_and_clear_members_zeroes_
 
 
 # =====================================================================================
-# One SAC step against an independent reference
+# One SAC step against the plain one-member step of asrd.sac_reference
 # =====================================================================================
 
 def _ref_mlp(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
@@ -183,76 +184,15 @@ def _ref_mlp(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
     return x
 
 
-class RefSAC:
-    """Plain single-member SAC in the original's update order, initialised from a BatchedSAC's member 0."""
-
-    def __init__(self, sac: BatchedSAC, cfg: LevelConfig) -> None:
-        self.cfg = cfg
-        self.actor = [p[0].detach().clone().requires_grad_(True) for p in sac.actor.views()]
-        self.critics = [[p[c].detach().clone().requires_grad_(True) for p in sac.critic.views()] for c in (0, 1)]
-        self.targets = [[p[c].detach().clone() for p in sac.critic.views(sac.critic_target)] for c in (0, 1)]
-        self.actor_opt = torch.optim.Adam(self.actor, lr=cfg.lr)
-        self.critic_opts = [torch.optim.Adam(c, lr=cfg.lr) for c in self.critics]
-        self.auto = isinstance(cfg.alpha, tuple)
-        if self.auto:
-            self.log_alpha = torch.tensor([cfg.alpha[1]], requires_grad=True)
-            self.alpha_opt = torch.optim.Adam([self.log_alpha], lr=cfg.alpha[2])
-            self.alpha = self.log_alpha.detach().exp()
-        else:
-            self.alpha = torch.tensor([cfg.alpha])
-
-    def q(self, params: list[torch.Tensor], obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
-        z = _ref_mlp(params, torch.cat([obs, act], -1)).squeeze(-1)
-        return -F.softplus(-z) if self.cfg.force_negative else z
-
-    def sample(self, obs: torch.Tensor, noise: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        out = _ref_mlp(self.actor, obs)
-        mu = out[:, :ACT_DIM].clamp(-3.0, 3.0)
-        sigma = out[:, ACT_DIM:].exp().clamp(1e-3, 6.0)
-        dist = torch.distributions.Normal(mu, sigma)
-        x = mu + sigma * noise
-        a = torch.tanh(x)
-        logp = dist.log_prob(x).sum(-1) - torch.log(1 - a.pow(2) + np.finfo(np.float32).eps).sum(-1)
-        return a.clamp(-1, 1), logp
-
-    def update(self, b: dict[str, torch.Tensor], noise_next: torch.Tensor, noise_now: torch.Tensor) -> None:
-        cfg = self.cfg
-        with torch.no_grad():
-            a2, logp2 = self.sample(b["obs_next"], noise_next)
-            q2 = torch.min(self.q(self.targets[0], b["obs_next"], a2), self.q(self.targets[1], b["obs_next"], a2))
-            y = b["rew"] + cfg.gamma * (1 - b["done"]) * (q2 - self.alpha * logp2)
-        for c in (0, 1):
-            loss = ((self.q(self.critics[c], b["obs"], b["act"]) - y) ** 2).mean()
-            self.critic_opts[c].zero_grad()
-            loss.backward()
-            self.critic_opts[c].step()
-        a, logp = self.sample(b["obs"], noise_now)
-        qa = torch.min(self.q(self.critics[0], b["obs"], a), self.q(self.critics[1], b["obs"], a))
-        actor_loss = (self.alpha * logp - qa).mean()
-        self.actor_opt.zero_grad()
-        actor_loss.backward()
-        self.actor_opt.step()
-        if self.auto:
-            alpha_loss = -(self.log_alpha * (logp.detach() + cfg.alpha[0])).mean()
-            self.alpha_opt.zero_grad()
-            alpha_loss.backward()
-            self.alpha_opt.step()
-            self.alpha = self.log_alpha.detach().exp()
-        with torch.no_grad():
-            for c in (0, 1):
-                for t, p in zip(self.targets[c], self.critics[c]):
-                    t.mul_(1 - cfg.tau).add_(cfg.tau * p)
-
-
 @pytest.mark.parametrize("alpha,force_negative", [(0.2, True), ((-2.0, 0.0, 3e-2), True), (0.05, False)])
 def test_sac_step_matches_reference(alpha, force_negative: bool) -> None:
     cfg = level_cfg(alpha=alpha, force_negative=force_negative)
     sac = BatchedSAC(1, OBS_DIM, ACT_DIM, cfg, gens(11))
-    ref = RefSAC(sac, cfg)
+    ref = MemberSAC.from_batched(sac, 0)
     for step in range(3):
         batch, nn_, nw = make_batch(1, 50 + step)
         sac.update(batch, nn_, nw, np.array([True]))
-        ref.update({k: v[0] for k, v in batch.items()}, nn_[0], nw[0])
+        reference_step(ref, {k: v[0] for k, v in batch.items()}, nn_[0], nw[0])
     tol = dict(rtol=1e-4, atol=1e-5)
     for mine, theirs in zip(sac.actor.views(), ref.actor):
         torch.testing.assert_close(mine[0].detach(), theirs.detach(), **tol)
@@ -262,6 +202,31 @@ def test_sac_step_matches_reference(alpha, force_negative: bool) -> None:
         for mine, theirs in zip(sac.critic.views(sac.critic_target), ref.targets[c]):
             torch.testing.assert_close(mine[c], theirs, **tol)
     torch.testing.assert_close(sac.alpha.flatten(), ref.alpha.flatten(), **tol)
+
+
+@pytest.mark.parametrize("force_negative", [True, False])
+def test_every_member_of_the_batched_step_equals_the_reference_step(force_negative: bool) -> None:
+    """K = 3 with the clamps acting on some rows (``_clamping_sac``), copied after one step so that the
+    Adam moments and step counts are not zero: each member's two further steps equal ``step``'s."""
+    sac = _clamping_sac(force_negative)
+    sac.update(*_batch_k3(60), np.ones(K3, bool))
+    refs = [MemberSAC.from_batched(sac, k) for k in range(K3)]
+    for seed in (70, 80):
+        batch, noise_next, noise_now = _batch_k3(seed)
+        sac.update(batch, noise_next, noise_now, np.ones(K3, bool))
+        for k, ref in enumerate(refs):
+            reference_step(ref, {key: v[k] for key, v in batch.items()}, noise_next[k], noise_now[k])
+    tol = dict(rtol=1e-4, atol=1e-5)
+    for k, ref in enumerate(refs):
+        assert ref.actor_opt.t == ref.critic_opts[1].t == 3
+        for mine, theirs in zip(sac.actor.views(), ref.actor):
+            torch.testing.assert_close(mine[k].detach(), theirs.detach(), **tol)
+        for c in (0, 1):
+            for mine, theirs in zip(sac.critic.views(), ref.critics[c]):
+                torch.testing.assert_close(mine[2 * k + c].detach(), theirs.detach(), **tol)
+            for mine, theirs in zip(sac.critic.views(sac.critic_target), ref.targets[c]):
+                torch.testing.assert_close(mine[2 * k + c], theirs, **tol)
+        torch.testing.assert_close(sac.alpha[k], ref.alpha, **tol)
 
 
 # =====================================================================================
