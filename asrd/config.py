@@ -8,11 +8,18 @@ An external goal env (any other gymnasium id or ``module:Class``, see ``envs.ext
 preset from ``asrd/presets/<id>_<algo>.yaml`` (the id lower-cased, other characters as ``_``) where
 one exists, else from ``goal_env_<algo>.yaml``; its ``env_settings`` override what asrd derives
 from the env, and a null ``top_budget`` (``child_failure_penalty``) becomes ⌈√L⌉ (−top budget).
+
+The numbers the original derives from a configuration and its env (episode length, HAC low-level
+budget, HiTS Δt_max, replay capacities) are worked out once, when a ``RunConfig`` is built, into
+its ``derived`` (``Derived``, ``derive``); they are not part of the configuration (``to_dict``,
+equality, run ids). Each preset file is read once per process.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import functools
 import math
 import re
 from dataclasses import dataclass
@@ -76,6 +83,18 @@ class MemberConfig:
 
 
 @dataclass(frozen=True)
+class Derived:
+    """The numbers the original derives from a configuration and its env where the presets leave
+    them null (``derive`` states how), as plain numbers for the levels, the trainer and the buffers."""
+
+    episode_length: int  # the env's episode length L
+    low_budget: int  # HAC low-level budget (0 without a top budget or low_budget: HiTS with an explicit Δt_max)
+    delta_t_max: float  # HiTS Δt_max in env steps
+    capacity_steps: int  # env steps S the replay capacities derive from
+    buffer_sizes: tuple[int, int]  # (low, top) replay capacities
+
+
+@dataclass(frozen=True)
 class RunConfig:
     env: str
     algo: str
@@ -100,14 +119,24 @@ class RunConfig:
     checkpoint_every: int = 20
     checkpoint_minutes: float = 10.0  # also checkpoint once this much wall time passed since the last one (0: off)
     eval_first: bool = False  # also evaluate the untrained members, at env step 0
-    capacity_steps: int | None = None  # env steps the replay capacities derive from (None: see capacity_steps())
+    capacity_steps: int | None = None  # env steps the replay capacities derive from (None: see derive())
     env_settings: EnvSettings | None = None  # an external env's settings; None for the built-in envs
+
+    def __post_init__(self) -> None:
+        # an attribute, not a field: to_dict, equality and repr (and so config.yaml and run ids) leave it out
+        object.__setattr__(self, "_derived", derive(self))
+
+    @property
+    def derived(self) -> Derived:
+        """The derived numbers of this configuration, worked out when it was built (``derive``)."""
+        return self.__dict__["_derived"]
 
     @property
     def n_members(self) -> int:
         return len(self.members)
 
     def to_dict(self) -> dict[str, Any]:
+        """The configuration as plain nested values (its fields only: no ``derived``)."""
         return _plain(dataclasses.asdict(self))
 
 
@@ -128,11 +157,18 @@ def preset_file(env: str, algo: str) -> str:
     return own if resources.files("asrd.presets").joinpath(own).is_file() else f"goal_env_{algo}.yaml"
 
 
+@functools.lru_cache(maxsize=None)
+def _read_preset(file: str) -> dict[str, Any]:
+    """A preset file of ``asrd/presets``, read and parsed once per process (presets are read-only
+    package data). The dict is shared: callers get copies (``load_preset``) or only read it."""
+    return yamlio.load(resources.files("asrd.presets").joinpath(file).read_text())
+
+
 def load_preset(env: str, algo: str) -> dict[str, Any]:
-    """The original hyperparameters of ``algo`` on ``env`` as a plain nested dict."""
+    """The original hyperparameters of ``algo`` on ``env`` as a plain nested dict (a fresh copy)."""
     if algo not in ALGOS:
         raise ConfigError(f"algo: unknown algorithm '{algo}'; expected one of {', '.join(ALGOS)}{suggest(str(algo), list(ALGOS))}")
-    data = yamlio.load(resources.files("asrd.presets").joinpath(preset_file(env, algo)).read_text())
+    data = copy.deepcopy(_read_preset(preset_file(env, algo)))
     data["env"] = envs.entry(env).name if envs.is_builtin(env) else env
     return data
 
@@ -447,48 +483,33 @@ def resolve(env: str, algo: str, overrides: dict[str, Any] | None = None,
 
 # ----- derived quantities (the original derives them; the presets leave them null) -----
 
-def episode_length(cfg: RunConfig) -> int:
-    """The env's episode length L."""
-    return envs.episode_length(cfg.env, cfg.env_settings)
+def derive(cfg: RunConfig) -> Derived:
+    """The derived numbers of ``cfg`` (``RunConfig.__post_init__`` calls it once per configuration).
 
-
-def low_budget(cfg: RunConfig) -> int:
-    """HAC low-level budget: L / top budget, rounded up because the original tests ``n ≥ budget``."""
+    - L: the env's episode length.
+    - HAC low-level budget: ``low_budget``, else L / top budget, rounded up because the original
+      tests ``n ≥ budget``.
+    - HiTS Δt_max in env steps: ``delta_t_max``, else L / top budget.
+    - S, the env steps the replay capacities are derived from: ``capacity_steps``, else the preset's
+      (the original's) step count, or the run's own where it is longer, so that a run shorter than
+      the original is the start of the original run: its buffers neither wrap earlier nor hold
+      fewer rows than a batch.
+    - (low, top) replay capacities as the original derives them from S and the budgets: HAC level i:
+      int(S / L · Π_{l≥i} budget_l) · (k_i + 1); HiTS top: int(S / L · budget) · (k + 1); HiTS
+      low: S · (k + 1); a level's ``buffer_size`` replaces its own. The buffers are FIFO; memory
+      grows as data arrives.
+    """
+    length = envs.episode_length(cfg.env, cfg.env_settings)
     if cfg.low_budget is not None:
-        return cfg.low_budget
-    assert cfg.top_budget is not None
-    return math.ceil(episode_length(cfg) / cfg.top_budget - 1e-9)
-
-
-def delta_t_max(cfg: RunConfig) -> float:
-    """HiTS Δt_max in env steps: L / top budget unless given."""
+        low_budget = cfg.low_budget
+    else:
+        low_budget = 0 if cfg.top_budget is None else math.ceil(length / cfg.top_budget - 1e-9)
     if cfg.delta_t_max is not None:
-        return cfg.delta_t_max
-    assert cfg.top_budget is not None
-    return episode_length(cfg) / cfg.top_budget
-
-
-def capacity_steps(cfg: RunConfig) -> int:
-    """Env steps the replay capacities are derived from.
-
-    The preset's (the original's) step count, or the run's own where it is longer, so that a run
-    shorter than the original is the start of the original run: its buffers neither wrap earlier
-    nor hold fewer rows than a batch. ``capacity_steps`` in the config overrides it.
-    """
-    if cfg.capacity_steps is not None:
-        return cfg.capacity_steps
-    return max(cfg.steps, int(load_preset(cfg.env, cfg.algo)["steps"]))
-
-
-def buffer_sizes(cfg: RunConfig) -> tuple[int, int]:
-    """(low, top) replay capacities as the original derives them from steps and budgets.
-
-    HAC level i: int(S / L · Π_{l≥i} budget_l) · (k_i + 1); HiTS top: int(S / L · budget) · (k + 1);
-    HiTS low: S · (k + 1), with S = ``capacity_steps(cfg)``. The buffers are FIFO; memory grows as
-    data arrives.
-    """
-    length = episode_length(cfg)
-    steps = capacity_steps(cfg)
+        dt_max = cfg.delta_t_max
+    else:
+        assert cfg.top_budget is not None  # from_dict: a null top budget needs an explicit delta_t_max
+        dt_max = length / cfg.top_budget
+    steps = cfg.capacity_steps if cfg.capacity_steps is not None else max(cfg.steps, _preset_steps(cfg.env, cfg.algo))
     top_budget = cfg.top_budget if cfg.top_budget is not None else length
     low_k, top_k = cfg.low.n_hindsight_goals, cfg.top.n_hindsight_goals
     if cfg.algo == "hac":
@@ -497,4 +518,27 @@ def buffer_sizes(cfg: RunConfig) -> tuple[int, int]:
     else:
         low = steps * (low_k + 1)
     top = int(steps / length * top_budget + 1e-6) * (top_k + 1)
-    return (cfg.low.buffer_size or low, cfg.top.buffer_size or top)
+    return Derived(episode_length=length, low_budget=low_budget, delta_t_max=dt_max, capacity_steps=steps,
+                   buffer_sizes=(cfg.low.buffer_size or low, cfg.top.buffer_size or top))
+
+
+def _preset_steps(env: str, algo: str) -> int:
+    """The step count of the preset of ``algo`` on ``env`` (the original's)."""
+    return int(_read_preset(preset_file(env, algo))["steps"])
+
+
+# the derived numbers by function, as ``asrd envs inspect`` asks for them
+
+def episode_length(cfg: RunConfig) -> int:
+    """The env's episode length L (``Derived.episode_length``)."""
+    return cfg.derived.episode_length
+
+
+def low_budget(cfg: RunConfig) -> int:
+    """HAC low-level budget (``Derived.low_budget``)."""
+    return cfg.derived.low_budget
+
+
+def delta_t_max(cfg: RunConfig) -> float:
+    """HiTS Δt_max in env steps (``Derived.delta_t_max``)."""
+    return cfg.derived.delta_t_max

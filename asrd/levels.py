@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from asrd import her
-from asrd.config import RunConfig, delta_t_max, low_budget
+from asrd.config import RunConfig
 from asrd.srd import Criterion
 from envs.hierarchy import HierarchyView
 
@@ -134,16 +134,16 @@ class TwoLevels:
 
 
 def two_levels(cfg: RunConfig, view: HierarchyView, env) -> TwoLevels:
-    """The hierarchy of ``cfg`` on ``env`` (an env instance, for its spaces)."""
+    """The hierarchy of ``cfg`` on ``env`` (an env instance, for its spaces); its budgets and Δt_max
+    are the configuration's derived numbers (``RunConfig.derived``), Δt_max 0 for HAC."""
     obs_space = env.observation_space
     timed = cfg.algo == "hits"
     return TwoLevels(
         timed=timed, view=view,
         env_obs_dim=int(obs_space["observation"].shape[0]), env_goal_dim=int(obs_space["desired_goal"].shape[0]),
         env_act_low=np.asarray(env.action_space.low, np.float64), env_act_high=np.asarray(env.action_space.high, np.float64),
-        top_budget=cfg.top_budget,
-        low_budget=low_budget(cfg) if cfg.top_budget is not None or cfg.low_budget is not None else 0,
-        delta_t_max=delta_t_max(cfg) if timed else 0.0,
+        top_budget=cfg.top_budget, low_budget=cfg.derived.low_budget,
+        delta_t_max=cfg.derived.delta_t_max if timed else 0.0,
         low_her_strategy=cfg.low.her_strategy, low_her_goals=cfg.low.n_hindsight_goals,
         top_her_strategy=cfg.top.her_strategy, top_her_goals=cfg.top.n_hindsight_goals,
         child_failure_penalty=cfg.child_failure_penalty, delta_t_aux_weight=cfg.delta_t_aux_weight,

@@ -1,23 +1,22 @@
 """One member: an independent agent of a run, with everything it owns and its checkpoint.
 
 A member has its own env copies (training and evaluation), random stream, replay buffers, ASRD
-threshold, step counters and evaluation bookkeeping. The batched networks of all members live
-in ``asrd.sac.BatchedSAC`` (one row per member); everything else of a member is here.
+threshold (made from its ``MemberConfig`` by ``member_threshold``), step counters and evaluation
+bookkeeping. The batched networks of all members live in ``asrd.sac.BatchedSAC`` (one row per
+member); everything else of a member is here.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from asrd.config import MemberConfig
+from asrd.episodes import EpisodeResult
 from asrd.replay import LowLevelReplay, ReplayBuffer
-from asrd.srd import SubgoalThreshold
-
-if TYPE_CHECKING:
-    from asrd.rollout import EpisodeResult
+from asrd.srd import Criterion, SubgoalThreshold
 
 
 @dataclass
@@ -101,3 +100,12 @@ class Member:
         self.finished_eval = bool(state["finished_eval"])
         self.step_budget = int(state.get("step_budget", self.step_budget))  # not in checkpoints before it existed
         self.last_eval_wall, self.last_eval_steps = state["last_eval_wall"], state["last_eval_steps"]
+
+
+def member_threshold(criterion: Criterion, member: MemberConfig, floor: float,
+                     rule: str = "per_group") -> SubgoalThreshold:
+    """A member's threshold: its explicit fixed ε (``srd_epsilon``), else ε0 × multiplier, adaptive with a
+    quantile under ``rule`` (the run's ``srd_rule``)."""
+    if member.srd_epsilon is not None:
+        return SubgoalThreshold(np.asarray(member.srd_epsilon, np.float64), 1.0, None, member.window, floor, rule)
+    return SubgoalThreshold(criterion.epsilon0, member.srd_multiplier, member.quantile, member.window, floor, rule)

@@ -38,22 +38,11 @@ import numpy as np
 from asrd import her
 from asrd.config import RunConfig
 from asrd.env_workers import EnvPool
+from asrd.episodes import EpisodeResult  # checkpoints from before asrd.episodes name asrd.rollout.EpisodeResult
 from asrd.levels import TwoLevels
 from asrd.member import Member
 from asrd.sac import BatchedSAC
 from asrd.srd import Criterion
-
-
-@dataclass
-class EpisodeResult:
-    member: int
-    success: bool
-    env_return: float
-    length: int
-    n_subgoals: int
-    subgoal_distances: list[float]
-    budget_exhausted: bool = False
-    nonfinite: str = ""  # what the env returned non-finite, and at which env step ("" if nothing)
 
 
 @dataclass

@@ -50,14 +50,11 @@ Rule (``per_group`` or ``joint``, the run's ``srd_rule``):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from envs.hierarchy import HierarchyView
-
-if TYPE_CHECKING:
-    from asrd.config import MemberConfig
 
 SRD_RULES = ("per_group", "joint")
 
@@ -174,12 +171,3 @@ class SubgoalThreshold:
         self.samples = np.asarray(state["samples"], np.float64).copy()
         self.count = int(state["count"])
         self._epsilon = np.asarray(state["epsilon"], np.float64).copy()
-
-
-def member_threshold(criterion: Criterion, member: MemberConfig, floor: float,
-                     rule: str = "per_group") -> SubgoalThreshold:
-    """A member's threshold: its explicit fixed ε (``srd_epsilon``), else ε0 × multiplier, adaptive with a
-    quantile under ``rule`` (the run's ``srd_rule``)."""
-    if member.srd_epsilon is not None:
-        return SubgoalThreshold(np.asarray(member.srd_epsilon, np.float64), 1.0, None, member.window, floor, rule)
-    return SubgoalThreshold(criterion.epsilon0, member.srd_multiplier, member.quantile, member.window, floor, rule)

@@ -16,10 +16,11 @@ A round is one training episode of every member that still has budget and is not
 Where it computes is the start's ``asrd.device.Runtime``: the torch device of both levels'
 networks, whether the replays keep a copy there, how the policies act, and how many worker
 processes step the envs (``asrd.env_workers``). None of it is part of the configuration; each start
-records its runtime in ``starts.jsonl``, and a resumed run keeps its recorded device unless the
-start names one. On the default runtime (``cpu``, all on the host, no env workers) a run is the
-one it was before runtimes existed, bit for bit; env workers and a device copy of the replay never
-change a result.
+records its runtime in ``starts.jsonl`` (``asrd.provenance``), and a resumed run keeps its recorded
+device unless the start names one. On the default runtime (``cpu``, all on the host, no env workers)
+a run is the one it was before runtimes existed, bit for bit; env workers and a device copy of the
+replay never change a result. Writing and reading the checkpoint files, and their layouts, are
+``asrd.checkpoints``.
 
 Per member, the timeline is exactly the original's: an episode, then its learning burst, then,
 every ``test_frequency`` episodes, an evaluation. A driver may *hold* the members at an env-step
@@ -31,15 +32,7 @@ episodes, so a held member's timeline is the one it would have had without the h
 from __future__ import annotations
 
 import math
-
-import pickle
-import platform
-import resource
-import subprocess
-import sys
 import time
-import zipfile
-from importlib import metadata
 from pathlib import Path
 from typing import Any, Callable
 
@@ -47,48 +40,25 @@ import numpy as np
 import torch
 
 import envs
+from asrd import checkpoints
 from asrd import device as devices
 from asrd import runs
-from asrd.config import ConfigError, RunConfig, buffer_sizes, config_differences, from_dict
+from asrd.checkpoints import CheckpointError
+from asrd.checkpoints import check_finished_under  # in __all__: asrd_cli.train_commands imports it from here
+from asrd.config import ConfigError, RunConfig, from_dict
 from asrd.device import Runtime
 from asrd.env_workers import EnvPool
+from asrd.episodes import EpisodeResult
 from asrd.levels import TwoLevels, two_levels
 from asrd.learner import learn
+from asrd.member import Member, member_threshold
+from asrd.provenance import peak_rss_mb, start_record, versions
 from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
-from asrd.member import Member
-from asrd.rollout import Collector, EpisodeResult
+from asrd.rollout import Collector
 from asrd.sac import BatchedSAC
-from asrd.srd import Criterion, make_criterion, member_threshold
+from asrd.srd import Criterion, make_criterion
 
 ProgressHook = Callable[[dict[str, Any]], None]
-
-
-class CheckpointError(RuntimeError):
-    """No usable checkpoint in a run folder."""
-
-
-CHECKPOINT_LAYOUT = 2
-# what torch.load raises for a truncated or garbled file: a torn zip archive, a broken pickle
-_UNREADABLE = (RuntimeError, EOFError, OSError, pickle.UnpicklingError, zipfile.BadZipFile)
-_FIRST_LAYOUT_MEMBER_LISTS = ("window_train", "finished_eval", "last_eval_wall", "last_eval_steps")
-
-
-def upgraded_checkpoint(state: dict[str, Any]) -> dict[str, Any]:
-    """A checkpoint state in the current layout.
-
-    The first layout (no ``layout`` key) kept four per-member lists beside ``members``:
-    ``window_train``, ``finished_eval``, ``last_eval_wall`` and ``last_eval_steps``, item i
-    belonging to member i. They now live in each member's own state.
-    """
-    layout = state.get("layout", 1)
-    if layout == CHECKPOINT_LAYOUT:
-        return state
-    if layout != 1:
-        raise CheckpointError(f"checkpoint: unknown layout {layout!r} (this asrd writes layout {CHECKPOINT_LAYOUT})")
-    members = [{**ms, **{key: state[key][i] for key in _FIRST_LAYOUT_MEMBER_LISTS}}
-               for i, ms in enumerate(state["members"])]
-    rest = {k: v for k, v in state.items() if k not in _FIRST_LAYOUT_MEMBER_LISTS}
-    return {**rest, "layout": CHECKPOINT_LAYOUT, "members": members}
 
 
 def learner_row(member: int, env_steps: int, level: str, stats: dict[str, float]) -> dict[str, Any]:
@@ -97,60 +67,6 @@ def learner_row(member: int, env_steps: int, level: str, stats: dict[str, float]
             "alpha": stats["alpha"], "q": stats["q"], "target": stats["target"],
             "td_rms": math.nan if math.isnan(stats["td_sq"]) else math.sqrt(stats["td_sq"]),
             "log_prob": stats["log_prob"]}
-
-
-def _git_commit() -> str:
-    """The commit of the asrd checkout (``+dirty`` with uncommitted changes), or ``unknown``."""
-    root = Path(__file__).resolve().parents[1]
-    try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True,
-                                timeout=5, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=root,
-                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    return commit + ("+dirty" if dirty else "")
-
-
-def _cpu_model() -> str:
-    """The CPU's model name (Linux), else what ``platform`` knows."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
-def versions() -> dict[str, str]:
-    """What a run was trained with. The CPU and torch's kernel capability are recorded because
-    results are bit-identical only where the kernels round alike: where two runs of one
-    configuration differ, these and ``asrd_commit`` tell whether the host or the code did it."""
-    out = {"python": sys.version.split()[0], "platform": platform.platform(), "asrd_commit": _git_commit(),
-           "cpu": _cpu_model(), "torch_cpu_capability": str(torch.backends.cpu.get_cpu_capability())}
-    for pkg in ("asrd", "torch", "numpy", "gymnasium", "gymnasium-robotics", "mujoco", "pymunk"):
-        try:
-            out[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            out[pkg] = "not installed"
-    return out
-
-
-def peak_rss_mb() -> float:
-    """Peak resident memory of this process so far, in MB.
-
-    Linux's ``VmHWM`` where there is one: ``ru_maxrss`` also counts the parent's resident memory
-    at the fork that started this process (a trainer started by a large process, e.g. a test run,
-    would report the parent's peak).
-    """
-    try:
-        for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1]) / 1024  # kB
-    except OSError:
-        pass
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # kB on Linux
 
 
 def _seed_streams(seed: int) -> tuple[np.random.Generator, torch.Generator]:
@@ -182,7 +98,7 @@ class Trainer:
         env_cls = envs.env_class(cfg.env, cfg.env_settings)
         gens = []
         self.members: list[Member] = []
-        cap_low, cap_top = buffer_sizes(cfg)
+        cap_low, cap_top = cfg.derived.buffer_sizes
         probe = env_cls()
         self.levels: TwoLevels = two_levels(cfg, self.view, probe)
         probe.close()
@@ -423,7 +339,8 @@ class Trainer:
 
     def state_dict(self) -> dict[str, Any]:
         return {
-            "layout": CHECKPOINT_LAYOUT, "config": self.cfg.to_dict(),  # what it was trained under (see load_latest_checkpoint)
+            "layout": checkpoints.CHECKPOINT_LAYOUT,
+            "config": self.cfg.to_dict(),  # what it was trained under (see load_latest_checkpoint)
             "round": self.round, "wall_time": self.wall_time, "metrics": self.metrics,
             "learner_rows": self.learner_rows,
             "cpu_time": self.cpu_time, "peak_rss_mb": self.peak_rss_mb,
@@ -432,7 +349,7 @@ class Trainer:
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
-        state = upgraded_checkpoint(state)
+        state = checkpoints.upgraded_checkpoint(state)
         self.round, self.wall_time, self.metrics = state["round"], state["wall_time"], state["metrics"]
         self.cpu_time, self.peak_rss_mb = state.get("cpu_time", 0.0), state.get("peak_rss_mb", 0.0)
         self.learner_rows = state.get("learner_rows", [])  # none in a checkpoint written before learner.csv
@@ -448,8 +365,7 @@ class Trainer:
         self._flush_subgoals()
         runs.write_metrics(self.run_dir, self.metrics, self.criterion.n_groups)
         runs.write_learner(self.run_dir, self.learner_rows)
-        # streamed to the file: the replay goes out of its own memory, with no copy in between
-        runs.atomic_write(runs.checkpoint_path(self.run_dir, self.round), lambda f: torch.save(self.state_dict(), f))
+        checkpoints.write_checkpoint(runs.checkpoint_path(self.run_dir, self.round), self.state_dict())
         self.last_checkpoint = self.round
         runs.prune_checkpoints(self.run_dir, also_keep=[m.last_good_checkpoint for m in self.members
                                                         if m.stop_reason and m.last_good_checkpoint is not None])
@@ -461,56 +377,15 @@ class Trainer:
         half one configuration and half another. Checkpoints written before they recorded their
         configuration are trusted."""
         assert self.run_dir is not None
-        refs = runs.list_checkpoints(self.run_dir)
-        for ref in refs:
-            try:
-                state = read_checkpoint(ref.path)
-            except CheckpointError as exc:  # any other error is a bug and keeps its traceback
-                warn(f"checkpoint {ref.path.name} is corrupt ({exc}); trying the previous one")
-                continue
-            check_trained_under(state, self.cfg, self.run_dir / "config.yaml", ref.path)
-            self.load_state_dict(state)
-            runs.drop_subgoal_parts_after(self.run_dir, self.round)
-            self.last_checkpoint = ref.round_index
-            return True
-        if refs:
-            raise CheckpointError(f"checkpoints: no readable checkpoint in {self.run_dir / 'checkpoints'}")
-        return False
-
-
-def check_trained_under(state: dict[str, Any], cfg: RunConfig, config_path: Path, checkpoint: Path) -> None:
-    """``ConfigError`` where the checkpoint ``state`` records a configuration other than ``cfg``."""
-    if "config" not in state:
-        return
-    trained = from_dict(state["config"])
-    if trained != cfg:
-        keys = ", ".join(config_differences(trained, cfg))
-        raise ConfigError(f"{config_path}: differs from what {checkpoint.name} was trained under ({keys}); "
-                          "restore it, or train the new configuration into a new --out")
-
-
-def check_finished_under(run_dir: Path, cfg: RunConfig) -> None:
-    """``ConfigError`` where a finished run's ``config.yaml`` was edited after it finished: its
-    ``summary.json`` records the configuration (or, written before it did, the steps) it was trained under."""
-    summary = runs.read_summary(run_dir)
-    config_path = Path(run_dir) / "config.yaml"
-    if "config" in summary:
-        check_trained_under(summary, cfg, config_path, Path(run_dir) / "summary.json")
-    elif summary.get("steps") not in (None, cfg.steps):
-        raise ConfigError(f"{config_path}: differs from what summary.json was trained under "
-                          f"(steps: {summary['steps']!r} -> {cfg.steps!r}); restore it, or train the new "
-                          "configuration into a new --out")
-
-
-def read_checkpoint(path: Path) -> dict[str, Any]:
-    """A checkpoint's trainer state; CheckpointError where the file is truncated, garbled or not a state."""
-    try:
-        state = torch.load(path, weights_only=False, map_location="cpu")  # a GPU run's resumes anywhere
-    except _UNREADABLE as exc:
-        raise CheckpointError(f"{type(exc).__name__}: {exc}") from exc
-    if not isinstance(state, dict) or "round" not in state:
-        raise CheckpointError("not a trainer state")
-    return state
+        found = checkpoints.newest_readable(self.run_dir, warn)
+        if found is None:
+            return False
+        ref, state = found
+        checkpoints.check_trained_under(state, self.cfg, self.run_dir / "config.yaml", ref.path)
+        self.load_state_dict(state)
+        runs.drop_subgoal_parts_after(self.run_dir, self.round)
+        self.last_checkpoint = ref.round_index
+        return True
 
 
 def _json_safe(value: Any) -> Any:
@@ -548,8 +423,7 @@ def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print,
     trainer = Trainer(cfg, run_dir, warn, runtime)
     try:
         trainer.load_latest_checkpoint(warn)
-        runs.record_start(run_dir, {"round": trainer.round, "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-                                    "versions": trained_with, "runtime": devices.record(trainer.runtime)})
+        runs.record_start(run_dir, start_record(trainer.round, trained_with, trainer.runtime))
     except BaseException:
         trainer.close()
         raise
@@ -582,3 +456,9 @@ def load_trainer(run_dir: Path) -> Trainer:
     if not trainer.load_latest_checkpoint():
         raise CheckpointError(f"checkpoints: {run_dir} has no checkpoint yet")
     return trainer
+
+
+# what other modules import from here; CheckpointError and check_finished_under live in asrd.checkpoints,
+# versions in asrd.provenance (tests/test_fingerprint.py imports it from here)
+__all__ = ["CheckpointError", "ProgressHook", "Trainer", "check_finished_under", "learner_row", "load_trainer",
+           "open_run", "read_run_config", "train", "versions"]

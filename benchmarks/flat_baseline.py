@@ -46,7 +46,7 @@ import typer
 import envs
 from asrd import runs
 from asrd.config import ConfigError, parse_override, resolve
-from asrd.trainer import peak_rss_mb, versions
+from asrd.provenance import peak_rss_mb, versions
 from asrd_cli.errors import fail
 from asrd_cli.train_commands import parse_seeds
 

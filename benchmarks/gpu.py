@@ -238,7 +238,7 @@ def measure(spec: dict[str, Any]) -> dict[str, Any]:
     from asrd.device import Runtime
     from asrd.learner import update_once
     from asrd.process import configure_training_process
-    from asrd.trainer import peak_rss_mb
+    from asrd.provenance import peak_rss_mb
 
     configure_training_process()
     runtime = Runtime(device=spec["device"], env_workers=spec["env_workers"])
@@ -280,7 +280,7 @@ def run_measure(spec: dict[str, Any], timeout: float) -> dict[str, Any]:
 
 def machine(device: str) -> list[str]:
     from asrd.device import device_name
-    from asrd.trainer import versions
+    from asrd.provenance import versions
 
     v = versions()
     gpu = f"{device_name(device)} (CUDA {torch.version.cuda}, cuDNN {torch.backends.cudnn.version()})" \

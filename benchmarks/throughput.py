@@ -63,7 +63,8 @@ def _category_times(stats: pstats.Stats) -> dict[str, float]:
 def measure(env: str, algo: str, k: int, window_rounds: int, max_ls: int) -> dict:
     from asrd.config import resolve
     from asrd.process import configure_training_process
-    from asrd.trainer import Trainer, peak_rss_mb
+    from asrd.provenance import peak_rss_mb
+    from asrd.trainer import Trainer
 
     configure_training_process()
     probe = resolve(env, algo)

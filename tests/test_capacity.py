@@ -27,17 +27,17 @@ def test_short_budget_keeps_the_original_capacities(env: str, algo: str) -> None
     short = short_budget_config(env, algo)
     paper = asrd_config.resolve(env, algo)
     assert short.steps < paper.steps
-    low, top = asrd_config.buffer_sizes(short)
-    assert (low, top) == asrd_config.buffer_sizes(paper)
+    low, top = short.derived.buffer_sizes
+    assert (low, top) == paper.derived.buffer_sizes
     assert low >= short.low.batch_size and top >= short.top.batch_size
 
 
 def test_a_run_longer_than_the_preset_derives_capacities_from_its_own_steps() -> None:
     paper = asrd_config.resolve("drawbridge", "hac")
     longer = asrd_config.resolve("drawbridge", "hac", {"steps": 2 * paper.steps})
-    assert asrd_config.buffer_sizes(longer)[1] == 2 * asrd_config.buffer_sizes(paper)[1]
+    assert longer.derived.buffer_sizes[1] == 2 * paper.derived.buffer_sizes[1]
     pinned = asrd_config.resolve("drawbridge", "hac", {"steps": 1000, "capacity_steps": 1000})
-    assert asrd_config.buffer_sizes(pinned)[1] < pinned.top.batch_size
+    assert pinned.derived.buffer_sizes[1] < pinned.top.batch_size
 
 
 @pytest.mark.parametrize("algo", ["hac", "hits"])

@@ -13,11 +13,12 @@ import torch
 from typer.testing import CliRunner
 
 from asrd import device as devices
+from asrd.checkpoints import read_checkpoint
 from asrd.config import resolve
 from asrd.device import DeviceError, Runtime
 from asrd.replay import LowLevelReplay, ReplayBuffer, transition_fields
 from asrd.sac import BatchedSAC
-from asrd.trainer import Trainer, read_checkpoint
+from asrd.trainer import Trainer
 from asrd_cli.main import app
 from test_fingerprint import MEMBERS, SCENARIOS, SMALL, host_key, load_record, sha256, state_blocks
 

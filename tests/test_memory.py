@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from asrd.config import buffer_sizes, resolve
+from asrd.config import resolve
 from asrd.experiments import memory
 from asrd.trainer import Trainer
 
@@ -29,7 +29,7 @@ def test_replay_estimate_matches_buffers_filled_to_their_capacity() -> None:
     trainer = Trainer(cfg)
     trainer.run()
     member = trainer.members[0]
-    cap_low, cap_top = buffer_sizes(cfg)
+    cap_low, cap_top = cfg.derived.buffer_sizes
     low, top, table = member.replay_low.transitions, member.replay_top, member.replay_low.table
     assert len(low) == cap_low and len(top) == cap_top  # full: the FIFO wrapped
     fields = memory.field_bytes(cfg)
@@ -62,7 +62,7 @@ def test_peak_rss_of_a_process_leaves_out_its_parents_memory() -> None:
     """A trainer started by a large process (a test run, a sweep driver) reports its own peak only."""
     held = bytearray(600 * memory.MB)
     held[::4096] = b"\x01" * len(held[::4096])  # resident, not only reserved
-    child = subprocess.run([sys.executable, "-c", "from asrd.trainer import peak_rss_mb; print(peak_rss_mb())"],
+    child = subprocess.run([sys.executable, "-c", "from asrd.provenance import peak_rss_mb; print(peak_rss_mb())"],
                            cwd=ROOT, check=True, capture_output=True, text=True, timeout=120)
     assert float(child.stdout) < 500, f"the child reports {child.stdout.strip()} MB with its parent holding 600 MB"
     del held

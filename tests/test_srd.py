@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from asrd.srd import Criterion, SubgoalThreshold, make_criterion, member_threshold
+from asrd.member import member_threshold
+from asrd.srd import Criterion, SubgoalThreshold, make_criterion
 from envs.hierarchy import HierarchyView
 
 

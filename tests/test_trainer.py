@@ -12,7 +12,8 @@ import torch
 
 from asrd import runs
 from asrd.config import resolve
-from asrd.trainer import Trainer, open_run, train, versions
+from asrd.provenance import versions
+from asrd.trainer import Trainer, open_run, train
 
 # Small batches so both levels learn within a few episodes; both algorithms are exercised.
 # Batch sizes are multiples of 32 floats, as in every preset (see asrd.sac.FlatParams on alignment).

@@ -1,8 +1,8 @@
 """Expected peak memory of one trainer process, so that a cluster job asks for what it will use.
 
 One member's replay (``asrd.replay``) after s training env steps, with the capacities C_low and
-C_top of ``config.buffer_sizes`` (sized for S = ``config.capacity_steps`` env steps, k_top HER goals
-on the top level):
+C_top of ``RunConfig.derived.buffer_sizes`` (sized for S = ``derived.capacity_steps`` env steps, k_top
+HER goals on the top level):
 
     low transitions        r_low = min(C_low, ⌈1.1 · C_low · s / S⌉)
     top transitions        r_top = min(C_top, ⌈3 · C_top · s / S⌉)
@@ -118,8 +118,8 @@ def allocated_rows(rows: int, capacity: int) -> int:
 
 def replay_rows(cfg: asrd_config.RunConfig, steps: int) -> dict[str, tuple[int, int]]:
     """(rows holding data, capacity) of each replay array of one member after ``steps`` env steps."""
-    cap_low, cap_top = asrd_config.buffer_sizes(cfg)
-    fraction = steps / asrd_config.capacity_steps(cfg)
+    cap_low, cap_top = cfg.derived.buffer_sizes
+    fraction = steps / cfg.derived.capacity_steps
     subgoals = math.ceil(SUBGOAL_MARGIN * cap_top / (cfg.top.n_hindsight_goals + 1) * fraction)
     return {"low": (min(cap_low, math.ceil(ROW_MARGIN * cap_low * fraction)), cap_low),
             "table": (steps + subgoals, 2**31 - 1),
