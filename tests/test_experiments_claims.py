@@ -248,6 +248,10 @@ def test_an_each_claim_is_tested_once_per_setting_and_needs_all_of_them(syntheti
     # a setting without runs (this plan has multiplier 1 only) leaves the whole claim not run
     two = claims_mod.evaluate(_claim(each=({"srd_multiplier": 1.0}, {"srd_multiplier": 2.0}), **sides), plan, found, 0.05)
     assert [c.verdict for c in two.comparisons] == ["partly", "not run"] and two.verdict == "not run"
+    row = report.claim_row(two)
+    assert "srd_multiplier 1: 50.0 vs 32.0 (n = 3, 5); srd_multiplier 2: not run" in row and "+18.0 [" in row
+    none = claims_mod.evaluate(_claim(each=({"srd_multiplier": 2.0}, {"srd_multiplier": 4.0}), **sides), plan, found, 0.05)
+    assert "| not run | — | — | **not run** |" in report.claim_row(none)  # one "not run", not one per part
 
 
 def test_steps_to_final_is_the_first_window_of_five_evaluations_at_90_percent_of_the_final(synthetic) -> None:  # noqa: F811

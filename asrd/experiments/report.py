@@ -176,7 +176,10 @@ def claim_row(result: claims_mod.ClaimResult, source: str = "") -> str:
         ours = ", ".join(_fmt(m) for m in result.at_least_means)
         return f"| {c.id} | {source} | {c.text} | cell means {ours} (≥ {c.at_least:g}?) | — | — | **{result.verdict}** |"
     parts, diffs, ps = [], [], []
-    for comp in result.comparisons:
+    comparisons = result.comparisons
+    if all(comp.verdict == "not run" for comp in comparisons):  # no part has results: one "not run"
+        parts, comparisons = ["not run"], ()
+    for comp in comparisons:
         tag = f"{comp.label}: " if comp.label else ""
         if comp.verdict == "not run":
             parts.append(f"{tag}not run")
