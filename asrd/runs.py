@@ -49,7 +49,7 @@ import numpy as np
 import yaml
 
 from asrd import yamlio
-from asrd.config import ConfigError, from_dict
+from asrd.config import ConfigError, RunConfig, from_dict
 from envs import UnknownEnvError
 
 # learner.csv: per evaluation, member and level, the means over the gradient steps since the previous row
@@ -223,6 +223,13 @@ def read_config(run_dir: Path) -> dict[str, Any]:
     except (ConfigError, UnknownEnvError) as err:
         raise RunFolderError(path, str(err)) from None
     return data
+
+
+def check_same_config(run_dir: Path, cfg: RunConfig, advice: str = "use a new --out") -> None:
+    """``ConfigError`` where the run folder ``run_dir`` holds a run of another configuration than ``cfg``
+    (its ``config.yaml``; the ``versions`` recorded there are not compared); ``advice`` ends the message."""
+    if from_dict(read_config(run_dir)) != cfg:
+        raise ConfigError(f"--out: {run_dir} holds a run with another configuration; {advice}")
 
 
 FLAT_BASELINE_ALGOS = ("sac_her",)  # run folders of benchmarks/flat_baseline.py: no hierarchy, no RunConfig

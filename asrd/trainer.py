@@ -44,8 +44,8 @@ from asrd import checkpoints
 from asrd import device as devices
 from asrd import runs
 from asrd.checkpoints import CheckpointError
-from asrd.checkpoints import check_finished_under  # in __all__: asrd_cli.train_commands imports it from here
-from asrd.config import ConfigError, RunConfig, from_dict
+from asrd.checkpoints import check_finished_under  # in __all__: older callers import it from here
+from asrd.config import RunConfig, from_dict
 from asrd.device import Runtime
 from asrd.env_workers import EnvPool
 from asrd.episodes import EpisodeResult
@@ -416,8 +416,7 @@ def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print,
     runs.make_folder(run_dir)
     trained_with = versions()
     if (run_dir / "config.yaml").exists():
-        if read_run_config(run_dir) != cfg:
-            raise ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
+        runs.check_same_config(run_dir, cfg)
     else:
         runs.write_config(run_dir, {**cfg.to_dict(), "versions": trained_with})
     trainer = Trainer(cfg, run_dir, warn, runtime)

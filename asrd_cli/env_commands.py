@@ -1,22 +1,28 @@
-"""``asrd envs``: list the envs, inspect any goal env, check them against the original's reference values, render frames."""
+"""``asrd envs``: list the envs, inspect any goal env, check them against the original's reference values, render frames.
+
+The listing reads ``asrd.env_catalogue`` and imports no env; the other commands import the envs
+they need when they run.
+"""
 
 from __future__ import annotations
 
 import importlib
 from pathlib import Path
+from typing import Iterable
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
-import envs
-from asrd import config
 from asrd_cli.errors import check_output_file, check_output_folder, one_line_errors
-from envs import fidelity
 
 console = Console()
 envs_app = typer.Typer(help="The four benchmark envs: list, check fidelity, render; inspect any goal env.",
                        invoke_without_command=True)
+
+
+def _numbers(values: Iterable[float]) -> str:
+    return ", ".join(f"{v:g}" for v in values)
 
 
 @envs_app.callback()
@@ -25,25 +31,16 @@ def list_envs(ctx: typer.Context) -> None:
     """List the envs with their observation, goal and action dimensions and episode length."""
     if ctx.invoked_subcommand is not None:
         return
+    from asrd.env_catalogue import CATALOGUE
+
     table = Table(title="asrd environments")
     for col in ("name", "gymnasium id", "obs", "goal", "action", "episode", "subgoal", "ε0", "top budget (HAC/HiTS)"):
         table.add_column(col)
-    for name, item in envs.ENV_TABLE.items():
-        env = envs.env_class(name)()
-        view = envs.hierarchy_view(name)
-        obs_space = env.observation_space
-        table.add_row(
-            name, item.gym_id, str(obs_space["observation"].shape[0]), str(obs_space["desired_goal"].shape[0]),
-            str(env.action_space.shape[0]), str(item.episode_length), str(view.subgoal_dim),
-            ", ".join(f"{e:g}" for e in view.epsilon0),
-            f"{view.top_budget['hac']}/{view.top_budget['hits']}",
-        )
-        env.close()
+    for env in CATALOGUE:
+        table.add_row(env.name, env.gym_id, str(env.obs_dim), str(env.goal_dim), str(env.act_dim),
+                      str(env.episode_length), str(env.subgoal_dim), _numbers(env.epsilon0),
+                      f"{env.top_budget['hac']}/{env.top_budget['hits']}")
     console.print(table)
-
-
-def _numbers(values) -> str:
-    return ", ".join(f"{v:g}" for v in values)
 
 
 @envs_app.command("inspect")
@@ -53,6 +50,9 @@ def inspect(
     set_: list[str] = typer.Option([], "--set", help="Override a preset value, e.g. env_settings.epsilon0=0.1."),
 ) -> None:
     """What asrd derives from an env (dims, subgoal bounds, ε0, budgets, episode length), or why it cannot use it."""
+    import envs
+    from asrd import config
+
     overrides = dict(config.parse_override(s) for s in set_)
     cfgs = {algo: config.resolve(env_id, algo, overrides) for algo in config.ALGOS}
     hac, hits = cfgs["hac"], cfgs["hits"]
@@ -97,6 +97,8 @@ def inspect(
 @one_line_errors
 def check(out: Path = typer.Option(Path("results/envs/fidelity.md"), help="Where to write the Markdown table.")) -> None:
     """Run every reference scenario on our envs and write the fidelity table."""
+    from envs import fidelity
+
     check_output_file(out, "--out")
     rows = fidelity.all_rows()
     header = ("# Fidelity of the envs against values measured on the original implementations\n\n"
@@ -115,6 +117,8 @@ def check(out: Path = typer.Option(Path("results/envs/fidelity.md"), help="Where
 @one_line_errors
 def render(out_dir: Path = typer.Option(Path("results/envs"), help="Folder for one PNG per env.")) -> None:
     """Write one representative rendered frame per env (with a subgoal drawn)."""
+    from envs import fidelity
+
     check_output_folder(out_dir, "--out-dir")
     for name, module in fidelity.CHECK_MODULES.items():
         path = importlib.import_module(module).render_frame(out_dir / f"{name}.png")
@@ -122,4 +126,5 @@ def render(out_dir: Path = typer.Option(Path("results/envs"), help="Folder for o
 
 
 def register(app: typer.Typer) -> None:
+    """Add the ``envs`` sub-app to the ``asrd`` app."""
     app.add_typer(envs_app, name="envs")

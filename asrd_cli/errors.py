@@ -16,31 +16,28 @@ for the file system. A name may be at most ``NAME_MAX`` less ``NAME_ROOM`` bytes
 temporary file of an atomic write, ``.<name>.<8 random>.tmp``, and a run folder's ``<name>.parts``
 beside it); the whole path of a file at most ``PATH_MAX`` less ``NAME_ROOM``, of a folder at most
 ``PATH_MAX`` less ``FOLDER_ROOM`` (room for the files written inside it).
+
+Importing this module imports none of the library: the error types are looked up, by module and
+name, among the modules already imported when an exception ends a command (an error of a module
+that was never imported cannot have been raised), so ``asrd --help`` stays fast.
 """
 
 from __future__ import annotations
 
 import functools
 import os
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any, Callable, NoReturn, TypeVar
 
 import typer
 
-from asrd.config import ConfigError
-from asrd.device import DeviceError
-from asrd.experiments.budgets import BudgetError
-from asrd.experiments.memory import MemoryLimitError
-from asrd.experiments.slurm import SlurmError
-from asrd.experiments.spec import SpecError
-from asrd.experiments.split_run import SplitRunError
-from asrd.runs import RunFolderError
-from asrd.trainer import CheckpointError
-from envs import UnknownEnvError
-
-USER_ERRORS = (ConfigError, UnknownEnvError, SpecError, BudgetError, MemoryLimitError, SlurmError, RunFolderError,
-               CheckpointError, SplitRunError, DeviceError)
+USER_ERRORS = (("asrd.config", "ConfigError"), ("envs", "UnknownEnvError"), ("asrd.experiments.spec", "SpecError"),
+               ("asrd.experiments.budgets", "BudgetError"), ("asrd.experiments.memory", "MemoryLimitError"),
+               ("asrd.experiments.slurm", "SlurmError"), ("asrd.runs", "RunFolderError"),
+               ("asrd.checkpoints", "CheckpointError"), ("asrd.experiments.split_run", "SplitRunError"),
+               ("asrd.device", "DeviceError"))  # (module, name) of each error type of the one-line path
 Command = TypeVar("Command", bound=Callable[..., Any])
 
 
@@ -50,14 +47,22 @@ def fail(message: str) -> NoReturn:
     raise typer.Exit(2)
 
 
+def user_errors() -> tuple[type[Exception], ...]:
+    """The error types of ``USER_ERRORS`` whose modules are imported (it imports none)."""
+    found = (getattr(sys.modules.get(module), name, None) for module, name in USER_ERRORS)
+    return tuple(t for t in found if isinstance(t, type) and issubclass(t, Exception))
+
+
 def one_line_errors(command: Command) -> Command:
-    """Run ``command``; the project's error types end it with ``fail``."""
+    """Run ``command``; the project's error types end it with ``fail``, any other exception propagates."""
 
     @functools.wraps(command)
     def run(*args: Any, **kwargs: Any) -> Any:
         try:
             return command(*args, **kwargs)
-        except USER_ERRORS as err:
+        except Exception as err:
+            if not isinstance(err, user_errors()):
+                raise
             fail(str(err))
 
     return run  # type: ignore[return-value]

@@ -1,4 +1,9 @@
-"""The ``asrd`` command-line app. Thin: it parses and validates, then calls the library."""
+"""The ``asrd`` command-line app. Thin: it parses and validates, then calls the library.
+
+The command modules import only typer and rich when they load; each command imports the part of the
+library it needs when it runs, so ``asrd --help`` and ``asrd envs`` import neither torch nor the envs
+(``benchmarks/cli_startup.py`` measures it).
+"""
 
 from __future__ import annotations
 

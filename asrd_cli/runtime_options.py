@@ -7,11 +7,12 @@ before anything is written). None of them changes a run's id or configuration.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 
-from asrd.device import Runtime, check_runtime
+if TYPE_CHECKING:
+    from asrd.device import Runtime
 
 
 def device_option() -> Any:
@@ -40,5 +41,7 @@ def acting_option() -> Any:
 def runtime_of(device: str | None, env_workers: int, replay: str | None, acting: str | None,
                here: bool = True) -> Runtime:
     """The checked runtime of the options (``here``: the trainers run on this machine; see
-    ``asrd.device.check_runtime``)."""
+    ``asrd.device.check_runtime``; it imports torch, so only the commands that train call this)."""
+    from asrd.device import check_runtime
+
     return check_runtime(device, replay, acting, env_workers, here=here)

@@ -48,7 +48,7 @@ from asrd import runs
 from asrd.config import ConfigError, parse_override, resolve
 from asrd.provenance import peak_rss_mb, versions
 from asrd_cli.errors import fail
-from asrd_cli.train_commands import parse_seeds
+from asrd_cli.options import parse_seeds
 
 ALGO = "sac_her"
 HER = {"n_sampled_goal": 4, "goal_selection_strategy": "future"}

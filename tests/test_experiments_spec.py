@@ -218,7 +218,7 @@ def test_dry_run_shows_how_far_each_unfinished_process_has_trained(tmp_path: Pat
     from asrd import runs
     from asrd.experiments import store
     from asrd.trainer import open_run
-    from asrd_cli.experiment_commands import _fmt_steps
+    from asrd.experiments.progress import steps_text as _fmt_steps
 
     spec_path = tmp_path / "progress.yaml"
     spec_path.write_text(PROGRESS_SPEC)

@@ -43,6 +43,18 @@ BUDGET = Budget(name="final-eps", description="fixed-SRD controls at ASRD's fina
 TABLE_MD, TABLE_CSV, SWEEP = "final_eps.md", "final_eps.csv", "sweep"
 
 
+def default_out(source: Path) -> Path:
+    """``results/final-eps/<name>``: the source's path below ``results/`` without ``sweep``/``procs``, joined by '-'."""
+    parts = [p for p in source.resolve().parts if p not in ("sweep", "procs")]
+    below = parts[len(parts) - parts[::-1].index("results"):] if "results" in parts else parts[-1:]
+    return Path("results") / "final-eps" / "-".join(below or ["run"])
+
+
+def is_ablation_folder(path: Path) -> bool:
+    """Whether ``path`` is a final-eps folder: it holds the controls' sweep folder or their table."""
+    return (path / SWEEP).is_dir() or (path / TABLE_MD).exists()
+
+
 def final_epsilon(subgoals: dict[str, np.ndarray], steps: int,
                   fraction: float = asrd_runs.FINAL_FRACTION) -> tuple[float, ...] | None:
     """Per group, the median ε of the subgoals that ended in the last ``fraction`` of ``steps``; None if none did."""
@@ -165,6 +177,22 @@ def missing_processes(found: Sequence[Source], sweep_dir: Path) -> tuple[list[gr
     unfinished = {loc.proc.process_id: loc.proc for rid, loc in index.items()
                   if rid in wanted and not loc.proc.finished}
     return grid.group(fresh, BUDGET), list(unfinished.values())
+
+
+@dataclass(frozen=True)
+class ControlsToTrain:
+    """The controls still to train: how many, in how many processes, and the agent-env-steps of the new processes."""
+
+    runs: int
+    processes: int
+    new_agent_env_steps: int
+
+
+def controls_to_train(found: Sequence[Source], sweep_dir: Path) -> ControlsToTrain:
+    """What ``train_controls`` would train into ``sweep_dir``: the controls of new and of unfinished processes."""
+    new, unfinished = missing_processes(found, sweep_dir)
+    return ControlsToTrain(sum(len(p.runs) for p in new) + sum(len(r.run_ids) for r in unfinished),
+                           len(new) + len(unfinished), sum(r.steps for p in new for r in p.runs))
 
 
 def train_controls(found: Sequence[Source], sweep_dir: Path, jobs: int = 1,

@@ -25,8 +25,10 @@ import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
 from asrd.config import ALGOS  # noqa: E402
+from asrd.experiments import store  # noqa: E402
 from asrd.experiments.aggregate import CellResult, MemberRef  # noqa: E402
 from asrd.experiments.budgets import AXES  # noqa: E402
+from asrd.experiments.progress import steps_text  # noqa: E402
 from asrd.experiments.references import CellValues  # noqa: E402
 from asrd.experiments.spec import Reported  # noqa: E402
 from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
@@ -105,6 +107,20 @@ def _save(fig: plt.Figure, out_base: Path) -> list[Path]:
     finally:
         plt.close(fig)
     return paths
+
+
+def budget_text(refs: Sequence[MemberRef]) -> str:
+    """The budget line of a figure's title: the budget names in the sweep manifests of the runs (else
+    that they are plain run folders), and their env steps per run."""
+    names = set()
+    for r in refs:
+        if (r.run_dir / store.MANIFEST).exists():
+            names.add(store.read_manifest(r.run_dir).get("budget"))
+    steps = sorted({r.steps for r in refs})
+    step_text = steps_text(steps[0]) if len(steps) == 1 else f"{steps_text(steps[0])}-{steps_text(steps[-1])}"
+    known = sorted(n for n in names if n)
+    prefix = f"budget {', '.join(known)}" if known else "budget n/a (plain run folders)"
+    return f"{prefix}; {step_text} env steps per run"
 
 
 def _seed_text(refs: Sequence[MemberRef]) -> str:

@@ -99,6 +99,20 @@ class TunePlan:
         return list(range(candidate * n, (candidate + 1) * n))
 
 
+def default_out(plan: TunePlan, env: str) -> Path:
+    """``runs/tune-q-<env>-<algo>`` for ``plan`` on the resolved ``env``, with ``-tol<scale>`` where its
+    goal tolerance is scaled."""
+    scale = plan.member_fields.get("goal_tolerance_scale", 1.0)
+    return Path("runs") / f"tune-q-{env}-{plan.algo}{'' if scale == 1 else f'-tol{scale:g}'}"
+
+
+def is_tune_folder(path: Path) -> bool:
+    """Whether ``path`` is a tune-q folder: it holds the tuning's run folder, its tables, or the parts
+    of a tuning trained in several processes."""
+    return (asrd_runs.is_run_folder(path / RUN) or (path / FILES[0]).exists()
+            or (split_run.parts_folder(path / RUN) / split_run.SPLIT).exists())
+
+
 Score = tuple[float, float]  # (mean eval success, mean subgoal distance)
 
 
@@ -233,8 +247,7 @@ def tune(plan: TunePlan, out_dir: Path, progress: ProgressHook | None = None,
     out_dir = Path(out_dir)
     run_dir = out_dir / RUN
     if asrd_runs.is_done(run_dir):
-        if read_run_config(run_dir) != plan.config():
-            raise asrd_config.ConfigError(f"--out: {run_dir} holds a run with another configuration; use a new --out")
+        asrd_runs.check_same_config(run_dir, plan.config())
         result = read_back(run_dir, plan)
     elif split_run.in_parts(run_dir, processes):
         tune_in_parts(plan, run_dir, processes, runtime)
