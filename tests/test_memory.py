@@ -69,12 +69,16 @@ def test_peak_rss_of_a_process_leaves_out_its_parents_memory() -> None:
 
 
 def test_estimate_bounds_the_peak_rss_of_a_real_process(tmp_path: Path) -> None:
+    """On UR5Reacher HiTS, the env and algorithm whose overhead sets BASE, at the batch sizes BASE was
+    measured with (its presets', as in benchmarks/memory.py): the estimate is at least the peak and not
+    far above it."""
     out = tmp_path / "run"
-    cmd = ASRD + ["train", "--env", "drawbridge", "--algo", "hac", "--seeds", "0-1", "--steps", "1000",
-                  "--out", str(out)] + [a for k, v in FAST.items() for a in ("--set", f"{k}={v}")]
+    overrides = {k: v for k, v in FAST.items() if not k.endswith("batch_size")}
+    cmd = ASRD + ["train", "--env", "ur5reacher", "--algo", "hits", "--seeds", "0-1", "--steps", "1000",
+                  "--out", str(out)] + [a for k, v in overrides.items() for a in ("--set", f"{k}={v}")]
     subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, timeout=300)
     measured = json.loads((out / "summary.json").read_text())["peak_rss_mb"] * memory.MB
-    cfg = resolve("drawbridge", "hac", {**FAST, "steps": 1000}, [{"seed": 0}, {"seed": 1}])
+    cfg = resolve("ur5reacher", "hits", {**overrides, "steps": 1000}, [{"seed": 0}, {"seed": 1}])
     estimated = memory.estimate(cfg).peak_bytes
     # the freed heap the allocator keeps may or may not be in the peak; beyond it, within 1.5x
     assert measured <= estimated <= 1.5 * measured + memory.RETAINED_BYTES

@@ -26,10 +26,11 @@ A process of K members then peaks at
 RETAINED is the freed heap a trainer process may keep for reuse (``asrd.allocator`` sets glibc's
 trim threshold to 512 MiB): whether the peak RSS includes it depends on the order of allocations,
 so two runs of one configuration peaked at 0.33 and 0.89 GB. BASE (the interpreter, torch, the
-envs' modules: 400 MB) and PER_MEMBER (networks, optimiser
+envs' modules: 300 MB) and PER_MEMBER (networks, optimiser
 moments, batches, envs: 20 MB) are the largest values measured over the four envs and both
-algorithms by ``benchmarks/memory.py`` (371 MB and 14.7 MB; ``results/benchmarks/memory.md``),
-rounded up; the same script checks the estimate against the peak RSS of a run whose buffers grow.
+algorithms by ``benchmarks/memory.py`` (289 MB and 16.8 MB since a trainer process no longer
+imports scipy and matplotlib; ``results/benchmarks/memory.md``), rounded up; the same script checks
+the estimate against the peak RSS of a run whose buffers grow.
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ from asrd.levels import two_levels
 from asrd.replay import MIN_CHUNK, LowLevelReplay, transition_fields
 
 MB = 2**20
-BASE_BYTES = 400 * MB
+BASE_BYTES = 300 * MB
 RETAINED_BYTES = TRIM_THRESHOLD_BYTES
 PER_MEMBER_BYTES = 20 * MB
 ROW_MARGIN = 1.1  # low transitions stored beyond the capacity formula's share of the steps
