@@ -114,10 +114,8 @@ def for_start(given: Runtime | None, recorded: dict[str, Any] | None) -> Runtime
                    acting=given.acting or recorded.get("acting") or DEFAULT.acting)
 
 
-def device_name(device: str) -> str:
-    """The GPU's name on ``cuda``, the CPU's model otherwise."""
-    if device.startswith("cuda"):
-        return torch.cuda.get_device_name(torch.device(device))
+def cpu_model() -> str:
+    """The CPU's model name (Linux), else what ``platform`` knows."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
@@ -125,6 +123,13 @@ def device_name(device: str) -> str:
     except OSError:
         pass
     return platform.processor() or "unknown"
+
+
+def device_name(device: str) -> str:
+    """The GPU's name on ``cuda``, the CPU's model otherwise."""
+    if device.startswith("cuda"):
+        return torch.cuda.get_device_name(torch.device(device))
+    return cpu_model()
 
 
 def record(runtime: Runtime) -> dict[str, Any]:

@@ -23,7 +23,7 @@ from typing import Any
 import torch
 
 from asrd import device as devices
-from asrd.device import Runtime
+from asrd.device import Runtime, cpu_model
 
 # the libraries a run computes with, whose versions every record names
 RECORDED_PACKAGES = ("asrd", "torch", "numpy", "gymnasium", "gymnasium-robotics", "mujoco", "pymunk")
@@ -42,15 +42,6 @@ def git_commit() -> str:
     return commit + ("+dirty" if dirty else "")
 
 
-def cpu_model() -> str:
-    """The CPU's model name (Linux), else what ``platform`` knows."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def versions() -> dict[str, str]:

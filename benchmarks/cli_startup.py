@@ -91,15 +91,9 @@ def commit(root: Path) -> str:
 
 
 def machine_info() -> str:
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"- CPU: {cpu}, {os.cpu_count()} cores; Python {platform.python_version()}"
+    from asrd.device import cpu_model  # this process only: the commands it times run in fresh ones
+
+    return f"- CPU: {cpu_model()}, {os.cpu_count()} cores; Python {platform.python_version()}"
 
 
 def load() -> str:

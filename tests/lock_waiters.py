@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import fcntl
 import os
+import time
 from pathlib import Path
 
 
@@ -25,3 +26,12 @@ def unlocked(lock: Path) -> bool:
     finally:
         os.close(fd)  # closing drops the lock, if it was taken
     return True
+
+
+def wait_for(condition, what: str, seconds: float) -> None:
+    """Look at ``condition`` until it holds. The deadline only bounds a hang: nothing here depends on
+    how long a step takes, and the pause between looks only sets how often it looks."""
+    deadline = time.monotonic() + seconds
+    while not condition():
+        assert time.monotonic() < deadline, f"gave up waiting for {what} after {seconds} s"
+        time.sleep(0.05)

@@ -10,7 +10,6 @@ import re
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -19,7 +18,7 @@ from rich.console import Console
 from asrd import runs
 from asrd.experiments import grid, store, sweep
 from asrd.experiments.spec import load_spec
-from lock_waiters import unlocked
+from lock_waiters import unlocked, wait_for
 
 ROOT = Path(__file__).resolve().parents[1]
 ASRD = [sys.executable, "-m", "asrd_cli.main"]
@@ -60,13 +59,6 @@ def _snapshot(proc: Path) -> dict[str, int]:
     return {f.name: f.stat().st_mtime_ns for f in proc.iterdir() if f.is_file() and not f.name.startswith(".")}
 
 
-def _wait_for(condition, what: str, seconds: float) -> None:
-    """Look at ``condition`` until it holds. The deadline only bounds a hang: nothing here depends on
-    how long a step takes, and the pause between looks only sets how often it looks."""
-    deadline = time.monotonic() + seconds
-    while not condition():
-        assert time.monotonic() < deadline, f"gave up waiting for {what} after {seconds} s"
-        time.sleep(0.05)
 
 
 def _trainer_pid(proc_dir: Path) -> int:
@@ -96,7 +88,7 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> Non
         # in exactly the state seen, however fast the run goes on; if the run finished between the two
         # looks, the worker goes on and the next run gives the next chance.
         while True:
-            _wait_for(lambda: all(runs_now()) or proc.poll() is not None,  # 900 s: on a loaded machine the
+            wait_for(lambda: all(runs_now()) or proc.poll() is not None,  # 900 s: on a loaded machine the
                       "a finished and an unfinished run with a checkpoint", 900)  # first run alone takes minutes
             assert proc.poll() is None, "the sweep finished before it could be killed mid-run"
             partial = runs_now()[1]
@@ -118,7 +110,7 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> Non
     # the worker is gone once the kernel has dropped its process folder's lock (it never returns otherwise)
     locks = [d / store.LOCK for d in (out / "procs").iterdir() if (d / store.LOCK).exists()]
     try:
-        _wait_for(lambda: all(unlocked(lock) for lock in locks), "the killed sweep's worker to die with it", 120)
+        wait_for(lambda: all(unlocked(lock) for lock in locks), "the killed sweep's worker to die with it", 120)
     except AssertionError:
         os.kill(worker, signal.SIGKILL)  # it still holds its lock, so it is alive: do not leave it stopped
         raise

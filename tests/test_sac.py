@@ -22,6 +22,7 @@ from asrd.member import Member
 from asrd.nets import init_mlp, mlp_backward, mlp_forward_cached
 from asrd.sac import LEARNER_STATS, LOG_SIGMA_CAP, BatchedSAC, FlatParams, RowAdam
 from asrd.sac_reference import MemberSAC
+from asrd.sac_reference import mlp as reference_mlp
 from asrd.sac_reference import step as reference_step
 from asrd.srd import SubgoalThreshold
 
@@ -174,14 +175,6 @@ def test_nonfinite_names_the_members_with_a_nan_or_inf_and_clear_members_zeroes_
 # One SAC step against the plain one-member step of asrd.sac_reference
 # =====================================================================================
 
-def _ref_mlp(params: list[torch.Tensor], x: torch.Tensor) -> torch.Tensor:
-    """ReLU MLP with weights stored (in, out), as nn.Linear would compute x Wᵀ + b."""
-    n = len(params) // 2
-    for i in range(n):
-        x = x @ params[2 * i] + params[2 * i + 1]
-        if i < n - 1:
-            x = torch.relu(x)
-    return x
 
 
 @pytest.mark.parametrize("alpha,force_negative", [(0.2, True), ((-2.0, 0.0, 3e-2), True), (0.05, False)])
@@ -257,13 +250,13 @@ def _batch_k3(seed: int) -> tuple[dict[str, torch.Tensor], torch.Tensor, torch.T
 
 def _q_both(params: list[torch.Tensor], obs: torch.Tensor, act: torch.Tensor, force_negative: bool) -> torch.Tensor:
     """Both critics of every member, ``(K, 2, B)``: member k's critics are rows 2k and 2k + 1."""
-    z = _ref_mlp(params, torch.cat([obs, act], -1).repeat_interleave(2, dim=0)).squeeze(-1)
+    z = reference_mlp(params, torch.cat([obs, act], -1).repeat_interleave(2, dim=0)).squeeze(-1)
     q = -F.softplus(-z) if force_negative else z
     return q.view(obs.shape[0], 2, -1)
 
 
 def _policy(params: list[torch.Tensor], obs: torch.Tensor, noise: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    out = _ref_mlp(params, obs)
+    out = reference_mlp(params, obs)
     mu = out[..., :ACT_DIM].clamp(-3.0, 3.0)
     sigma = out[..., ACT_DIM:].exp().clamp(1e-3, 6.0)
     x = mu + sigma * noise
@@ -295,7 +288,7 @@ def _assert_grads(flat: FlatParams, mine: torch.Tensor, theirs: list[torch.Tenso
 def _assert_clamps_act_on_some_rows_and_not_on_others(sac: BatchedSAC, obs: torch.Tensor) -> None:
     """μ beyond ±3 and σ outside [1e−3, 6] somewhere in ``obs`` and not everywhere: the gradient tests
     compare both sides of each clamp on the very inputs they use."""
-    out = _ref_mlp(list(sac.actor.views()), obs)
+    out = reference_mlp(list(sac.actor.views()), obs)
     mu_raw, sigma_raw = out[..., :ACT_DIM], out[..., ACT_DIM:].exp()
     for name, outside in (("mu > 3", mu_raw > 3), ("mu < -3", mu_raw < -3), ("sigma < 1e-3", sigma_raw < 1e-3),
                           ("sigma > 6", sigma_raw > 6)):
@@ -354,7 +347,7 @@ def test_mlp_backward_equals_autograd() -> None:
     out, inputs = mlp_forward_cached(params, x)
     grads, grad_input = mlp_backward([w.transpose(1, 2) for w in params[0::2]], inputs, grad_out, slice(2, 5))
     leaves, x_leaf = _leaves(params), x.clone().requires_grad_(True)
-    expected = torch.autograd.grad((_ref_mlp(leaves, x_leaf) * grad_out).sum(), [*leaves, x_leaf])
+    expected = torch.autograd.grad((reference_mlp(leaves, x_leaf) * grad_out).sum(), [*leaves, x_leaf])
     assert grads is not None and grad_input is not None
     # every hidden layer of every network has ReLUs off and on, so each layer's mask is compared
     for layer in (1, 2, 3):

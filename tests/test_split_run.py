@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +16,7 @@ from typer.testing import CliRunner
 from asrd import runs
 from asrd.experiments import report, split_run, tune
 from asrd_cli.main import app
-from lock_waiters import unlocked
+from lock_waiters import unlocked, wait_for
 from test_tune import TIMING, TINY
 
 SPLIT = {**TINY, "steps": 6000, "checkpoint_every": 2}  # rounds of up to 1000 steps: rungs 1.8 k steps apart
@@ -92,13 +91,6 @@ def test_a_tuning_in_two_processes_decides_and_trains_as_one_process(tmp_path: P
     assert again.exit_code == 0 and (out / "tune.json").read_text() == tables
 
 
-def _wait_for(condition, what: str, seconds: float) -> None:
-    """Look at ``condition`` until it holds. The deadline only bounds a hang: nothing here depends on
-    how long a step takes, and the pause between looks only sets how often it looks."""
-    deadline = time.monotonic() + seconds
-    while not condition():
-        assert time.monotonic() < deadline, f"gave up waiting for {what} after {seconds} s"
-        time.sleep(0.05)
 
 
 def _kill_when(proc: subprocess.Popen, ready, parts: Path) -> None:
@@ -110,7 +102,7 @@ def _kill_when(proc: subprocess.Popen, ready, parts: Path) -> None:
     wait starts again."""
     try:
         while True:
-            _wait_for(lambda: ready() or proc.poll() is not None, "the tuning to reach the state to kill it in",
+            wait_for(lambda: ready() or proc.poll() is not None, "the tuning to reach the state to kill it in",
                       900)  # on a loaded machine the parts' first rounds alone take minutes
             assert proc.poll() is None, "the tuning ended before it could be killed"
             os.killpg(proc.pid, signal.SIGSTOP)
@@ -125,7 +117,7 @@ def _kill_when(proc: subprocess.Popen, ready, parts: Path) -> None:
         proc.wait()
     locks = [part / runs.RUN_LOCK for part in parts.glob("part_*") if (part / runs.RUN_LOCK).exists()]
     assert locks
-    _wait_for(lambda: all(unlocked(lock) for lock in locks), "the killed trainers to be gone", 120)
+    wait_for(lambda: all(unlocked(lock) for lock in locks), "the killed trainers to be gone", 120)
 
 
 @pytest.mark.slow  # a tuning in two processes, killed, then resumed to the end: well over half a minute
