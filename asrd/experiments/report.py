@@ -296,8 +296,7 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
     headline = next(r.claim for r in results if r.claim.id == first_screen.HEADLINE_CLAIM)
     headline_blocks = [(b.budget, b.plan, b.results) for b in blocks]
     tighter_rows = final_eps_rows(blocks, sources, cl.alpha)
-    headline_label = cell_label(plan_of(headline.artefact, headline.budget).spec, headline.larger.cells[0]) \
-        if headline.larger else ""
+    headline_label = cell_label(plan_of(headline.artefact, headline.budget).spec, headline.larger.cells[0])
     lines = ["# Reproduction report",
              "",
              "Each claim of the paper (§5-§7), our numbers beside the paper's, and a verdict by criteria fixed before "
@@ -308,7 +307,7 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
     lines += first_screen.screen(
         cl, results, first_screen.coverage_lines(plan_of, sources),
         first_screen.headline_lines(headline, headline_blocks, lambda c: cell_label(table1.spec, c)),
-        first_screen.tighter_sentence([(label, row, word) for label, row, word in tighter_rows], headline_label),
+        first_screen.tighter_sentence(tighter_rows, headline_label),
         first_screen.figure_lines(results_dir, out_dir))
     lines += ["## Criteria", "", "```text", cl.criteria_text.strip(), "```", ""]
     lines += metric_section(blocks)
