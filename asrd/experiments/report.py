@@ -290,9 +290,9 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
     blocks = [TableBlock(t.artefact, t.budget, plan_of(t.artefact, t.budget),
                          aggregate.aggregate(plan_of(t.artefact, t.budget), sources)) for t in cl.tables]
     table1 = plan_of("table1", "paper")
-    table1_results = aggregate.aggregate(table1, sources)
-    if figures:
-        heatmap.write_table1_minus_paper(table1_results, table1.spec, out_dir / first_screen.HEATMAP, cl.cell_slack)
+    if figures:  # the heat map aggregates all 800 runs of Table 1: only where it is drawn
+        heatmap.write_table1_minus_paper(aggregate.aggregate(table1, sources), table1.spec,
+                                         out_dir / first_screen.HEATMAP, cl.cell_slack)
     headline = next(r.claim for r in results if r.claim.id == first_screen.HEADLINE_CLAIM)
     headline_blocks = [(b.budget, b.plan, b.results) for b in blocks]
     tighter_rows = final_eps_rows(blocks, sources, cl.alpha)
