@@ -1,7 +1,7 @@
 """Process-wide settings of a training process, set once by each entry point before a trainer is built.
 
 The entry points are the ``asrd train`` command, a sweep's trainer process
-(``asrd.experiments.backends.run_process``), the benchmarks and the test suite. The settings:
+(``asrd.experiments.sweeps.backends.run_process``), the benchmarks and the test suite. The settings:
 - one torch thread: a process batches its members into every operation, and a sweep runs one
   process per core; the fixed-seed fingerprints are recorded with one thread;
 - glibc's heap keeps freed memory for reuse (``asrd.allocator``).

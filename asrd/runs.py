@@ -159,7 +159,7 @@ def is_run_folder(path: Path) -> bool:
     return (Path(path) / "config.yaml").exists()
 
 
-RUN_LOCK = ".lock"  # also the name of a sweep's and its process folders' locks (asrd.experiments.store.LOCK)
+RUN_LOCK = ".lock"  # also the name of a sweep's and its process folders' locks (asrd.experiments.sweeps.store.LOCK)
 
 
 def holds_only_lock(path: Path) -> bool:

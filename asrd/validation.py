@@ -1,6 +1,6 @@
 """The value tests and the "did you mean" hint shared by the validators of run configs
-(``asrd.config``), experiment specs (``asrd.experiments.spec``) and budgets
-(``asrd.experiments.budgets``). Each validator raises its own error type naming the field."""
+(``asrd.config``), experiment specs (``asrd.experiments.sweeps.spec``) and budgets
+(``asrd.experiments.sweeps.budgets``). Each validator raises its own error type naming the field."""
 
 from __future__ import annotations
 

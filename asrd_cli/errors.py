@@ -33,10 +33,10 @@ from typing import Any, Callable, NoReturn, TypeVar
 
 import typer
 
-USER_ERRORS = (("asrd.config", "ConfigError"), ("envs", "UnknownEnvError"), ("asrd.experiments.spec", "SpecError"),
-               ("asrd.experiments.budgets", "BudgetError"), ("asrd.experiments.memory", "MemoryLimitError"),
-               ("asrd.experiments.slurm", "SlurmError"), ("asrd.runs", "RunFolderError"),
-               ("asrd.checkpoints", "CheckpointError"), ("asrd.experiments.split_run", "SplitRunError"),
+USER_ERRORS = (("asrd.config", "ConfigError"), ("envs", "UnknownEnvError"), ("asrd.experiments.sweeps.spec", "SpecError"),
+               ("asrd.experiments.sweeps.budgets", "BudgetError"), ("asrd.experiments.sweeps.memory", "MemoryLimitError"),
+               ("asrd.experiments.sweeps.slurm", "SlurmError"), ("asrd.runs", "RunFolderError"),
+               ("asrd.checkpoints", "CheckpointError"), ("asrd.experiments.sweeps.split_run", "SplitRunError"),
                ("asrd.device", "DeviceError"))  # (module, name) of each error type of the one-line path
 Command = TypeVar("Command", bound=Callable[..., Any])
 

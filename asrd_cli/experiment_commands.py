@@ -20,9 +20,10 @@ from asrd_cli.options import parse_params, parse_where
 from asrd_cli.runtime_options import acting_option, device_option, env_workers_option, replay_option, runtime_of
 
 if TYPE_CHECKING:
-    from asrd.experiments import aggregate, committed, grid
-    from asrd.experiments.coverage_cost import CoverageCost
-    from asrd.experiments.dry_run import DryRun
+    from asrd.experiments.results import aggregate
+    from asrd.experiments.sweeps import committed, grid
+    from asrd.experiments.sweeps.coverage_cost import CoverageCost
+    from asrd.experiments.sweeps.dry_run import DryRun
 
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
 out_console = Console(width=None if sys.stdout.isatty() else 160)
@@ -39,8 +40,8 @@ def _table(title: str, columns: tuple[str, ...], rows: tuple[tuple[str, ...], ..
 
 def print_dry_run(plan: grid.Plan, sweep_dir: Path, dry: DryRun) -> None:
     """The dry run of ``plan`` into ``sweep_dir``: what is done and to do there, and its tables."""
-    from asrd.experiments import memory
-    from asrd.experiments.budgets import MEMBER_AXES
+    from asrd.experiments.sweeps import memory
+    from asrd.experiments.sweeps.budgets import MEMBER_AXES
 
     spec, state = plan.spec, dry.state
     out_console.print(f"[bold]{spec.artefact}[/] ({spec.path}): {plan.budget.describe()}")
@@ -101,7 +102,7 @@ def _check_backend(backend: str) -> None:
 
 
 def _check_sweep_folder(path: Path, option: str) -> None:
-    from asrd.experiments import store
+    from asrd.experiments.sweeps import store
 
     check_output_folder(path, option, store.is_sweep_folder, "sweep folder")
 
@@ -115,7 +116,7 @@ def _check_results_folder(path: Path, option: str) -> None:
 def _check_figure_file(out: Path, with_stats: bool) -> None:
     """``--out`` of a figure: it and the PNG and PDF written in its place (and, ``with_stats``, the
     statistics table of a histogram figure) can be written as files."""
-    from asrd.experiments import plots
+    from asrd.experiments.results import plots
 
     stats = plots.stats_files(out.with_suffix("")) if with_stats else ()
     for path in (out, out.with_suffix(".png"), out.with_suffix(".pdf"), *stats):
@@ -145,11 +146,11 @@ def sweep(
     act_on: Optional[str] = acting_option(),
 ) -> None:
     """Expand a spec into runs and train what is not finished yet (resume is the default)."""
-    from asrd.experiments import grid, memory
-    from asrd.experiments import sweep as sweeps
-    from asrd.experiments.budgets import replace
-    from asrd.experiments.dry_run import dry_run as dry_run_of
-    from asrd.experiments.spec import load_spec
+    from asrd.experiments.sweeps import grid, memory
+    from asrd.experiments.sweeps import sweep as sweeps
+    from asrd.experiments.sweeps.budgets import replace
+    from asrd.experiments.sweeps.dry_run import dry_run as dry_run_of
+    from asrd.experiments.sweeps.spec import load_spec
 
     _check_backend(backend)
     # with slurm the jobs' machines are not this one: each trainer start checks its device there
@@ -189,10 +190,10 @@ def reproduce(
     slurm_param: list[str] = typer.Option([], "--slurm-param", help="submitit parameter key=value, repeatable."),
 ) -> None:
     """Show which runs of an artefact the committed results hold, train the missing ones if asked, and render."""
-    from asrd.experiments import committed, cost, grid, store
+    from asrd.experiments.sweeps import committed, cost, grid, store
     from asrd.experiments import reproduce as reproducing
-    from asrd.experiments import sweep as sweeps
-    from asrd.experiments.coverage_cost import coverage_cost
+    from asrd.experiments.sweeps import sweep as sweeps
+    from asrd.experiments.sweeps.coverage_cost import coverage_cost
     from asrd.validation import suggest
 
     if artefact not in reproducing.ARTEFACTS and not artefact.endswith((".yaml", ".yml")):
@@ -239,7 +240,7 @@ def report(
     claims_file: Optional[Path] = typer.Option(None, "--claims", help="Claims and criteria.", show_default="paper/claims.yaml"),
 ) -> None:
     """Write REPORT.md: each claim of the paper, ours beside it, and its verdict (no training)."""
-    from asrd.experiments import report as reports
+    from asrd.experiments.report import build as reports
     from asrd.experiments.reproduce import paper_dir
 
     check_output_file(out, "--out")
@@ -265,7 +266,7 @@ def plot_curves(
 ) -> None:
     """Eval success vs env steps, mean and 95% bootstrap band over seeds, one line per variant; Figure 4
     rendered from the committed runs carries the paper's final success of each reported cell, dashed."""
-    from asrd.experiments import plots
+    from asrd.experiments.results import plots
 
     if x not in plots.X_AXES:
         fail(f"--x: expected one of {', '.join(plots.X_AXES)}, got '{x}'")
@@ -296,8 +297,8 @@ def plot_histograms(
 ) -> None:
     """Normalised histograms of subgoal distance per training phase, baseline vs ASRD, and their mean,
     std and 90th percentile per phase (also in <out>_stats.md and .csv)."""
-    from asrd.experiments import plots
-    from asrd.experiments.budgets import MEMBER_AXES
+    from asrd.experiments.results import plots
+    from asrd.experiments.sweeps.budgets import MEMBER_AXES
 
     if compare not in MEMBER_AXES:
         fail(f"--compare: expected one of {', '.join(MEMBER_AXES)}, got '{compare}'")
@@ -323,7 +324,8 @@ def plot_learner(
     """Per level, each member's α, mean Q(s, a), RMS TD error and −log π(ã|s) between evaluations
     (learner.csv), beside its eval success: where a run collapses, and what its learner did then."""
     from asrd.config import ALGOS
-    from asrd.experiments import ablate, aggregate, plots
+    from asrd.experiments.studies import ablate
+    from asrd.experiments.results import aggregate, plots
 
     _check_figure_file(out, False)
     refs = aggregate.discover(paths)
@@ -347,10 +349,10 @@ def plot_table(
     out: Optional[Path] = typer.Option(None, "--out", help="Output folder.", show_default="SWEEP_DIR/results/<budget>"),
 ) -> None:
     """Aggregate a sweep folder into the artefact's tables and figures (no training)."""
-    from asrd.experiments import grid
+    from asrd.experiments.sweeps import grid
     from asrd.experiments import reproduce as reproducing
-    from asrd.experiments import sweep as sweeps
-    from asrd.experiments.spec import load_spec
+    from asrd.experiments.sweeps import sweep as sweeps
+    from asrd.experiments.sweeps.spec import load_spec
 
     if sweep_dir is None:
         _render_committed("table1", out, budget)
@@ -372,7 +374,7 @@ def _runs_to_plot(paths: Optional[list[Path]], out: Optional[Path], artefact: st
                   with_stats: bool = False) -> tuple[list[aggregate.MemberRef], Path] | None:
     """The runs under ``paths`` and the output file; with no paths, ``artefact`` is rendered from
     the committed runs instead and None is returned."""
-    from asrd.experiments import aggregate
+    from asrd.experiments.results import aggregate
 
     if not paths:
         _render_committed(artefact, out)
@@ -388,7 +390,7 @@ def _runs_to_plot(paths: Optional[list[Path]], out: Optional[Path], artefact: st
 def _render_committed(artefact: str, out: Optional[Path], budget: Optional[str] = None,
                       results_dir: Path = Path("results")) -> None:
     """Render an artefact from the committed runs: the given budget, else the most complete one."""
-    from asrd.experiments import committed, grid
+    from asrd.experiments.sweeps import committed, grid
     from asrd.experiments import reproduce as reproducing
 
     spec = reproducing.load_artefact(artefact)

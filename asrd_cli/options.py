@@ -60,7 +60,7 @@ def parse_floats(text: str, option: str) -> list[float]:
 def parse_where(text: str) -> tuple[str, list[Any]]:
     """``AXIS=V1,V2`` -> (axis, values): numbers for the member axes, where ``none`` is the unset
     value (a fixed-SRD member's quantile)."""
-    from asrd.experiments.ablate import CELL_AXES
+    from asrd.experiments.studies.ablate import CELL_AXES
 
     axis, _, raw = text.partition("=")
     if axis not in CELL_AXES or not raw:

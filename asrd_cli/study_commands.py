@@ -1,6 +1,6 @@
 """``asrd ablate final-eps`` and ``asrd tune-q``: questions beyond the paper's grid.
 
-Thin: parse, validate, call ``asrd.experiments.ablate`` and ``asrd.experiments.tune``, print. Bad
+Thin: parse, validate, call ``asrd.experiments.studies.ablate`` and ``asrd.experiments.studies.tune``, print. Bad
 input prints one line ``error: ...`` and exits with code 2 (``asrd_cli.errors``). The library is
 imported when a command runs.
 """
@@ -40,7 +40,8 @@ def final_eps(
                                     "srd_multiplier, window, goal_tolerance_scale)."),
 ) -> None:
     """For every ASRD member, train a fixed-SRD member at its final ε; tabulate ASRD, fixed at ε0, fixed at final ε."""
-    from asrd.experiments import ablate, store
+    from asrd.experiments.studies import ablate
+    from asrd.experiments.sweeps import store
 
     if out is None and len(run_dirs) > 1:
         fail("--out: expected with several source folders (its default is named after one)")
@@ -96,7 +97,8 @@ def tune_q(
     one of -j processes)."""
     from asrd import runs
     from asrd.config import parse_override
-    from asrd.experiments import split_run, tune
+    from asrd.experiments.sweeps import split_run
+    from asrd.experiments.studies import tune
     from asrd.process import configure_training_process
 
     runtime = runtime_of(device, env_workers, replay_on, act_on)

@@ -1,7 +1,7 @@
 """``asrd train``, ``asrd evaluate`` and ``asrd summarize``.
 
 Thin: parse, validate, call the library (``asrd.trainer``, ``asrd.new_run``, ``asrd.evaluation``,
-``asrd.experiments.summaries``), print. The library is imported when a command runs.
+``asrd.experiments.results.summaries``), print. The library is imported when a command runs.
 """
 
 from __future__ import annotations
@@ -99,7 +99,7 @@ def train(
     """Train HAC or HiTS (optionally with ASRD) with the original hyperparameters."""
     from asrd import new_run, runs
     from asrd.config import parse_override, resolve
-    from asrd.experiments import memory
+    from asrd.experiments.sweeps import memory
     from asrd.process import configure_training_process
     from asrd.checkpoints import check_finished_under
     from asrd.trainer import open_run, read_run_config
@@ -230,7 +230,7 @@ def summarize(
 ) -> None:
     """Per member: mean eval and train success over a window of env steps (default: the paper's last 10%)."""
     from asrd import runs
-    from asrd.experiments import summaries
+    from asrd.experiments.results import summaries
 
     if out is not None:
         check_output_file(out, "--out")
@@ -246,7 +246,7 @@ def summarize(
             fail(f"run_dirs: {run_dir} is not a run folder (no config.yaml)")
         runs.check_run_folder(run_dir)
     if by_method:
-        from asrd.experiments import methods
+        from asrd.experiments.results import methods
 
         text = methods.markdown(methods.collect(run_dirs))
     elif phases is not None:

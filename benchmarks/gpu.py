@@ -341,8 +341,8 @@ def markdown(args: argparse.Namespace, device: str, tol: list[dict], place: list
 
 def table1_steps() -> dict[tuple[str, str], tuple[int, int]]:
     """(runs, agent-env-steps) of each env and algorithm block of Table 1 at the paper's budget."""
-    from asrd.experiments import grid
-    from asrd.experiments.spec import load_spec
+    from asrd.experiments.sweeps import grid
+    from asrd.experiments.sweeps.spec import load_spec
 
     spec = load_spec(ROOT / "paper" / "table1.yaml")
     out: dict[tuple[str, str], tuple[int, int]] = {}

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from asrd import runs
-from asrd.experiments import store
+from asrd.experiments.sweeps import store
 from asrd.trainer import read_run_config
 
 TIMING = {"steps_per_s", "wall_time_s", "member", "round"}

@@ -1,4 +1,4 @@
-"""Peak memory of real trainer processes beside the estimate of ``asrd.experiments.memory``.
+"""Peak memory of real trainer processes beside the estimate of ``asrd.experiments.sweeps.memory``.
 
 1. **Overhead**: for each env x algorithm, ``asrd train`` with K = 1 and K = ``--members`` members
    for ``--steps`` steps with learning (its replay is a few MINIMUM-size chunks). With the
@@ -25,7 +25,7 @@ import tempfile
 from pathlib import Path
 
 from asrd import config as asrd_config
-from asrd.experiments import memory
+from asrd.experiments.sweeps import memory
 
 ROOT = Path(__file__).resolve().parents[1]
 LEARN = {"low.learning_starts": 100, "top.learning_starts": 100, "test_frequency": 10**6, "n_test_episodes": 1}

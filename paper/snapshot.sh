@@ -38,7 +38,7 @@ echo "$copied unfinished processes of $sweep_dir copied into $out/sweep/procs"
 import sys, time
 from pathlib import Path
 import yaml
-from asrd.experiments.progress import process_progress
+from asrd.experiments.sweeps.progress import process_progress
 print(f"as of {time.strftime('%Y-%m-%d %H:%M %Z')} (each process's last checkpoint)")
 print("process | members | env steps per member | of the budget | wall time | left at its pace so far")
 for proc in sorted(Path(sys.argv[1], "sweep", "procs").iterdir()):

@@ -10,9 +10,12 @@ from typer.testing import CliRunner
 
 from asrd import runs
 from asrd.config import ConfigError, resolve
-from asrd.experiments import ablate, claims, grid, reproduce
-from asrd.experiments.aggregate import discover
-from asrd.experiments.spec import SpecError, load_spec
+from asrd.experiments.studies import ablate
+from asrd.experiments.sweeps import grid
+from asrd.experiments import reproduce
+from asrd.experiments.results.aggregate import discover
+from asrd.experiments.results.significance import permutation_p
+from asrd.experiments.sweeps.spec import SpecError, load_spec
 from asrd.trainer import Trainer, train
 from asrd_cli.main import app
 
@@ -97,7 +100,8 @@ def test_ablate_trains_the_controls_and_writes_the_table(source: Path, tmp_path:
                                      "--dry-run"])
     assert "0 controls to train" in again.output
     # REPORT.md's section finds a control of the source's own length in the sweep folders it is given
-    from asrd.experiments import aggregate, report
+    from asrd.experiments.results import aggregate
+    from asrd.experiments.report import build as report
 
     same_length = tmp_path / "same-length"
     assert CliRunner().invoke(app, ["ablate", "final-eps", str(source), "--out", str(same_length)]).exit_code == 0
@@ -120,7 +124,7 @@ def test_ablate_trains_the_controls_and_writes_the_table(source: Path, tmp_path:
     assert cells[4].startswith(f"{100 * control.final_success():.1f} ± 0.0")
     asrd_pct, control_pct = 100 * asrd_ref.final_success(), 100 * control.final_success()
     assert cells[3].startswith(f"{asrd_pct:.1f} ± 0.0")
-    p = claims.permutation_p(np.array([asrd_pct]), np.array([control_pct]))
+    p = permutation_p(np.array([asrd_pct]), np.array([control_pct]))
     assert cells[5] == f"{p:.3f}"
     # one seed each: p is 0.5 at best, so a higher ASRD mean is "not shown", an equal or lower one "no"
     assert cells[6] == ("**not shown**" if asrd_pct > control_pct else "**no**")

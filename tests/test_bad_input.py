@@ -18,7 +18,7 @@ import yaml
 
 from asrd import runs, yamlio
 from asrd.config import ConfigError, resolve
-from asrd.experiments.spec import SpecError, load_spec
+from asrd.experiments.sweeps.spec import SpecError, load_spec
 from asrd.rollout import nonfinite_part
 from asrd.trainer import Trainer
 from test_failures import SPEC, assert_one_line_error, cli, snapshot

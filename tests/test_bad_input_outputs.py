@@ -68,7 +68,7 @@ def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr("asrd_cli.train_commands.load_trainer", refuse)
     monkeypatch.setattr("asrd.evaluation.evaluate_run", refuse)
     for name in ("plot_curves", "plot_histograms", "plot_learner"):
-        monkeypatch.setattr(f"asrd.experiments.plots.{name}", refuse)
+        monkeypatch.setattr(f"asrd.experiments.results.plots.{name}", refuse)
 
 
 def _disk_full_after_some_bytes(original):

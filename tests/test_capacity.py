@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from asrd import config as asrd_config
-from asrd.experiments import grid
+from asrd.experiments.sweeps import grid
 from asrd.experiments.reproduce import spec_path
-from asrd.experiments.spec import load_spec
+from asrd.experiments.sweeps.spec import load_spec
 from asrd.trainer import Trainer
 from test_trainer import assert_same, member_view
 

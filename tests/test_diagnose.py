@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from asrd import runs
-from asrd.experiments import diagnose
-from asrd.experiments.aggregate import MemberRef
+from asrd.experiments.results import diagnose
+from asrd.experiments.results.aggregate import MemberRef
 
 # member 0: (env_steps, eval_success, train_success, n_subgoals); member 1 evaluates at 0.5 once
 ROWS = {0: [(250, 1.0, 0.5, 2.0), (500, 0.0, 0.25, 4.0), (750, 1.0, 1.0, 3.0), (1000, 1.0, 0.75, 5.0)],

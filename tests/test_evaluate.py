@@ -152,7 +152,7 @@ def test_summarize_by_method_groups_the_seeds_of_several_folders(tmp_path: Path)
 
 
 def test_the_first_arrival_at_95_percent_is_taken_where_more_than_half_of_the_seeds_had_got_there() -> None:
-    from asrd.experiments import methods
+    from asrd.experiments.results import methods
 
     rows = [{"member": m, "env_steps": s, "eval_success": e, "wall_time_s": s / 10}
             for m, s, e in [(0, 100, 0.5), (1, 100, 0.95), (0, 200, 1.0), (0, 300, 0.9), (1, 200, 0.2)]]

@@ -11,8 +11,10 @@ import pytest
 
 import envs
 from asrd import runs
-from asrd.experiments import aggregate, grid, plots, reproduce, store, tables
-from asrd.experiments.spec import load_spec
+from asrd.experiments.results import aggregate, plots, tables
+from asrd.experiments.sweeps import grid, store
+from asrd.experiments import reproduce
+from asrd.experiments.sweeps.spec import load_spec
 
 SPEC = """
 artefact: synthetic

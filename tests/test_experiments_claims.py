@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
 from pathlib import Path
 
 import numpy as np
@@ -10,39 +9,16 @@ import pytest
 from typer.testing import CliRunner
 
 from asrd import runs
-from asrd.experiments import aggregate, claims as claims_mod, grid, report
-from asrd.experiments.spec import cell_key, load_spec
+from asrd.experiments.results import aggregate
+from asrd.experiments.report import claims as claims_mod, build as report
+from asrd.experiments.results.significance import difference_ci
+from asrd.experiments.sweeps import grid
+from asrd.experiments.sweeps.spec import cell_key, load_spec
 from asrd_cli.main import app
 from test_experiments_aggregate import FINAL, synthetic  # noqa: F401  (the module fixture)
+from test_significance import brute_force_p
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def brute_force_p(larger: list[float], smaller: list[float]) -> float:
-    """Share of all splits of the pooled values whose mean difference is at least the observed one."""
-    pooled = larger + smaller
-    observed = np.mean(larger) - np.mean(smaller)
-    hits = total = 0
-    for idx in itertools.combinations(range(len(pooled)), len(larger)):
-        a = [pooled[i] for i in idx]
-        b = [pooled[i] for i in range(len(pooled)) if i not in idx]
-        hits += np.mean(a) - np.mean(b) >= observed - 1e-12
-        total += 1
-    return hits / total
-
-
-def test_permutation_p_is_exact() -> None:
-    assert claims_mod.permutation_p(np.array([3.0, 4, 5]), np.array([0.0, 1, 2])) == pytest.approx(1 / 20)
-    x, y = [20.0, 50, 80], [0.0, 10, 20, 30, 100]
-    assert claims_mod.permutation_p(np.array(x), np.array(y)) == pytest.approx(brute_force_p(x, y))
-    assert claims_mod.permutation_p(np.array([5.0, 5]), np.array([5.0, 5])) == 1.0
-
-
-@pytest.mark.parametrize("larger, smaller", [([40.0], [10.0, 20, 30]), ([10.0, 20, 30], [25.0]), ([1.0], [0.0]),
-                                             ([0.0], [1.0]), ([2.0], [2.0, 2.0, 1.0])])
-def test_permutation_p_with_one_seed_a_side_counts_every_split(larger: list[float], smaller: list[float]) -> None:
-    # scipy's test needs two seeds a side; one seed (a flat agent's first run, a single control) still has a p
-    assert claims_mod.permutation_p(np.array(larger), np.array(smaller)) == pytest.approx(brute_force_p(larger, smaller))
 
 
 def test_verdict_rules() -> None:
@@ -101,7 +77,7 @@ def test_granularity_check() -> None:
 def test_granularity_table_shows_a_shared_cell_once_from_its_most_runs(synthetic) -> None:  # noqa: F811
     import dataclasses
 
-    from asrd.experiments.spec import Reported
+    from asrd.experiments.sweeps.spec import Reported
 
     plan, sweep = synthetic
     fixed = next(r for r in aggregate.aggregate(plan, sweep) if r.cell["quantile"] is None)  # 5 seeds
@@ -121,7 +97,7 @@ def test_granularity_table_shows_a_shared_cell_once_from_its_most_runs(synthetic
 def test_cells_outside_the_ci_are_read_phase_by_phase_beside_their_fixed_srd_cell(synthetic) -> None:  # noqa: F811
     import dataclasses
 
-    from asrd.experiments.spec import Reported
+    from asrd.experiments.sweeps.spec import Reported
 
     plan, sweep = synthetic
     results = aggregate.aggregate(plan, sweep)
@@ -164,7 +140,7 @@ def test_a_fixed_srd_cell_beside_two_cells_outside_the_ci_has_its_tables_once(sy
     fixed SRD's phase tables are printed under the first, and the second points to them."""
     import dataclasses
 
-    from asrd.experiments.spec import Reported
+    from asrd.experiments.sweeps.spec import Reported
 
     plan, sweep = synthetic
     results = aggregate.aggregate(plan, sweep)
@@ -226,7 +202,7 @@ def test_a_difference_below_the_negligible_threshold_is_named_apart_from_partly(
     assert claims_mod.combine(["negligible", "negligible"]) == "partly"  # counts as partly in a combination
     # the bootstrap CI of the difference: resampled means of [0, 10] are 0, 5 or 10; of [0, 0] always 0
     assert claims_mod.compare(np.array([0.0, 10.0]), np.array([0.0, 0.0]), 0.05).ci == pytest.approx((0.0, 10.0))
-    assert np.isnan(claims_mod.difference_ci(np.array([1.0]), np.array([0.0, 1.0]))).all()
+    assert np.isnan(difference_ci(np.array([1.0]), np.array([0.0, 1.0]))).all()
 
 
 def test_range_and_mean_of_sides_combine_cells_seed_by_seed(synthetic) -> None:  # noqa: F811
@@ -296,7 +272,7 @@ def test_every_claim_of_the_paper_names_its_source_and_one_cell_per_setting() ->
 
 
 def test_first_screen_counts_complete_cells_and_shows_the_headline(synthetic) -> None:  # noqa: F811
-    from asrd.experiments import first_screen, heatmap
+    from asrd.experiments.report import first_screen, heatmap
 
     plan, sweep = synthetic
     cov = first_screen.artefact_coverage(plan, [sweep])
@@ -315,7 +291,7 @@ def test_first_screen_counts_complete_cells_and_shows_the_headline(synthetic) ->
 
 
 def test_the_heat_map_is_the_same_bytes_when_drawn_again(synthetic, tmp_path: Path) -> None:  # noqa: F811
-    from asrd.experiments import heatmap
+    from asrd.experiments.report import heatmap
 
     plan, sweep = synthetic
     results = aggregate.aggregate(plan, sweep)

@@ -14,8 +14,10 @@ import pytest
 from typer.testing import CliRunner
 
 from asrd import runs
-from asrd.experiments import committed, cost, grid, report, reproduce, store
-from asrd.experiments.spec import load_spec
+from asrd.experiments.sweeps import committed, cost, grid, store
+from asrd.experiments.report import build as report
+from asrd.experiments import reproduce
+from asrd.experiments.sweeps.spec import load_spec
 from asrd_cli.main import app
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -87,7 +89,7 @@ def test_measured_speeds_and_estimates() -> None:
     assert speeds[("drawbridge", "hac")][25] > speeds[("drawbridge", "hac")][1] > 0
     assert cost.measured_speeds(THROUGHPUT.with_name("missing.md")) == {}
     plan = smoke_plan()
-    from asrd.experiments.budgets import replace
+    from asrd.experiments.sweeps.budgets import replace
 
     proc = grid.group([r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"],
                       replace(plan.budget, members_per_process=8))[0]
@@ -101,7 +103,7 @@ def test_measured_speeds_and_estimates() -> None:
 
 def test_speeds_of_committed_runs_pool_steps_and_cpu_time_and_replace_the_benchmark(tmp_path: Path) -> None:
     plan = smoke_plan()
-    from asrd.experiments.budgets import replace
+    from asrd.experiments.sweeps.budgets import replace
 
     runs = [r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"]
     procs = grid.group(runs, replace(plan.budget, members_per_process=2))[:4]
@@ -181,7 +183,8 @@ def test_the_committed_report_is_rebuilt_from_the_committed_results(monkeypatch:
 
 def test_the_committed_heat_map_is_redrawn_byte_for_byte(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """REPORT.md's Table 1 heat map is what ``asrd report`` draws from the committed runs."""
-    from asrd.experiments import aggregate, claims, first_screen, heatmap
+    from asrd.experiments.results import aggregate
+    from asrd.experiments.report import claims, first_screen, heatmap
 
     monkeypatch.chdir(ROOT)
     spec = load_spec(ROOT / "paper" / "table1.yaml")
@@ -228,7 +231,7 @@ def test_a_member_stopped_before_its_last_tenth_is_left_out_of_its_cell(tmp_path
     networks) at 146 k and 255 k of 300 k steps, seed 4 at 275 k, inside its last 10 %. The committed
     process was trained again since (the σ fix); its stops are restored here as the first run had
     them: each stopped member's evaluation rows after its stop removed, its status set to stopped."""
-    from asrd.experiments import aggregate
+    from asrd.experiments.results import aggregate
 
     spec = load_spec(ROOT / "paper" / "table1.yaml")
     plan = grid.expand(spec, spec.budget("pendulum-m1"))

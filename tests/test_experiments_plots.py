@@ -14,8 +14,10 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from asrd.experiments import aggregate, grid, plots, references, reproduce
-from asrd.experiments.spec import Reported, load_spec, parse_spec
+from asrd.experiments.results import aggregate, plots, references
+from asrd.experiments.sweeps import grid
+from asrd.experiments import reproduce
+from asrd.experiments.sweeps.spec import Reported, load_spec, parse_spec
 from asrd_cli.main import app
 from test_experiments_aggregate import SPEC, synthetic  # noqa: F401  (the module fixture)
 

@@ -10,9 +10,9 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from asrd.experiments import grid
+from asrd.experiments.sweeps import grid
 from asrd.experiments.reproduce import ARTEFACTS, paper_dir
-from asrd.experiments.spec import SpecError, load_spec
+from asrd.experiments.sweeps.spec import SpecError, load_spec
 from asrd_cli.main import app
 
 PAPER = paper_dir()
@@ -216,9 +216,9 @@ budgets:
 
 def test_dry_run_shows_how_far_each_unfinished_process_has_trained(tmp_path: Path) -> None:
     from asrd import runs
-    from asrd.experiments import store
+    from asrd.experiments.sweeps import store
     from asrd.trainer import open_run
-    from asrd.experiments.progress import steps_text as _fmt_steps
+    from asrd.experiments.sweeps.progress import steps_text as _fmt_steps
 
     spec_path = tmp_path / "progress.yaml"
     spec_path.write_text(PROGRESS_SPEC)

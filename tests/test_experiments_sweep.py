@@ -16,8 +16,8 @@ import pytest
 from rich.console import Console
 
 from asrd import runs
-from asrd.experiments import grid, store, sweep
-from asrd.experiments.spec import load_spec
+from asrd.experiments.sweeps import grid, store, sweep
+from asrd.experiments.sweeps.spec import load_spec
 from lock_waiters import unlocked, wait_for
 
 ROOT = Path(__file__).resolve().parents[1]

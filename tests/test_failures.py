@@ -20,8 +20,8 @@ import typer
 from typer.testing import CliRunner
 
 from asrd import runs
-from asrd.experiments import grid, store
-from asrd.experiments.spec import load_spec
+from asrd.experiments.sweeps import grid, store
+from asrd.experiments.sweeps.spec import load_spec
 from asrd_cli.errors import one_line_errors
 from asrd_cli.main import app
 from lock_waiters import waiting_on

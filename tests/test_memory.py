@@ -1,4 +1,4 @@
-"""The memory estimate (``asrd.experiments.memory``) against real buffers, a real process's peak
+"""The memory estimate (``asrd.experiments.sweeps.memory``) against real buffers, a real process's peak
 RSS, and ``asrd sweep --max-mem-per-process``."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from asrd.config import resolve
-from asrd.experiments import memory
+from asrd.experiments.sweeps import memory
 from asrd.trainer import Trainer
 
 ROOT = Path(__file__).resolve().parents[1]

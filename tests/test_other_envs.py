@@ -12,8 +12,9 @@ from typer.testing import CliRunner
 
 from asrd import runs
 from asrd.config import resolve
-from asrd.experiments import claims, other_envs, report
-from asrd.experiments.aggregate import discover
+from asrd.experiments.report import other_envs, build as report
+from asrd.experiments.results.aggregate import discover
+from asrd.experiments.results.significance import permutation_p
 from asrd.trainer import train
 from asrd_cli.main import app
 
@@ -53,7 +54,7 @@ def test_the_section_tabulates_each_method_and_tests_asrd_against_fixed_srd(tmp_
     finals = {name: 100 * np.array(runs.read_summary(folder / "runs" / name)["final_success"], dtype=float)
               for name in members}
     [vs] = [ln for ln in lines if ln.startswith(f"| {ENV} HiTS ASRD q = 0.3, N 3 vs {ENV} HiTS fixed SRD |")]
-    p = claims.permutation_p(finals["hits-q0.3"], finals["hits-fixed"])
+    p = permutation_p(finals["hits-q0.3"], finals["hits-fixed"])
     assert vs.endswith(f"| {finals['hits-q0.3'].mean():.1f} vs {finals['hits-fixed'].mean():.1f} (n = 2, 2) | {p:.3f} |")
     # each hierarchy against the flat agent, either side higher
     flat_final = 100 * np.array(runs.read_summary(folder / "runs" / "sac_her-s0")["final_success"], dtype=float)
@@ -63,7 +64,7 @@ def test_the_section_tabulates_each_method_and_tests_asrd_against_fixed_srd(tmp_
         [row] = [ln for ln in versus_flat if ln.startswith(f"| {ENV} {label} vs ")]
         a = finals[name]
         assert row.endswith(f"| {a.mean():.1f} vs {flat_final.mean():.1f} (n = 2, 1) | "
-                            f"{claims.permutation_p(a, flat_final):.3f} | {claims.permutation_p(flat_final, a):.3f} |")
+                            f"{permutation_p(a, flat_final):.3f} | {permutation_p(flat_final, a):.3f} |")
     assert "`external/pointgoal-curves-steps.png`" in text
     assert lines[-2] == "What ASRD did."
     assert not [ln for ln in lines if ln.startswith("| ASRD vs fixed SRD at its final ε")]  # no controls yet
@@ -84,7 +85,7 @@ def test_the_section_tabulates_each_method_and_tests_asrd_against_fixed_srd(tmp_
     assert cells[2].startswith(f"{finals['hits-q0.3'].mean():.1f} ± ")
     assert cells[3].startswith(f"{finals['hits-fixed'].mean():.1f} ± ")
     assert cells[4].startswith(f"{np.mean(controls):.1f} ± ")
-    assert cells[5] == f"{claims.permutation_p(finals['hits-q0.3'], np.array(controls)):.3f}"
+    assert cells[5] == f"{permutation_p(finals['hits-q0.3'], np.array(controls)):.3f}"
 
 
 def test_the_findings_heading_of_the_section(tmp_path: Path) -> None:

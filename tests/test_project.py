@@ -27,6 +27,41 @@ def test_ci_runs_the_readme_test_command_verbatim() -> None:
     assert test_command in ci_lines
 
 
+def _readme_section(title: str) -> str:
+    text = (ROOT / "README.md").read_text()
+    start = text.index(f"{title}\n")
+    end = text.find("\n#", start + len(title))
+    return text[start:end if end >= 0 else len(text)]
+
+
+def test_the_readme_layout_names_every_module_where_it_is() -> None:
+    block = _readme_section("## Layout")
+    lines = block.splitlines()
+    for module in sorted((ROOT / "asrd").glob("*.py")):
+        if module.stem != "__init__":
+            assert re.search(rf"\b{module.stem}\.py\b", block), f"README Layout lacks asrd/{module.name}"
+    for package in sorted(p for p in (ROOT / "asrd" / "experiments").iterdir() if (p / "__init__.py").exists()):
+        # the package's line and its continuation lines (up to the next entry) name each of its modules
+        at = next(i for i, line in enumerate(lines) if line.strip().startswith(f"{package.name}/"))
+        entry = [lines[at]] + [line for line in lines[at + 1:] if line.startswith(" " * 20)][:3]
+        listed = set(re.findall(r"\w+", " ".join(entry).split(":", 1)[-1]))
+        modules = {m.stem for m in package.glob("*.py")} - {"__init__"}
+        assert modules <= listed, f"README Layout lacks {sorted(modules - listed)} under {package.name}/"
+
+
+def test_every_place_the_readme_points_to_exists() -> None:
+    table = _readme_section("### Where to find it")
+    rows = [line for line in table.splitlines() if line.startswith("| ") and not line.startswith("| what")]
+    assert len(rows) >= 6
+    for row in rows:
+        where = row.split("|")[2]
+        for path, names in re.findall(r"`([\w/]+\.(?:py|yaml))`(?:,| \(|:)?\s*((?:`[\w.]+`(?:, | / |: | )?)*)", where):
+            source = (ROOT / path).read_text()
+            for name in re.findall(r"`([\w.]+)`", names):
+                defined = name.split(".")[-1]
+                assert re.search(rf"(def|class) {defined}\b", source), f"README: {name} is not in {path}"
+
+
 def test_torch_is_pinned() -> None:
     assert '"torch==2.13.0"' in (ROOT / "pyproject.toml").read_text()
 
@@ -72,7 +107,7 @@ def test_campaign_scripts_parse(script: Path) -> None:
 
 
 def test_every_campaign_item_and_beyond_sweep_names_a_budget_of_its_spec() -> None:
-    from asrd.experiments.spec import load_spec
+    from asrd.experiments.sweeps.spec import load_spec
 
     items = re.findall(r"^item (\S+) (\S+)", (ROOT / "paper" / "campaign.sh").read_text(), re.MULTILINE)
     assert len(items) >= 5

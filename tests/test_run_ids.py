@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 
 from asrd import config
-from asrd.experiments import grid
-from asrd.experiments.spec import SpecError, load_spec
+from asrd.experiments.sweeps import grid
+from asrd.experiments.sweeps.spec import SpecError, load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 MANIFESTS = sorted(ROOT.glob("results/*/*/sweep/procs/*/process.json"))
@@ -42,8 +42,10 @@ def planned() -> dict[str, grid.Run]:
         for name in sorted(budgets & set(spec.budget_names)):
             out.update({r.run_id: r for r in grid.expand(spec, spec.budget(name)).runs})
     # the final-ε controls of `asrd ablate`: derived from the committed ASRD runs they control
-    from asrd.experiments import ablate, committed, other_envs
-    from asrd.experiments.aggregate import discover
+    from asrd.experiments.studies import ablate
+    from asrd.experiments.sweeps import committed
+    from asrd.experiments.report import other_envs
+    from asrd.experiments.results.aggregate import discover
 
     if any(ROOT.glob("results/ablate/*/sweep")):
         sources = [d for d in committed.committed_sweeps(ROOT / "results") if d.parts[-3] != "ablate"]

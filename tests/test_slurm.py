@@ -26,11 +26,11 @@ from typing import Callable
 import pytest
 
 from asrd import runs
-from asrd.experiments import grid, memory, store
-from asrd.experiments.backends import process_config
-from asrd.experiments.store import read_manifest
-from asrd.experiments.slurm import JOB_FILE, SlurmBackend, queued_jobs, recorded_job
-from asrd.experiments.spec import load_spec
+from asrd.experiments.sweeps import grid, memory, store
+from asrd.experiments.sweeps.backends import process_config
+from asrd.experiments.sweeps.store import read_manifest
+from asrd.experiments.sweeps.slurm import JOB_FILE, SlurmBackend, queued_jobs, recorded_job
+from asrd.experiments.sweeps.spec import load_spec
 from lock_waiters import waiting_on
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -14,7 +14,9 @@ import pytest
 from typer.testing import CliRunner
 
 from asrd import runs
-from asrd.experiments import report, split_run, tune
+from asrd.experiments.report import build as report
+from asrd.experiments.sweeps import split_run
+from asrd.experiments.studies import tune
 from asrd_cli.main import app
 from lock_waiters import unlocked, wait_for
 from test_tune import TIMING, TINY

@@ -11,8 +11,11 @@ import pytest
 from typer.testing import CliRunner
 
 from asrd.config import resolve
-from asrd.experiments import aggregate, cost, grid, report, tune
-from asrd.experiments.spec import load_spec
+from asrd.experiments.results import aggregate
+from asrd.experiments.sweeps import cost, grid
+from asrd.experiments.report import build as report
+from asrd.experiments.studies import tune
+from asrd.experiments.sweeps.spec import load_spec
 from asrd.trainer import Trainer, load_trainer, read_run_config
 from asrd_cli.main import app
 from test_trainer import assert_same, member_view

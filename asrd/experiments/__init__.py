@@ -1,11 +1,16 @@
-"""Experiments: paper specs, grid expansion, sweeps, aggregation, tables and plots.
+"""Experiments: the paper's artefacts as specs, trained in sweeps, read back, and reported.
 
-- ``spec``: the YAML schema of one paper artefact (``paper/*.yaml``) and its validation;
-- ``budgets``: named compute budgets (``paper``, ``short``, ``smoke``);
-- ``grid``: expansion of a spec under a budget into runs with stable ids, grouped into processes;
-- ``store``: the sweep folder (which process holds which run, done / failed / partial);
-- ``sweep`` and ``backends``: running the processes (local pool or submitit / Slurm);
-- ``aggregate``: the paper's metric per cell (mean ± std over seeds, bootstrap CI, IQM);
-- ``tables`` and ``plots``: rendering into Markdown, LaTeX, PNG and PDF;
-- ``reproduce``: sweep + aggregate + render one artefact.
+Four subpackages, each importing only those above it in this list, and one module that ties them:
+
+- ``sweeps``: planning and running. A spec (``paper/*.yaml``) under a budget expands into runs
+  with content-addressed ids, grouped into trainer processes, trained locally or through Slurm
+  and resumed where they stopped; what the committed results already hold, and what the rest costs.
+- ``results``: reading what runs wrote. The paper's metric per cell, tests over seeds, tables,
+  plots, phase-by-phase diagnosis, per-method summaries, the paper's own numbers beside ours.
+- ``studies``: studies that train beyond a spec. ``ablate`` (fixed SRD at ASRD's final ε) and
+  ``tune`` (choosing q by successive halving).
+- ``report``: this repository's ``results/REPORT.md``. The claims file and its verdicts, the first
+  screen, the heat map, the envs outside the paper, and ``build`` (one function per section).
+- ``reproduce``: one artefact end to end: the coverage of its plan, training the missing runs if
+  asked, and rendering its tables and figures.
 """

@@ -19,11 +19,13 @@ from typing import Any, Sequence
 
 
 from asrd import runs as asrd_runs
-from asrd.experiments import ablate, aggregate, grid, plots, references, store, tables
-from asrd.experiments import sweep as sweep_mod
-from asrd.experiments.committed import Coverage, committed_sweeps
-from asrd.experiments.spec import Reported, Spec, load_spec
-from asrd.experiments.sweep import SweepResult, run_sweep
+from asrd.experiments.studies import ablate
+from asrd.experiments.results import aggregate, plots, references, tables
+from asrd.experiments.sweeps import grid, store
+from asrd.experiments.sweeps import sweep as sweep_mod
+from asrd.experiments.sweeps.committed import Coverage, committed_sweeps
+from asrd.experiments.sweeps.spec import Reported, Spec, load_spec
+from asrd.experiments.sweeps.sweep import SweepResult, run_sweep
 
 ARTEFACTS = ("table1", "table2", "figure4", "figure5")
 

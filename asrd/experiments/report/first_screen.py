@@ -23,10 +23,12 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from asrd.experiments import claims as claims_mod, committed, grid
-from asrd.experiments.aggregate import CellResult
-from asrd.experiments.spec import cell_key
-from asrd.experiments.tables import show
+from asrd.experiments.report import claims as claims_mod
+from asrd.experiments.sweeps import committed, grid
+from asrd.experiments.results.aggregate import CellResult
+from asrd.experiments.sweeps.spec import cell_key
+from asrd.experiments.results.significance import difference_ci, permutation_p
+from asrd.experiments.results.tables import show
 
 ARTEFACTS = ("table1", "table2", "figure4", "figure5")
 HEADLINE_CLAIM = "H1.1"  # Drawbridge HAC at multiplier 1: fixed SRD 10.8 % against ASRD q = 0.1 98.5 % in the paper
@@ -123,9 +125,9 @@ def headline_lines(claim: claims_mod.Claim, blocks: Sequence[tuple[str, grid.Pla
     diffs = []
     for _, (fixed, asrd) in columns:
         a, b = np.array(asrd.stats.values), np.array(fixed.stats.values)
-        low, high = claims_mod.difference_ci(a, b)
+        low, high = difference_ci(a, b)
         diffs.append(f"{a.mean() - b.mean():+.1f} [{_fmt(low)}, {_fmt(high)}], one-sided p = "
-                     f"{claims_mod.permutation_p(a, b):.3f}")
+                     f"{permutation_p(a, b):.3f}")
     lines.append(f"| difference (ASRD − fixed) | {paper_diff} | " + " | ".join(diffs) + " |")
     return lines
 

@@ -24,9 +24,9 @@ from pathlib import Path
 from typing import Any, Callable
 
 from asrd import runs as asrd_runs
-from asrd.experiments import memory, store
+from asrd.experiments.sweeps import memory, store
 from asrd.device import Runtime
-from asrd.experiments.backends import OnDone, Outcome, process_config, run_process
+from asrd.experiments.sweeps.backends import OnDone, Outcome, process_config, run_process
 
 JOB_FILE = "slurm_job"
 DEFAULTS: dict[str, Any] = {"timeout_min": 24 * 60, "cpus_per_task": 1, "name": "asrd-sweep"}

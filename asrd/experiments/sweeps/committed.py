@@ -1,6 +1,6 @@
 """What the committed results hold: every sweep folder under ``results/<artefact>/<budget>/sweep``.
 
-Runs are identified by the hash of their configuration (``asrd.experiments.grid``), so a run that
+Runs are identified by the hash of their configuration (``asrd.experiments.sweeps.grid``), so a run that
 two artefacts share (Figure 4 at goal tolerance × 1 and Table 1's UR5Reacher cells, say) is found
 wherever it was committed. ``coverage`` tells, for a plan, which runs these folders already hold
 and how the missing ones would be grouped into trainer processes.
@@ -13,8 +13,8 @@ from pathlib import Path
 from typing import Sequence
 
 from asrd import runs
-from asrd.experiments import grid, store
-from asrd.experiments.spec import Spec
+from asrd.experiments.sweeps import grid, store
+from asrd.experiments.sweeps.spec import Spec
 
 
 PROGRESS = "progress"  # results/progress/<name>/sweep: snapshots of unfinished runs, not results

@@ -38,7 +38,7 @@ import numpy as np
 from asrd import runs
 from asrd.config import ConfigError, RunConfig, from_dict
 from asrd.device import Runtime
-from asrd.experiments import backends, store
+from asrd.experiments.sweeps import backends, store
 from asrd.process import configure_training_process
 from asrd.trainer import ProgressHook, Trainer, open_run
 

@@ -25,8 +25,8 @@ import numpy as np
 from scipy import stats
 
 from asrd import runs as asrd_runs
-from asrd.experiments import grid, store
-from asrd.experiments.spec import Reported, cell_key
+from asrd.experiments.sweeps import grid, store
+from asrd.experiments.sweeps.spec import Reported, cell_key
 
 CONFIDENCE = 0.95
 N_RESAMPLES = 10_000

@@ -7,7 +7,7 @@ during the last 10 % of its training steps (its subgoal record; the record keeps
 and the control uses exactly the recorded value).
 
 Controls are ordinary runs (``srd_epsilon`` set, ``quantile`` null) with content-addressed run
-ids (``asrd.experiments.grid.run_id``), packed into trainer processes of a sweep folder like any
+ids (``asrd.experiments.sweeps.grid.run_id``), packed into trainer processes of a sweep folder like any
 sweep, so a control that exists is found again from its source run alone, by any command.
 
 The comparison per cell (env, algorithm and member axes of the ASRD runs), over seeds: ASRD, the
@@ -30,12 +30,12 @@ import numpy as np
 
 from asrd import config as asrd_config
 from asrd import runs as asrd_runs
-from asrd.experiments import grid, store
-from asrd.experiments.aggregate import CellResult, MemberRef, Stats, discover, summarise
-from asrd.experiments.backends import LocalBackend, Outcome
-from asrd.experiments.budgets import AXES, MEMBER_AXES, Budget
-from asrd.experiments.claims import permutation_p
-from asrd.experiments.tables import show
+from asrd.experiments.sweeps import grid, store
+from asrd.experiments.results.aggregate import CellResult, MemberRef, Stats, discover, summarise
+from asrd.experiments.sweeps.backends import LocalBackend, Outcome
+from asrd.experiments.sweeps.budgets import AXES, MEMBER_AXES, Budget
+from asrd.experiments.results.significance import permutation_p
+from asrd.experiments.results.tables import show
 from asrd.runs import RunFolderError
 
 CELL_AXES = AXES  # a control is matched to its ASRD cell on every grid axis

@@ -22,8 +22,8 @@ from typing import Sequence
 import numpy as np
 
 from asrd import runs as asrd_runs
-from asrd.experiments.aggregate import MemberRef
-from asrd.experiments.plots import phase_of
+from asrd.experiments.results.aggregate import MemberRef
+from asrd.experiments.results.plots import phase_of
 
 PHASES = 5
 FINAL_FRACTIONS = (0.05, 0.1, 0.2, 0.3)

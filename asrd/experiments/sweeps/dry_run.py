@@ -12,10 +12,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from asrd.experiments import grid, memory
-from asrd.experiments import sweep as sweep_mod
-from asrd.experiments.budgets import MEMBER_AXES
-from asrd.experiments.progress import process_progress, steps_text
+from asrd.experiments.sweeps import grid, memory
+from asrd.experiments.sweeps import sweep as sweep_mod
+from asrd.experiments.sweeps.budgets import MEMBER_AXES
+from asrd.experiments.sweeps.progress import process_progress, steps_text
 
 Row = tuple[str, ...]
 

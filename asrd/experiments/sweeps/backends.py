@@ -24,7 +24,7 @@ from typing import Any, Callable, Iterator
 from asrd import config as asrd_config
 from asrd import runs as asrd_runs
 from asrd.device import Runtime
-from asrd.experiments import store
+from asrd.experiments.sweeps import store
 
 Outcome = dict[str, Any]
 OnDone = Callable[[str, Outcome], None]

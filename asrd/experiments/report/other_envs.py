@@ -17,9 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from asrd import runs
-from asrd.experiments import ablate, aggregate
-from asrd.experiments import claims as claims_mod
-from asrd.experiments import methods as methods_mod
+from asrd.experiments.studies import ablate
+from asrd.experiments.results import aggregate
+from asrd.experiments.results import methods as methods_mod
+from asrd.experiments.results.significance import permutation_p
 
 FOLDER = "external"
 ABLATE = "ablate"  # results/ablate/<name>/sweep: controls of ``asrd ablate final-eps``, of any source
@@ -54,7 +55,7 @@ def asrd_vs_fixed(methods: list[methods_mod.Method]) -> list[str]:
         if fixed is None:
             continue
         a, b = np.array(m.finals), np.array(fixed.finals)
-        rows.append(f"| {m.label()} vs {fixed.label()} | {means_cell(a, b)} | {claims_mod.permutation_p(a, b):.3f} |")
+        rows.append(f"| {m.label()} vs {fixed.label()} | {means_cell(a, b)} | {permutation_p(a, b):.3f} |")
     return rows
 
 
@@ -74,7 +75,7 @@ def hierarchies_vs_flat(methods: list[methods_mod.Method]) -> list[str]:
             continue
         a = np.array(m.finals)
         rows.append(f"| {m.label()} vs {flat.label()} | {means_cell(a, b)} | "
-                    f"{claims_mod.permutation_p(a, b):.3f} | {claims_mod.permutation_p(b, a):.3f} |")
+                    f"{permutation_p(a, b):.3f} | {permutation_p(b, a):.3f} |")
     return rows
 
 

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from asrd.experiments import cost, grid
-from asrd.experiments.committed import Coverage
-from asrd.experiments.spec import cell_key
+from asrd.experiments.sweeps import cost, grid
+from asrd.experiments.sweeps.committed import Coverage
+from asrd.experiments.sweeps.spec import cell_key
 
 
 @dataclass(frozen=True)

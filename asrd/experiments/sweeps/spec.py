@@ -41,8 +41,8 @@ import yaml
 import envs
 from asrd import config as asrd_config
 from asrd import yamlio
-from asrd.experiments import budgets as budgets_mod
-from asrd.experiments.budgets import AXES, Budget, BudgetError
+from asrd.experiments.sweeps import budgets as budgets_mod
+from asrd.experiments.sweeps.budgets import AXES, Budget, BudgetError
 from asrd.validation import is_int, is_num, suggest
 
 TOP_KEYS = ("artefact", "title", "paper_ref", "seeds", "overrides", "blocks", "render", "reported", "budgets", "notes")

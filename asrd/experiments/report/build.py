@@ -18,12 +18,15 @@ from typing import Any, Sequence
 import numpy as np
 
 from asrd import runs as asrd_runs
-from asrd.experiments import ablate, aggregate, claims as claims_mod, committed, cost, diagnose, grid, other_envs, store
-from asrd.experiments import tune as tune_mod
-from asrd.experiments.aggregate import CellResult, MemberRef
-from asrd.experiments.budgets import AXES
-from asrd.experiments.spec import Spec
-from asrd.experiments.tables import show
+from asrd.experiments.studies import ablate
+from asrd.experiments.results import aggregate, diagnose
+from asrd.experiments.report import claims as claims_mod, other_envs
+from asrd.experiments.sweeps import committed, cost, grid, store
+from asrd.experiments.studies import tune as tune_mod
+from asrd.experiments.results.aggregate import CellResult, MemberRef
+from asrd.experiments.sweeps.budgets import AXES
+from asrd.experiments.sweeps.spec import Spec
+from asrd.experiments.results.tables import show
 
 
 ABLATE, TUNE = "ablate", "tune"  # results/ablate/<name>/sweep, results/tune/<name>/{run, tune.json}
@@ -271,8 +274,8 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
     """The report's text, its links relative to ``out_dir`` (default ``results_dir``, where REPORT.md
     lives); with ``figures``, also the figures it embeds that it draws itself (``first_screen.HEATMAP``,
     beside the report)."""
-    from asrd.experiments import first_screen, heatmap
-    from asrd.experiments.spec import load_spec
+    from asrd.experiments.report import first_screen, heatmap
+    from asrd.experiments.sweeps.spec import load_spec
 
     out_dir = Path(results_dir) if out_dir is None else Path(out_dir)
     cl = claims_mod.load_claims(claims_path)

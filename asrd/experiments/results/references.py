@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from typing import Any, Mapping, Sequence
 
-from asrd.experiments.budgets import AXES
-from asrd.experiments.spec import Reported, Spec, cell_key
+from asrd.experiments.sweeps.budgets import AXES
+from asrd.experiments.sweeps.spec import Reported, Spec, cell_key
 
 CellValues = tuple[Any, ...]  # a cell's value on every axis of AXES, in that order
 

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Iterable, Sequence
 
 from asrd import config as asrd_config
-from asrd.experiments import grid, store
+from asrd.experiments.sweeps import grid, store
 
 THROUGHPUT = Path("results") / "benchmarks" / "throughput.md"
 Speeds = dict[tuple[str, str], dict[int, float]]

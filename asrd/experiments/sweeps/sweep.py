@@ -29,10 +29,10 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from asrd import runs as asrd_runs
 from asrd.device import Runtime
-from asrd.experiments import grid, store
+from asrd.experiments.sweeps import grid, store
 from asrd.runs import RunFolderError, shown
-from asrd.experiments.backends import LocalBackend, Outcome
-from asrd.experiments.slurm import SlurmBackend
+from asrd.experiments.sweeps.backends import LocalBackend, Outcome
+from asrd.experiments.sweeps.slurm import SlurmBackend
 
 
 @dataclass

@@ -37,7 +37,7 @@ class Budget:
     ``restrict`` maps a grid axis (env, algo or a member axis) to the values kept; ``overrides`` are dotted config keys
     applied to every run; ``members_per_process`` bounds the members of one trainer process, and
     ``max_mem_per_process`` (bytes, from ``asrd sweep --max-mem-per-process``) bounds them further
-    so that each process's expected peak memory fits (``asrd.experiments.memory``).
+    so that each process's expected peak memory fits (``asrd.experiments.sweeps.memory``).
     """
 
     name: str

@@ -16,9 +16,9 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from asrd.experiments.aggregate import CellResult
-from asrd.experiments.spec import Spec
-from asrd.experiments.tables import show
+from asrd.experiments.results.aggregate import CellResult
+from asrd.experiments.sweeps.spec import Spec
+from asrd.experiments.results.tables import show
 
 NOT_RUN_GREY = "#d9d9d9"
 SPAN = 100.0  # colour scale: −SPAN .. +SPAN points

@@ -47,7 +47,7 @@ from typing import Any, Sequence
 from asrd import config as asrd_config
 from asrd import runs as asrd_runs
 from asrd.device import Runtime
-from asrd.experiments import split_run
+from asrd.experiments.sweeps import split_run
 from asrd.trainer import ProgressHook, Trainer, open_run, read_run_config
 
 RUN = "run"

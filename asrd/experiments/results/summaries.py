@@ -39,8 +39,8 @@ def window_table(run_dirs: Sequence[Path], from_step: int | None = None, to_step
 
 def phase_tables(run_dirs: Sequence[Path], phases: int) -> str:
     """One Markdown table per member of the run folders: its training in ``phases`` equal phases."""
-    from asrd.experiments import diagnose  # matplotlib and scipy: only this table needs them
-    from asrd.experiments.aggregate import MemberRef
+    from asrd.experiments.results import diagnose  # matplotlib and scipy: only this table needs them
+    from asrd.experiments.results.aggregate import MemberRef
 
     lines: list[str] = []
     for run_dir in run_dirs:

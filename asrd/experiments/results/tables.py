@@ -14,10 +14,10 @@ import math
 from pathlib import Path
 from typing import Any
 
-from asrd.experiments.aggregate import CellResult
-from asrd.experiments.budgets import AXES
-from asrd.experiments.grid import Plan
-from asrd.experiments.spec import Spec
+from asrd.experiments.results.aggregate import CellResult
+from asrd.experiments.sweeps.budgets import AXES
+from asrd.experiments.sweeps.grid import Plan
+from asrd.experiments.sweeps.spec import Spec
 from asrd.runs import atomic_write_text
 
 ENV_NAMES = {"drawbridge": "Drawbridge", "pendulum": "Pendulum", "platforms": "Platforms", "ur5reacher": "UR5Reacher"}

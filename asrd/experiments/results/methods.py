@@ -18,9 +18,9 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from asrd import runs
-from asrd.experiments import aggregate
-from asrd.experiments.budgets import MEMBER_AXES
-from asrd.experiments.tables import show
+from asrd.experiments.results import aggregate
+from asrd.experiments.sweeps.budgets import MEMBER_AXES
+from asrd.experiments.results.tables import show
 
 METHOD_FIELDS = MEMBER_AXES  # what tells two methods of one env and algorithm apart
 REACH = 0.95  # the eval success whose first arrival the "to 95 %" columns give

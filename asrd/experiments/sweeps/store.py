@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any, Iterable, Iterator
 
 from asrd import runs as asrd_runs
-from asrd.experiments.grid import Process
+from asrd.experiments.sweeps.grid import Process
 from asrd.runs import RunFolderError, shown
 
 MANIFEST = "process.json"

@@ -25,13 +25,13 @@ import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
 from asrd.config import ALGOS  # noqa: E402
-from asrd.experiments import store  # noqa: E402
-from asrd.experiments.aggregate import CellResult, MemberRef  # noqa: E402
-from asrd.experiments.budgets import AXES  # noqa: E402
-from asrd.experiments.progress import steps_text  # noqa: E402
-from asrd.experiments.references import CellValues  # noqa: E402
-from asrd.experiments.spec import Reported  # noqa: E402
-from asrd.experiments.tables import AXIS_TITLES, show  # noqa: E402
+from asrd.experiments.sweeps import store  # noqa: E402
+from asrd.experiments.results.aggregate import CellResult, MemberRef  # noqa: E402
+from asrd.experiments.sweeps.budgets import AXES  # noqa: E402
+from asrd.experiments.sweeps.progress import steps_text  # noqa: E402
+from asrd.experiments.results.references import CellValues  # noqa: E402
+from asrd.experiments.sweeps.spec import Reported  # noqa: E402
+from asrd.experiments.results.tables import AXIS_TITLES, show  # noqa: E402
 from asrd.runs import FINAL_FRACTION, atomic_write, atomic_write_text  # noqa: E402
 
 CURVE_POINTS = 60
@@ -205,7 +205,7 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
     """Eval success (%) vs env steps (or another ``X_AXES`` column): mean over seeds and a 95 % bootstrap
     CI band, one line per variant.
 
-    With ``references`` (``asrd.experiments.references.paper_finals``), a line whose cell has the
+    With ``references`` (``asrd.experiments.results.references.paper_finals``), a line whose cell has the
     paper's final success gets it as a dashed horizontal line in its colour over the last 10 % of its
     x range: the window the paper's metric averages when x is env steps. Each panel's legend stands
     under it (``_legend_below``), where it covers no curve; the figure grows by its height.

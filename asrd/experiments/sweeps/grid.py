@@ -20,9 +20,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from asrd import config as asrd_config
-from asrd.experiments import memory
-from asrd.experiments.budgets import MEMBER_AXES, Budget
-from asrd.experiments.spec import AXES, Spec
+from asrd.experiments.sweeps import memory
+from asrd.experiments.sweeps.budgets import MEMBER_AXES, Budget
+from asrd.experiments.sweeps.spec import AXES, Spec
 
 ID_LENGTH = 12
 
