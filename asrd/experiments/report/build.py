@@ -20,7 +20,7 @@ import numpy as np
 from asrd import runs as asrd_runs
 from asrd.experiments.studies import ablate
 from asrd.experiments.results import aggregate, diagnose
-from asrd.experiments.report import claims as claims_mod, other_envs
+from asrd.experiments.report import asrd_gap, claims as claims_mod, other_envs
 from asrd.experiments.sweeps import committed, cost, grid, store
 from asrd.experiments.studies import tune as tune_mod
 from asrd.experiments.results.aggregate import CellResult, MemberRef
@@ -335,6 +335,9 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
                       f"`{_relative(findings_path)}`; not a criterion):", "", findings[h], ""]
     lines += reach_section(blocks)
     lines += final_eps_section(tighter_rows, cl.alpha)
+    if (Path(paper_dir) / asrd_gap.CRITERIA).is_file():
+        lines += asrd_gap.section(Path(paper_dir) / asrd_gap.CRITERIA, plan_of, sources, results_dir, _relative,
+                                  findings.get(asrd_gap.TITLE))
     lines += tune_section(blocks, results_dir)
     lines += other_envs.section(results_dir, findings.get(OTHER_ENVS_FINDINGS))
     lines += outside_section(blocks, cl.cell_slack)

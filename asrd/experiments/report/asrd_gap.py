@@ -1,0 +1,355 @@
+"""REPORT.md's section "Why ASRD helps in the paper and not here": three readings of the paper, each
+trained on the cells where our ASRD falls short (``paper/asrd_gap.yaml``) and judged by the criteria
+of ``paper/asrd_gap_criteria.yaml``, which were committed before any of those runs.
+
+The criteria file names *gaps* and *hypotheses*. A gap is a cell of ours (``ours``) that disagrees
+with the paper, either with a cell it should beat (``baseline``: fixed SRD) or with the paper's own
+mean ± std (``paper``). A hypothesis is a budget of ``asrd_gap.yaml`` (a reading of the paper made
+into a configuration) and the cells (``variants``) it trains for each gap. The rules, as the file
+states them:
+
+- G1 is explained when a variant's final success exceeds the baseline cell's with p ≤ alpha;
+- G2 is explained when a variant's mean lies within the paper's mean ± 1 std, or it exceeds our
+  own cell (``ours``, seeds of the variant's plan) with p ≤ alpha;
+- a hypothesis explains a gap when one of its variants does.
+
+p is the one-sided exact permutation test over seeds (``results.significance``); a variant is
+judged only with every planned seed finished. Beside the verdicts, not judged: per cell, how the
+lower level ended its subgoals in the last training phase (reached in every dimension at once, and
+within ε per dimension), the ε it ended with, and how many seeds collapsed (an evaluation at
+``COLLAPSE_PEAK`` or more, and a final success at ``COLLAPSE_FINAL`` or less).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import numpy as np
+import yaml
+
+from asrd.experiments.report import claims as claims_mod
+from asrd.experiments.results import diagnose
+from asrd.experiments.results.aggregate import MemberRef, plan_members, summarise
+from asrd.experiments.results.significance import permutation_p
+from asrd.experiments.sweeps import grid
+from asrd.experiments.sweeps.spec import SpecError
+
+ARTEFACT = "asrd_gap"
+CRITERIA = "asrd_gap_criteria.yaml"  # beside the specs, in paper/
+TITLE = "Why ASRD helps in the paper and not here"
+COLLAPSE_PEAK, COLLAPSE_FINAL = 50.0, 10.0  # percent
+VERDICTS = ("explains", "does not explain", "not judged yet")
+
+
+class GapCriteriaError(SpecError):
+    """The criteria file is malformed; the message names the file and the field."""
+
+
+@dataclass(frozen=True)
+class CellRef:
+    """A cell of a committed artefact's plan under one budget."""
+
+    artefact: str
+    budget: str
+    cell: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Gap:
+    name: str
+    text: str
+    ours: CellRef
+    explained_when: str
+    baseline: CellRef | None = None           # a cell the variant must beat (G1)
+    paper: tuple[float, float] | None = None  # the paper's mean and std the variant must land within (G2)
+
+
+@dataclass(frozen=True)
+class Test:
+    gap: str
+    variants: tuple[dict[str, Any], ...]
+
+
+@dataclass(frozen=True)
+class Hypothesis:
+    name: str
+    text: str
+    budget: str
+    tests: tuple[Test, ...]
+
+
+@dataclass(frozen=True)
+class Criteria:
+    alpha: float
+    gaps: dict[str, Gap]
+    hypotheses: dict[str, Hypothesis]
+
+
+MISSING = "<missing>"
+
+
+def _need(path: Path, raw: Any, key: str, at: str, kind: type | tuple[type, ...], expected: str) -> Any:
+    """``raw[key]``, of type ``kind``; else ``GapCriteriaError`` naming ``at.key``."""
+    field = f"{at}.{key}" if at else key
+    value = raw.get(key, MISSING) if isinstance(raw, dict) else MISSING
+    if value is MISSING or not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
+        raise GapCriteriaError(path, field, expected, value)
+    return value
+
+
+def _cell_ref(path: Path, raw: Any, at: str) -> CellRef:
+    return CellRef(_need(path, raw, "artefact", at, str, "an artefact name"),
+                   _need(path, raw, "budget", at, str, "a budget name"),
+                   dict(_need(path, raw, "cell", at, dict, "a mapping of grid axes to values")))
+
+
+def load_criteria(path: Path) -> Criteria:
+    """Read and check ``paper/asrd_gap_criteria.yaml``; a malformed field raises ``GapCriteriaError``,
+    one line naming the file and the field."""
+    raw = yaml.safe_load(Path(path).read_text())
+    alpha = _need(path, raw, "alpha", "", (int, float), "a level in (0, 1)")
+    if not 0 < alpha < 1:
+        raise GapCriteriaError(path, "alpha", "a level in (0, 1)", alpha)
+    gaps = {}
+    for name, g in _need(path, raw, "gaps", "", dict, "a mapping of gap names to gaps").items():
+        at = f"gaps.{name}"
+        ours = _cell_ref(path, _need(path, g, "ours", at, dict, "a cell reference"), f"{at}.ours")
+        baseline = paper = None
+        if isinstance(g, dict) and "baseline" in g:
+            baseline = _cell_ref(path, _need(path, g, "baseline", at, dict, "a cell reference"), f"{at}.baseline")
+        if isinstance(g, dict) and "paper" in g:
+            numbers = _need(path, g, "paper", at, dict, "the paper's mean and std")
+            paper = tuple(float(_need(path, numbers, k, f"{at}.paper", (int, float), "a number")) for k in ("mean", "std"))
+        if baseline is None and paper is None:
+            raise GapCriteriaError(path, at, "a baseline cell or the paper's mean and std", MISSING)
+        gaps[name] = Gap(name, _need(path, g, "text", at, str, "a sentence"), ours,
+                         _need(path, g, "explained_when", at, str, "a sentence"), baseline, paper)
+    hypotheses = {}
+    for name, h in _need(path, raw, "hypotheses", "", dict, "a mapping of hypothesis names to hypotheses").items():
+        at = f"hypotheses.{name}"
+        tests = []
+        for i, t in enumerate(_need(path, h, "tests", at, list, "a list of tests")):
+            gap = _need(path, t, "gap", f"{at}.tests[{i}]", str, f"one of {', '.join(gaps)}")
+            if gap not in gaps:
+                raise GapCriteriaError(path, f"{at}.tests[{i}].gap", f"one of {', '.join(gaps)}", gap)
+            variants = _need(path, t, "variants", f"{at}.tests[{i}]", list, "a list of cells")
+            if not variants or not all(isinstance(v, dict) for v in variants):
+                raise GapCriteriaError(path, f"{at}.tests[{i}].variants", "a list of cells", variants)
+            tests.append(Test(gap, tuple(dict(v) for v in variants)))
+        hypotheses[name] = Hypothesis(name, _need(path, h, "text", at, str, "a sentence"),
+                                      _need(path, h, "budget", at, str, "a budget of asrd_gap.yaml"), tuple(tests))
+    return Criteria(float(alpha), gaps, hypotheses)
+
+
+# ----------------------------------------------------------------------------- evaluation
+
+@dataclass(frozen=True)
+class CellRuns:
+    """The finished members of one cell, by seed, among the seeds planned for it."""
+
+    label: str
+    members: dict[int, MemberRef]
+    planned: tuple[int, ...]
+
+    @property
+    def finals(self) -> np.ndarray:
+        return np.array([100.0 * self.members[s].final_success() for s in sorted(self.members)], dtype=float)
+
+    @property
+    def complete(self) -> bool:
+        return len(self.members) == len(self.planned) > 0
+
+
+def cell_runs(plan: grid.Plan, found: dict[str, MemberRef], cell: dict[str, Any], label: str,
+              seeds: Sequence[int] | None = None) -> CellRuns:
+    """The cell of ``plan`` matching ``cell`` (every axis it names), restricted to ``seeds``."""
+    runs = [r for r in plan.runs if claims_mod._matches(r.cell, cell) and (seeds is None or r.seed in seeds)]
+    if len({tuple(sorted((k, str(v)) for k, v in r.cell.items())) for r in runs}) > 1:
+        raise GapCriteriaError(plan.spec.artefact, label, "a cell matching one cell of the plan", cell)
+    return CellRuns(label, {r.seed: found[r.run_id] for r in runs if r.run_id in found},
+                    tuple(sorted(r.seed for r in runs)))
+
+
+@dataclass(frozen=True)
+class VariantResult:
+    hypothesis: str
+    gap: str
+    variant: CellRuns
+    against: CellRuns          # the cell a variant must beat: the baseline (G1) or ours (G2)
+    p: float
+    within_paper: bool | None  # G2 only
+    verdict: str               # explains | does not explain | not judged yet
+
+
+def judge(gap: Gap, variant: np.ndarray, against: np.ndarray, alpha: float) -> tuple[float, bool | None, str]:
+    """(p, within the paper's mean ± 1 std, verdict) of a variant's per-seed final success against the
+    cell it must beat, by the rule of the criteria file: it explains the gap when it beats that cell
+    (higher mean, p ≤ alpha) or, where the gap has the paper's numbers, when its mean lies within the
+    paper's mean ± 1 std."""
+    p = permutation_p(variant, against)
+    beats = p <= alpha and variant.mean() > against.mean()
+    within = None
+    if gap.paper is not None:
+        mean, std = gap.paper
+        within = bool(mean - std <= variant.mean() <= mean + std)
+    return p, within, VERDICTS[0] if beats or within else VERDICTS[1]
+
+
+Found = Callable[[str, str], tuple[grid.Plan, dict[str, MemberRef]]]
+
+
+def finder(plan_of: Callable[[str, str], grid.Plan], sources: Sequence[Path]) -> Found:
+    """(artefact, budget) -> its plan and the plan's finished members in ``sources``, each read once."""
+    cache: dict[tuple[str, str], tuple[grid.Plan, dict[str, MemberRef]]] = {}
+
+    def found(artefact: str, budget: str) -> tuple[grid.Plan, dict[str, MemberRef]]:
+        if (artefact, budget) not in cache:
+            plan = plan_of(artefact, budget)
+            cache[(artefact, budget)] = (plan, plan_members(plan, sources))
+        return cache[(artefact, budget)]
+    return found
+
+
+def evaluate(criteria: Criteria, found: Found) -> list[VariantResult]:
+    """Every variant of every hypothesis, judged against its gap."""
+    out = []
+    for h in criteria.hypotheses.values():
+        plan, members = found(ARTEFACT, h.budget)
+        seeds = plan.seeds()
+        for test in h.tests:
+            gap = criteria.gaps[test.gap]
+            ref = gap.baseline if gap.baseline is not None else gap.ours
+            against = cell_runs(*found(ref.artefact, ref.budget), ref.cell,
+                                "fixed SRD" if gap.baseline is not None else "per-dimension ASRD", seeds)
+            for v in test.variants:
+                variant = cell_runs(plan, members, {**gap.ours.cell, **v}, cell_text(v), seeds)
+                p, within, verdict = math.nan, None, VERDICTS[2]
+                if variant.complete and against.complete:
+                    p, within, verdict = judge(gap, variant.finals, against.finals, criteria.alpha)
+                out.append(VariantResult(h.name, gap.name, variant, against, p, within, verdict))
+    return out
+
+
+def hypothesis_verdict(results: Sequence[VariantResult]) -> str:
+    """A hypothesis explains a gap when one of its variants does; it does not when every variant was
+    judged and none does."""
+    if any(r.verdict == VERDICTS[0] for r in results):
+        return VERDICTS[0]
+    return VERDICTS[1] if results and all(r.verdict == VERDICTS[1] for r in results) else VERDICTS[2]
+
+
+# ----------------------------------------------------------------------------- the section
+
+def collapsed(ref: MemberRef) -> bool:
+    """Whether the member learned and lost it: some evaluation at ``COLLAPSE_PEAK`` % or more, and a
+    final success at ``COLLAPSE_FINAL`` % or less."""
+    evals = [100.0 * r["eval_success"] for r in ref.metrics() if not math.isnan(r["eval_success"])]
+    return bool(evals) and max(evals) >= COLLAPSE_PEAK and 100.0 * ref.final_success() <= COLLAPSE_FINAL
+
+
+def _fmt(x: float, digits: int = 1) -> str:
+    return "—" if math.isnan(x) else f"{x:.{digits}f}"
+
+
+def cell_row(name: str, cell: CellRuns) -> str:
+    """One row: final success over the seeds, and what the lower level did in the last training phase."""
+    n, planned = len(cell.members), len(cell.planned)
+    if n == 0:
+        return f"| {name} | not run (0 of {planned} seeds) | | | | | |"
+    stats = summarise(list(cell.finals), sorted(cell.members))
+    last = diagnose.cell_phases([cell.members[s] for s in sorted(cell.members)])[-1]
+    seeds = "" if n == planned else f" ({n} of {planned} seeds)"
+    return (f"| {name} | {stats.mean:.1f} ± {stats.std:.1f} [{stats.ci_low:.1f}, {stats.ci_high:.1f}]{seeds} | "
+            f"{_fmt(last.subgoals_reached)} | {diagnose.within_text(last)} | "
+            f"{', '.join(f'{e:.4g}' for e in last.epsilon) or '—'} | "
+            f"{sum(collapsed(m) for m in cell.members.values())} of {n} | "
+            f"{_fmt(last.eval_success)} |")
+
+
+ROW_HEADER = ["| cell | final success % (mean ± std [95 % CI]) | last phase: subgoals reached % | within ε per goal "
+              "dim % | ε per goal dim | seeds collapsed | last phase: eval success % |",
+              "|---|---|---|---|---|---|---|"]
+
+
+def comparison_cells(criteria: Criteria, h: Hypothesis, found: Found, seeds: Sequence[int]) -> list[tuple[str, CellRuns]]:
+    """The committed cells a hypothesis's variants are set against, per gap it tests: fixed SRD (where the
+    gap has a baseline) and our per-dimension ASRD, on the hypothesis's seeds."""
+    out = []
+    for gap in (criteria.gaps[name] for name in dict.fromkeys(t.gap for t in h.tests)):
+        for role, ref in (("fixed SRD", gap.baseline), ("per-dimension ASRD", gap.ours)):
+            if ref is not None:
+                cell = cell_runs(*found(ref.artefact, ref.budget), ref.cell, f"{gap.name} {role}", seeds)
+                out.append((f"{gap.name}: {role} ({ref.artefact}, `{ref.budget}`)", cell))
+    return out
+
+
+def plan_cells(plan: grid.Plan) -> list[dict[str, Any]]:
+    """The plan's cells (a run's axes without its seed), in the plan's order, each once."""
+    out: list[dict[str, Any]] = []
+    for r in plan.runs:
+        if r.cell not in out:
+            out.append(r.cell)
+    return out
+
+
+AXIS_WORDS = {"env": "", "algo": "", "quantile": "q = ", "goal_tolerance_scale": "goal tolerance × ",
+              "srd_multiplier": "multiplier "}
+
+
+def cell_text(cell: dict[str, Any]) -> str:
+    """A cell's axes in words, leaving out what every cell here shares (window 1000, multiplier 1)."""
+    shown = [(k, v) for k, v in cell.items() if k in AXIS_WORDS and v is not None
+             and not (k == "srd_multiplier" and v == 1) and not (k == "goal_tolerance_scale" and v == 1)]
+    return ", ".join(f"{AXIS_WORDS[k]}{v:g}" if isinstance(v, float) else f"{AXIS_WORDS[k]}{v}" for k, v in shown)
+
+
+def section(criteria_path: Path, plan_of: Callable[[str, str], grid.Plan], sources: Sequence[Path],
+            results_dir: Path, rel: Callable[[Path], str], findings: str | None = None) -> list[str]:
+    """The section: the gaps and their criteria, which hypothesis explains which gap, and per hypothesis
+    its variants' verdicts and every cell beside the cells it is compared with."""
+    criteria = load_criteria(criteria_path)
+    found = finder(plan_of, sources)
+    results = evaluate(criteria, found)
+    lines = [f"## {TITLE}", "",
+             "Beyond the paper. Where our ASRD falls short of the paper's, three readings of the paper could each "
+             "explain it; each is trained on the cells that disagree and judged by criteria committed before its "
+             f"runs (`{rel(Path(criteria_path))}`), applied unchanged: one-sided exact permutation tests over "
+             f"seeds, alpha {criteria.alpha:g}, a variant judged only when all its seeds have finished. The runs: "
+             f"`paper/{ARTEFACT}.yaml`, one budget per hypothesis.", ""]
+    lines += [f"- **{g.name}**: {g.text}. Explained when {g.explained_when}." for g in criteria.gaps.values()]
+    lines += ["", "| hypothesis | " + " | ".join(criteria.gaps) + " |", "|---|" + "---|" * len(criteria.gaps)]
+    for h in criteria.hypotheses.values():
+        verdicts = [hypothesis_verdict([r for r in results if r.hypothesis == h.name and r.gap == g])
+                    if any(t.gap == g for t in h.tests) else "not tested" for g in criteria.gaps]
+        lines.append(f"| `{h.name}`: {h.text} | " + " | ".join(f"**{v}**" for v in verdicts) + " |")
+    lines.append("")
+    for h in criteria.hypotheses.values():
+        plan, members = found(ARTEFACT, h.budget)
+        done = sum(r.run_id in members for r in plan.runs)
+        budget = plan.budget.describe()
+        figures = Path(results_dir) / ARTEFACT / h.budget
+        where = (f"tables and curves in `{rel(figures)}/`" if figures.is_dir()
+                 else "no tables or curves committed yet")
+        lines += [f"### `{h.name}`", "",
+                  f"{h.text}. {budget[:1].upper() + budget[1:]}; {len(plan.runs)} runs planned, {done} finished; {where} "
+                  f"(`asrd reproduce paper/{ARTEFACT}.yaml --budget {h.budget}`).", "",
+                  "| gap | variant | its final success % | set against | theirs % | p | within the paper's ± 1 std | "
+                  "verdict |", "|---|---|---|---|---|---|---|---|"]
+        for r in (r for r in results if r.hypothesis == h.name):
+            mean = lambda c: f"{c.finals.mean():.1f}" if c.members else "—"  # noqa: E731
+            within = "—" if r.within_paper is None else "yes" if r.within_paper else "no"
+            lines.append(f"| {r.gap} | {r.variant.label} | {mean(r.variant)} | {r.against.label} | "
+                         f"{mean(r.against)} | {_fmt(r.p, 3)} | {within} | **{r.verdict}** |")
+        lines += ["", "Its cells beside those they are set against (not judged):", ""] + ROW_HEADER
+        for name, cell in comparison_cells(criteria, h, found, plan.seeds()):
+            lines.append(cell_row(name, cell))
+        for c in plan_cells(plan):
+            lines.append(cell_row(f"`{h.name}`: {cell_text(c)}", cell_runs(plan, members, c, h.name)))
+        lines.append("")
+    if findings:
+        lines += ["*What we found* (written after the results came in, from `findings.md`; not a criterion):", "",
+                  findings, ""]
+    return lines
