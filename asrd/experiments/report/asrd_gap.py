@@ -300,7 +300,8 @@ AXIS_WORDS = {"env": "", "algo": "", "quantile": "q = ", "goal_tolerance_scale":
 
 
 def cell_text(cell: dict[str, Any]) -> str:
-    """A cell's axes in words, leaving out what every cell here shares (window 1000, multiplier 1)."""
+    """A cell's axes in words, leaving out the defaults every cell here shares (window, multiplier 1,
+    goal tolerance × 1)."""
     shown = [(k, v) for k, v in cell.items() if k in AXIS_WORDS and v is not None
              and not (k == "srd_multiplier" and v == 1) and not (k == "goal_tolerance_scale" and v == 1)]
     return ", ".join(f"{AXIS_WORDS[k]}{v:g}" if isinstance(v, float) else f"{AXIS_WORDS[k]}{v}" for k, v in shown)
