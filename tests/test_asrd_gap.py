@@ -151,11 +151,16 @@ def test_the_section_judges_synthetic_runs_by_the_rules(tmp_path: Path) -> None:
     assert verdict[("h2", "G2", "q = 0.25")].verdict == "explains"  # above ours (0, 0, 0, 10, 10) with p = 1/252
     assert verdict[("h2", "G2", "q = 0.25")].within_paper is False
 
-    lines = asrd_gap.section(paper / asrd_gap.CRITERIA, plan_of, [sweep], tmp_path / "results", str)
+    st = asrd_gap.study(paper / asrd_gap.CRITERIA, plan_of, [sweep])
+    assert st.results == tuple(results) and st.runs() == (9 + 5, 10 + 5)
+    assert asrd_gap.sentence(st).endswith("(14 of 15 runs finished): `h1`: G1 explains; `h2`: G1 does not explain, "
+                                          "G2 explains. The section \"Why ASRD helps in the paper and not here\" below "
+                                          "has them.")
+    lines = asrd_gap.section(st, tmp_path / "results", str, paper / asrd_gap.CRITERIA)
     assert "| `h1`: another q | **explains** | **not tested** |" in lines
     assert "| `h2`: deterministic tests | **does not explain** | **explains** |" in lines
     rows = {line.split(" | ")[0]: line for line in lines if line.startswith("| `h1`: ")}
     # the q = 0.5 cell: four seeds finished at 0 %, each after an evaluation at 100 %: collapsed
-    assert "0.0 ± 0.0 [0.0, 0.0] (4 of 5 seeds)" in rows["| `h1`: drawbridge, hac, q = 0.5"]
-    assert "| 4 of 4 |" in rows["| `h1`: drawbridge, hac, q = 0.5"]
-    assert "| 0 of 5 |" in rows["| `h1`: drawbridge, hac, q = 0.25"]
+    assert "0.0 ± 0.0 [0.0, 0.0] (4 of 5 seeds)" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
+    assert "| 4 of 4 |" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
+    assert "| 0 of 5 |" in rows["| `h1`: Drawbridge HAC, q = 0.25"]

@@ -34,6 +34,7 @@ from asrd.experiments.report import claims as claims_mod
 from asrd.experiments.results import diagnose
 from asrd.experiments.results.aggregate import MemberRef, plan_members, summarise
 from asrd.experiments.results.significance import permutation_p
+from asrd.experiments.results.tables import show
 from asrd.experiments.sweeps import grid
 from asrd.experiments.sweeps.spec import SpecError
 
@@ -295,25 +296,60 @@ def plan_cells(plan: grid.Plan) -> list[dict[str, Any]]:
     return out
 
 
-AXIS_WORDS = {"env": "", "algo": "", "quantile": "q = ", "goal_tolerance_scale": "goal tolerance × ",
-              "srd_multiplier": "multiplier "}
+AXIS_WORDS = {"quantile": "q = ", "goal_tolerance_scale": "goal tolerance × ", "srd_multiplier": "multiplier "}
 
 
 def cell_text(cell: dict[str, Any]) -> str:
-    """A cell's axes in words, leaving out the defaults every cell here shares (window, multiplier 1,
-    goal tolerance × 1)."""
+    """A cell in words, as "UR5Reacher HAC, q = 0.1, goal tolerance × 0.1", leaving out the defaults every
+    cell here shares (window, multiplier 1, goal tolerance × 1)."""
+    name = " ".join(show(a, cell[a]) for a in ("env", "algo") if cell.get(a) is not None)
     shown = [(k, v) for k, v in cell.items() if k in AXIS_WORDS and v is not None
              and not (k == "srd_multiplier" and v == 1) and not (k == "goal_tolerance_scale" and v == 1)]
-    return ", ".join(f"{AXIS_WORDS[k]}{v:g}" if isinstance(v, float) else f"{AXIS_WORDS[k]}{v}" for k, v in shown)
+    return ", ".join(([name] if name else []) + [f"{AXIS_WORDS[k]}{show(k, v)}" for k, v in shown])
 
 
-def section(criteria_path: Path, plan_of: Callable[[str, str], grid.Plan], sources: Sequence[Path],
-            results_dir: Path, rel: Callable[[Path], str], findings: str | None = None) -> list[str]:
-    """The section: the gaps and their criteria, which hypothesis explains which gap, and per hypothesis
-    its variants' verdicts and every cell beside the cells it is compared with."""
+@dataclass(frozen=True)
+class Study:
+    """The criteria, the plans and members they read, and every variant's verdict."""
+
+    criteria: Criteria
+    found: Found
+    results: tuple[VariantResult, ...]
+
+    def verdicts(self, hypothesis: str) -> dict[str, str]:
+        """Gap -> this hypothesis's verdict on it, for the gaps it tests."""
+        h = self.criteria.hypotheses[hypothesis]
+        return {g: hypothesis_verdict([r for r in self.results if r.hypothesis == hypothesis and r.gap == g])
+                for g in dict.fromkeys(t.gap for t in h.tests)}
+
+    def runs(self) -> tuple[int, int]:
+        """(finished, planned) runs over every hypothesis's budget."""
+        plans = [self.found(ARTEFACT, h.budget) for h in self.criteria.hypotheses.values()]
+        return sum(r.run_id in m for p, m in plans for r in p.runs), sum(len(p.runs) for p, _ in plans)
+
+
+def study(criteria_path: Path, plan_of: Callable[[str, str], grid.Plan], sources: Sequence[Path]) -> Study:
     criteria = load_criteria(criteria_path)
     found = finder(plan_of, sources)
-    results = evaluate(criteria, found)
+    return Study(criteria, found, tuple(evaluate(criteria, found)))
+
+
+def sentence(st: Study) -> str:
+    """The first screen's sentence: which reading explains which gap, so far."""
+    gaps = "; ".join(f"{g.name}: {cell_text(g.ours.cell)}" for g in st.criteria.gaps.values())
+    done, planned = st.runs()
+    each = "; ".join(f"`{h}`: " + ", ".join(f"{g} {v}" for g, v in st.verdicts(h).items())
+                     for h in st.criteria.hypotheses)
+    return (f"Where our ASRD falls short of the paper's ({gaps}), readings of the paper that could explain it are "
+            f"tested by criteria fixed before their runs ({done} of {planned} runs finished): {each}. The section "
+            f"\"{TITLE}\" below has them.")
+
+
+def section(st: Study, results_dir: Path, rel: Callable[[Path], str], criteria_path: Path,
+            findings: str | None = None) -> list[str]:
+    """The section: the gaps and their criteria, which hypothesis explains which gap, and per hypothesis
+    its variants' verdicts and every cell beside the cells it is compared with."""
+    criteria, found, results = st.criteria, st.found, st.results
     lines = [f"## {TITLE}", "",
              "Beyond the paper. Where our ASRD falls short of the paper's, three readings of the paper could each "
              "explain it; each is trained on the cells that disagree and judged by criteria committed before its "
@@ -323,8 +359,7 @@ def section(criteria_path: Path, plan_of: Callable[[str, str], grid.Plan], sourc
     lines += [f"- **{g.name}**: {g.text}. Explained when {g.explained_when}." for g in criteria.gaps.values()]
     lines += ["", "| hypothesis | " + " | ".join(criteria.gaps) + " |", "|---|" + "---|" * len(criteria.gaps)]
     for h in criteria.hypotheses.values():
-        verdicts = [hypothesis_verdict([r for r in results if r.hypothesis == h.name and r.gap == g])
-                    if any(t.gap == g for t in h.tests) else "not tested" for g in criteria.gaps]
+        verdicts = [st.verdicts(h.name).get(g, "not tested") for g in criteria.gaps]
         lines.append(f"| `{h.name}`: {h.text} | " + " | ".join(f"**{v}**" for v in verdicts) + " |")
     lines.append("")
     for h in criteria.hypotheses.values():

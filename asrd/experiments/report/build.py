@@ -307,11 +307,14 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
              "`asrd report` from the committed run folders under `results/`; nothing here is copied from the paper "
              "except the numbers marked *paper*. Cells and claims without committed runs say *not run*.",
              ""]
+    gap_criteria = Path(paper_dir) / asrd_gap.CRITERIA
+    gap_study = asrd_gap.study(gap_criteria, plan_of, sources) if gap_criteria.is_file() else None
     lines += first_screen.screen(
         cl, results, first_screen.coverage_lines(plan_of, sources),
         first_screen.headline_lines(headline, headline_blocks, lambda c: cell_label(table1.spec, c)),
         first_screen.tighter_sentence(tighter_rows, headline_label),
-        first_screen.figure_lines(results_dir, out_dir))
+        first_screen.figure_lines(results_dir, out_dir),
+        asrd_gap.sentence(gap_study) if gap_study is not None else None)
     lines += ["## Criteria", "", "```text", cl.criteria_text.strip(), "```", ""]
     lines += metric_section(blocks)
     for h, text in cl.hypotheses.items():
@@ -335,9 +338,8 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
                       f"`{_relative(findings_path)}`; not a criterion):", "", findings[h], ""]
     lines += reach_section(blocks)
     lines += final_eps_section(tighter_rows, cl.alpha)
-    if (Path(paper_dir) / asrd_gap.CRITERIA).is_file():
-        lines += asrd_gap.section(Path(paper_dir) / asrd_gap.CRITERIA, plan_of, sources, results_dir, _relative,
-                                  findings.get(asrd_gap.TITLE))
+    if gap_study is not None:
+        lines += asrd_gap.section(gap_study, results_dir, _relative, gap_criteria, findings.get(asrd_gap.TITLE))
     lines += tune_section(blocks, results_dir)
     lines += other_envs.section(results_dir, findings.get(OTHER_ENVS_FINDINGS))
     lines += outside_section(blocks, cl.cell_slack)

@@ -1,5 +1,5 @@
 """The opening of ``results/REPORT.md``: does the paper hold? Coverage, verdicts, the headline cells,
-"adaptive, or just tighter?", and the figures, within about forty lines.
+"adaptive, or just tighter?", "why not here?", and the figures, within about forty lines.
 
 - coverage: per artefact, the paper's cells that have all their seeds finished (a member that
   stopped before its budget leaves its cell incomplete) and the runs behind them, at the paper's
@@ -9,6 +9,8 @@
 - headline: the two cells the abstract and conclusion rest on, the paper's row against ours, with
   95 % CIs, under every budget that holds them;
 - one sentence from the final-ε controls (``asrd ablate final-eps``);
+- one sentence from the readings of the paper that could explain where ASRD falls short here
+  (``asrd_gap``: which explains which gap, by criteria fixed before their runs);
 - the figures, embedded: Table 1 as ours minus the paper, Figure 4, the headline cells' curves.
 """
 
@@ -151,8 +153,9 @@ def figure_lines(results_dir: Path, out_dir: Path) -> list[str]:
 
 
 def screen(cl: claims_mod.Claims, results: Sequence[claims_mod.ClaimResult], coverage: list[str],
-           headline: list[str], tighter: str, figures: list[str]) -> list[str]:
-    """The first screen, in the order a reader asks: how much was run, what holds, the numbers, the figures."""
+           headline: list[str], tighter: str, figures: list[str], why_not: str | None = None) -> list[str]:
+    """The first screen, in the order a reader asks: how much was run, what holds, the numbers, why ours
+    differ where they do (``why_not``: the sentence of ``asrd_gap``), the figures."""
     return (["## Does the paper hold?", "",
              "**Coverage** at the paper's step counts and seeds (a cell is complete when all its seeds finished "
              "and none stopped):", ""] + coverage +
@@ -161,7 +164,8 @@ def screen(cl: claims_mod.Claims, results: Sequence[claims_mod.ClaimResult], cov
             + verdict_lines(cl, results) +
             ["", f"**Headline** ({HEADLINE_CLAIM}; mean ± population std (ddof = 0, the paper's convention) "
              "[95 % percentile-bootstrap CI of the mean over seeds]):", ""] + headline +
-            ["", f"**Adaptive, or just tighter?** {tighter}", ""] + figures)
+            ["", f"**Adaptive, or just tighter?** {tighter}", ""]
+            + ([f"**Why not here?** {why_not}", ""] if why_not else []) + figures)
 
 
 def tighter_sentence(rows: Sequence[tuple[str, Any, str]], headline_label: str) -> str:
