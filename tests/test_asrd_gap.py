@@ -156,7 +156,7 @@ def test_the_section_judges_synthetic_runs_by_the_rules(tmp_path: Path) -> None:
     assert asrd_gap.sentence(st).endswith("(14 of 15 runs finished): `h1`: G1 explains; `h2`: G1 does not explain, "
                                           "G2 explains. The section \"Why ASRD helps in the paper and not here\" below "
                                           "has them.")
-    lines = asrd_gap.section(st, tmp_path / "results", str, paper / asrd_gap.CRITERIA)
+    lines = asrd_gap.section(st, tmp_path / "results", str)
     assert "| `h1`: another q | **explains** | **not tested** |" in lines
     assert "| `h2`: deterministic tests | **does not explain** | **explains** |" in lines
     rows = {line.split(" | ")[0]: line for line in lines if line.startswith("| `h1`: ")}

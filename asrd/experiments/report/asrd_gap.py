@@ -310,8 +310,9 @@ def cell_text(cell: dict[str, Any]) -> str:
 
 @dataclass(frozen=True)
 class Study:
-    """The criteria, the plans and members they read, and every variant's verdict."""
+    """The criteria file, what it says, the plans and members it reads, and every variant's verdict."""
 
+    path: Path
     criteria: Criteria
     found: Found
     results: tuple[VariantResult, ...]
@@ -329,9 +330,10 @@ class Study:
 
 
 def study(criteria_path: Path, plan_of: Callable[[str, str], grid.Plan], sources: Sequence[Path]) -> Study:
+    """Read the criteria and judge every variant on the finished runs of ``sources``."""
     criteria = load_criteria(criteria_path)
     found = finder(plan_of, sources)
-    return Study(criteria, found, tuple(evaluate(criteria, found)))
+    return Study(Path(criteria_path), criteria, found, tuple(evaluate(criteria, found)))
 
 
 def sentence(st: Study) -> str:
@@ -345,15 +347,14 @@ def sentence(st: Study) -> str:
             f"\"{TITLE}\" below has them.")
 
 
-def section(st: Study, results_dir: Path, rel: Callable[[Path], str], criteria_path: Path,
-            findings: str | None = None) -> list[str]:
+def section(st: Study, results_dir: Path, rel: Callable[[Path], str], findings: str | None = None) -> list[str]:
     """The section: the gaps and their criteria, which hypothesis explains which gap, and per hypothesis
     its variants' verdicts and every cell beside the cells it is compared with."""
     criteria, found, results = st.criteria, st.found, st.results
     lines = [f"## {TITLE}", "",
              "Beyond the paper. Where our ASRD falls short of the paper's, three readings of the paper could each "
              "explain it; each is trained on the cells that disagree and judged by criteria committed before its "
-             f"runs (`{rel(Path(criteria_path))}`), applied unchanged: one-sided exact permutation tests over "
+             f"runs (`{rel(st.path)}`), applied unchanged: one-sided exact permutation tests over "
              f"seeds, alpha {criteria.alpha:g}, a variant judged only when all its seeds have finished. The runs: "
              f"`paper/{ARTEFACT}.yaml`, one budget per hypothesis.", ""]
     lines += [f"- **{g.name}**: {g.text}. Explained when {g.explained_when}." for g in criteria.gaps.values()]

@@ -339,7 +339,7 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
     lines += reach_section(blocks)
     lines += final_eps_section(tighter_rows, cl.alpha)
     if gap_study is not None:
-        lines += asrd_gap.section(gap_study, results_dir, _relative, gap_criteria, findings.get(asrd_gap.TITLE))
+        lines += asrd_gap.section(gap_study, results_dir, _relative, findings.get(asrd_gap.TITLE))
     lines += tune_section(blocks, results_dir)
     lines += other_envs.section(results_dir, findings.get(OTHER_ENVS_FINDINGS))
     lines += outside_section(blocks, cl.cell_slack)
