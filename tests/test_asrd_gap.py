@@ -162,5 +162,5 @@ def test_the_section_judges_synthetic_runs_by_the_rules(tmp_path: Path) -> None:
     rows = {line.split(" | ")[0]: line for line in lines if line.startswith("| `h1`: ")}
     # the q = 0.5 cell: four seeds finished at 0 %, each after an evaluation at 100 %: collapsed
     assert "0.0 ± 0.0 [0.0, 0.0] (4 of 5 seeds)" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
-    assert "| 4 of 4 |" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
+    assert "| 4 of 4 (seeds 0, 1, 2, 3) |" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
     assert "| 0 of 5 |" in rows["| `h1`: Drawbridge HAC, q = 0.25"]

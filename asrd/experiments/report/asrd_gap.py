@@ -251,6 +251,13 @@ def collapsed(ref: MemberRef) -> bool:
     return bool(evals) and max(evals) >= COLLAPSE_PEAK and 100.0 * ref.final_success() <= COLLAPSE_FINAL
 
 
+def collapsed_text(cell: CellRuns) -> str:
+    """How many of the cell's finished seeds collapsed, and which (the criteria file asks for it per seed)."""
+    seeds = [s for s in sorted(cell.members) if collapsed(cell.members[s])]
+    which = f" (seed{'s' if len(seeds) > 1 else ''} {', '.join(map(str, seeds))})" if seeds else ""
+    return f"{len(seeds)} of {len(cell.members)}{which}"
+
+
 def _fmt(x: float, digits: int = 1) -> str:
     return "—" if math.isnan(x) else f"{x:.{digits}f}"
 
@@ -266,7 +273,7 @@ def cell_row(name: str, cell: CellRuns) -> str:
     return (f"| {name} | {stats.mean:.1f} ± {stats.std:.1f} [{stats.ci_low:.1f}, {stats.ci_high:.1f}]{seeds} | "
             f"{_fmt(last.subgoals_reached)} | {diagnose.within_text(last)} | "
             f"{', '.join(f'{e:.4g}' for e in last.epsilon) or '—'} | "
-            f"{sum(collapsed(m) for m in cell.members.values())} of {n} | "
+            f"{collapsed_text(cell)} | "
             f"{_fmt(last.eval_success)} |")
 
 
