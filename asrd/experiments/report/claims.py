@@ -15,8 +15,8 @@ A side's per-seed values are one cell's, or combine several cells seed by seed: 
 sentence of the paper (a *paper claim*, what hypothesis verdicts rest on) or a table whose cells
 it compares (a *cell comparison*, shown beside them).
 
-The test is a one-sided exact permutation test over seeds of the difference of means
-(``scipy.stats.permutation_test``), with a percentile-bootstrap CI of the difference beside it;
+The test is a one-sided exact permutation test over seeds of the difference of means, with a
+percentile-bootstrap CI of the difference beside it (both in ``asrd.experiments.results.significance``);
 the verdict rules are stated in the claims file itself.
 """
 
