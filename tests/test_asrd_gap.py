@@ -3,6 +3,7 @@ numbers, and the verdicts on synthetic run folders whose final success is known.
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 
@@ -116,9 +117,11 @@ hypotheses:
   h1: {text: "another q", budget: h1, tests: [{gap: G1, variants: [{quantile: 0.25}, {quantile: 0.5}]}]}
   h2: {text: "deterministic tests", budget: h2, tests: [{gap: G1, variants: [{quantile: 0.25}]}, {gap: G2, variants: [{quantile: 0.25}]}]}
 """
-# final success per (budget, quantile) and seed, in percent; None: not finished
+# final success per (budget, quantile) and seed, in percent; None: not finished; STOPPED: finished, but
+# stopped before its last 10 % (no evaluation there, so no final success)
+STOPPED = "stopped"
 FINALS = {("tiny", None): [40, 45, 50, 55, 60], ("tiny", 0.1): [0, 0, 0, 10, 10],
-          ("h1", 0.25): [61, 70, 80, 90, 100], ("h1", 0.5): [0, 0, 0, 0, None],
+          ("h1", 0.25): [61, 70, 80, 90, 100], ("h1", 0.5): [0, 0, 0, STOPPED, None],
           ("h2", 0.25): [41, 46, 51, 56, 61]}
 
 
@@ -137,14 +140,26 @@ def test_the_section_judges_synthetic_runs_by_the_rules(tmp_path: Path) -> None:
         plan = plan_of(artefact, budget)
         for proc in plan.processes:
             run = proc.runs[0]
-            write_synthetic_run(store.write_manifest(sweep, proc, budget), plan,
-                                FINALS[(budget, run.member["quantile"])][run.seed])
+            final = FINALS[(budget, run.member["quantile"])][run.seed]
+            rec = store.write_manifest(sweep, proc, budget)
+            write_synthetic_run(rec, plan, 0 if final == STOPPED else final)
+            if final == STOPPED:  # as the trainer records a member stopped at 800 of its 1000 steps
+                summary = json.loads((rec.path / "summary.json").read_text())
+                summary.update(final_success=[None], env_steps=[800],
+                               member_status=[{"status": "stopped", "message": "member 0: non-finite low-level loss"}])
+                (rec.path / "summary.json").write_text(json.dumps(summary))
+                lines = (rec.path / "metrics.csv").read_text().splitlines()
+                steps = lines[0].split(",").index("env_steps")
+                kept = [line for line in lines[1:] if float(line.split(",")[steps]) <= 800]
+                (rec.path / "metrics.csv").write_text("\n".join([lines[0], *kept]) + "\n")
     criteria = asrd_gap.load_criteria(paper / asrd_gap.CRITERIA)
     results = asrd_gap.evaluate(criteria, asrd_gap.finder(plan_of, [sweep]))
     verdict = {(r.hypothesis, r.gap, r.variant.label): r for r in results}
     assert verdict[("h1", "G1", "q = 0.25")].verdict == "explains"
     assert verdict[("h1", "G1", "q = 0.25")].p == pytest.approx(1 / 252)
-    assert verdict[("h1", "G1", "q = 0.5")].verdict == "not judged yet"  # seed 4 has not finished
+    # seed 3 stopped before its last 10 % and seed 4 has not finished: both left out, so not judged
+    assert sorted(verdict[("h1", "G1", "q = 0.5")].variant.members) == [0, 1, 2]
+    assert verdict[("h1", "G1", "q = 0.5")].verdict == "not judged yet"
     h2_g1 = verdict[("h2", "G1", "q = 0.25")]
     assert h2_g1.verdict == "does not explain"
     assert h2_g1.p == pytest.approx(permutation_p(np.array(FINALS[("h2", 0.25)], float), np.array(FINALS[("tiny", None)], float)))
@@ -152,7 +167,7 @@ def test_the_section_judges_synthetic_runs_by_the_rules(tmp_path: Path) -> None:
     assert verdict[("h2", "G2", "q = 0.25")].within_paper is False
 
     st = asrd_gap.study(paper / asrd_gap.CRITERIA, plan_of, [sweep])
-    assert st.results == tuple(results) and st.runs() == (9 + 5, 10 + 5)
+    assert st.results == tuple(results) and st.runs() == (9 + 5, 10 + 5)  # runs finished, a stopped one among them
     assert asrd_gap.sentence(st).endswith("(14 of 15 runs finished): `h1`: G1 explains; `h2`: G1 does not explain, "
                                           "G2 explains. The section \"Why ASRD helps in the paper and not here\" below "
                                           "has them.")
@@ -160,7 +175,7 @@ def test_the_section_judges_synthetic_runs_by_the_rules(tmp_path: Path) -> None:
     assert "| `h1`: another q | **explains** | **not tested** |" in lines
     assert "| `h2`: deterministic tests | **does not explain** | **explains** |" in lines
     rows = {line.split(" | ")[0]: line for line in lines if line.startswith("| `h1`: ")}
-    # the q = 0.5 cell: four seeds finished at 0 %, each after an evaluation at 100 %: collapsed
-    assert "0.0 ± 0.0 [0.0, 0.0] (4 of 5 seeds)" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
-    assert "| 4 of 4 (seeds 0, 1, 2, 3) |" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
+    # the q = 0.5 cell: three seeds with a final success, at 0 %, each after an evaluation at 100 %: collapsed
+    assert "0.0 ± 0.0 [0.0, 0.0] (3 of 5 seeds)" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
+    assert "| 3 of 3 (seeds 0, 1, 2) |" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
     assert "| 0 of 5 |" in rows["| `h1`: Drawbridge HAC, q = 0.25"]

@@ -36,7 +36,7 @@ from asrd.experiments.results.aggregate import MemberRef, plan_members, summaris
 from asrd.experiments.results.significance import permutation_p
 from asrd.experiments.results.tables import show
 from asrd.experiments.sweeps import grid
-from asrd.experiments.sweeps.spec import SpecError
+from asrd.experiments.sweeps.spec import SpecError, cell_key
 
 ARTEFACT = "asrd_gap"
 CRITERIA = "asrd_gap_criteria.yaml"  # beside the specs, in paper/
@@ -166,11 +166,14 @@ class CellRuns:
 
 def cell_runs(plan: grid.Plan, found: dict[str, MemberRef], cell: dict[str, Any], label: str,
               seeds: Sequence[int] | None = None) -> CellRuns:
-    """The cell of ``plan`` matching ``cell`` (every axis it names), restricted to ``seeds``."""
+    """The cell of ``plan`` matching ``cell`` (every axis it names), restricted to ``seeds``. A member
+    stopped before any evaluation of its last 10 % has no final success and is left out, as an
+    unfinished seed is (as ``aggregate.aggregate`` leaves it out)."""
     runs = [r for r in plan.runs if claims_mod._matches(r.cell, cell) and (seeds is None or r.seed in seeds)]
-    if len({tuple(sorted((k, str(v)) for k, v in r.cell.items())) for r in runs}) > 1:
+    if len({cell_key(plan.spec, r.cell) for r in runs}) > 1:
         raise GapCriteriaError(plan.spec.artefact, label, "a cell matching one cell of the plan", cell)
-    return CellRuns(label, {r.seed: found[r.run_id] for r in runs if r.run_id in found},
+    return CellRuns(label, {r.seed: found[r.run_id] for r in runs
+                            if r.run_id in found and math.isfinite(found[r.run_id].final_success())},
                     tuple(sorted(r.seed for r in runs)))
 
 
@@ -296,11 +299,7 @@ def comparison_cells(criteria: Criteria, h: Hypothesis, found: Found, seeds: Seq
 
 def plan_cells(plan: grid.Plan) -> list[dict[str, Any]]:
     """The plan's cells (a run's axes without its seed), in the plan's order, each once."""
-    out: list[dict[str, Any]] = []
-    for r in plan.runs:
-        if r.cell not in out:
-            out.append(r.cell)
-    return out
+    return list({cell_key(plan.spec, r.cell): r.cell for r in plan.runs}.values())
 
 
 AXIS_WORDS = {"quantile": "q = ", "goal_tolerance_scale": "goal tolerance × ", "srd_multiplier": "multiplier "}
