@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from asrd.experiments.report import asrd_gap
+from asrd.experiments.results import plots
 from asrd.experiments.results.significance import permutation_p
 from asrd.experiments.sweeps import grid, store
 from asrd.experiments.sweeps.spec import load_spec
@@ -179,3 +180,27 @@ def test_the_section_judges_synthetic_runs_by_the_rules(tmp_path: Path) -> None:
     assert "0.0 ± 0.0 [0.0, 0.0] (3 of 5 seeds)" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
     assert "| 3 of 3 (seeds 0, 1, 2) |" in rows["| `h1`: Drawbridge HAC, q = 0.5"]
     assert "| 0 of 5 |" in rows["| `h1`: Drawbridge HAC, q = 0.25"]
+    # the figure: one panel per gap the hypothesis tests, its variants beside the cells they are set against
+    panels = asrd_gap.figure_panels(st, "h2")
+    assert [title for title, _ in panels] == ["G1: Drawbridge HAC, q = 0.1", "G2: Drawbridge HAC, q = 0.1"]
+    g1, g2 = ([(label, len(refs), paper) for label, refs, paper in lines] for _, lines in panels)
+    assert g1 == [("fixed SRD", 5, None), ("per-dimension ASRD", 5, None), ("h2, q = 0.25", 5, None)]
+    assert [(label, n) for label, n, _ in g2] == [("per-dimension ASRD", 5), ("h2, q = 0.25", 5)]
+    assert (g2[0][2].mean, g2[0][2].std, g2[1][2]) == (98.5, 1.8, None)  # the paper's number on our cell's line
+    assert [(label, len(refs)) for label, refs, _ in asrd_gap.figure_panels(st, "h1")[0][1]][2:] == [
+        ("h1, q = 0.25", 5), ("h1, q = 0.5", 3)]  # the stopped and the unfinished seed left out
+    fig = plots.labelled_curves_figure(panels, "t", colour_by_label=True)
+    colours = [{line.get_label(): line.get_color() for line in ax.get_lines()} for ax in fig.axes[:2]]
+    assert colours[0]["per-dimension ASRD (n=5)"] == colours[1]["per-dimension ASRD (n=5)"]  # one colour a role
+    assert colours[0]["h2, q = 0.25 (n=5)"] == colours[1]["h2, q = 0.25 (n=5)"] != colours[0]["fixed SRD (n=5)"]
+    written = asrd_gap.write_figures(st, tmp_path / "out")
+    assert sorted(p.relative_to(tmp_path / "out").as_posix() for p in written) == [
+        "report/asrd_gap-h1.pdf", "report/asrd_gap-h1.png", "report/asrd_gap-h2.pdf", "report/asrd_gap-h2.png"]
+    assert all(p.stat().st_size > 0 for p in written)
+    images = [line for line in lines if line.startswith("![")]
+    assert [line.rsplit("(", 1)[1] for line in images] == ["report/asrd_gap-h1.png)", "report/asrd_gap-h2.png)"]
+
+    # with no finished runs of a hypothesis, no figure is drawn or embedded
+    empty = asrd_gap.study(paper / asrd_gap.CRITERIA, plan_of, [])
+    assert asrd_gap.write_figures(empty, tmp_path / "none") == [] and not (tmp_path / "none").exists()
+    assert not [line for line in asrd_gap.section(empty, tmp_path / "results", str) if line.startswith("![")]

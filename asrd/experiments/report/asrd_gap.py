@@ -17,7 +17,9 @@ p is the one-sided exact permutation test over seeds (``results.significance``);
 judged only with every planned seed finished. Beside the verdicts, not judged: per cell, how the
 lower level ended its subgoals in the last training phase (reached in every dimension at once, and
 within ε per dimension), the ε it ended with, and how many seeds collapsed (an evaluation at
-``COLLAPSE_PEAK`` or more, and a final success at ``COLLAPSE_FINAL`` or less).
+``COLLAPSE_PEAK`` or more, and a final success at ``COLLAPSE_FINAL`` or less); and, for each
+hypothesis with finished runs, a figure (``FIGURE``) of eval success against env steps with one
+panel per gap: its variants beside the cells they are set against, the paper's final success dashed.
 """
 
 from __future__ import annotations
@@ -31,17 +33,18 @@ import numpy as np
 import yaml
 
 from asrd.experiments.report import claims as claims_mod
-from asrd.experiments.results import diagnose
+from asrd.experiments.results import diagnose, plots
 from asrd.experiments.results.aggregate import MemberRef, plan_members, summarise
 from asrd.experiments.results.significance import permutation_p
 from asrd.experiments.results.tables import show
 from asrd.experiments.sweeps import grid
-from asrd.experiments.sweeps.spec import SpecError, cell_key
+from asrd.experiments.sweeps.spec import Reported, SpecError, cell_key
 
 ARTEFACT = "asrd_gap"
 CRITERIA = "asrd_gap_criteria.yaml"  # beside the specs, in paper/
 TITLE = "Why ASRD helps in the paper and not here"
 COLLAPSE_PEAK, COLLAPSE_FINAL = 50.0, 10.0  # percent
+FIGURE = "report/asrd_gap-{}.png"  # per hypothesis, beside REPORT.md, drawn by ``asrd report``
 VERDICTS = ("explains", "does not explain", "not judged yet")
 
 
@@ -353,6 +356,47 @@ def sentence(st: Study) -> str:
             f"\"{TITLE}\" below has them.")
 
 
+def has_runs(st: Study, hypothesis: str) -> bool:
+    """Whether any run of the hypothesis's budget has finished (its figure is drawn then)."""
+    plan, members = st.found(ARTEFACT, st.criteria.hypotheses[hypothesis].budget)
+    return any(r.run_id in members for r in plan.runs)
+
+
+def figure_panels(st: Study, hypothesis: str) -> list[plots.Panel]:
+    """One panel per gap the hypothesis tests: the cells it is set against (fixed SRD where the gap has a
+    baseline, our per-dimension ASRD with the paper's final success where the gap has it), then each
+    variant, all on the hypothesis's seeds."""
+    h = st.criteria.hypotheses[hypothesis]
+    plan, members = st.found(ARTEFACT, h.budget)
+    panels: list[plots.Panel] = []
+    for test in h.tests:
+        gap = st.criteria.gaps[test.gap]
+        lines: list[plots.Line] = []
+        for role, ref in (("fixed SRD", gap.baseline), ("per-dimension ASRD", gap.ours)):
+            if ref is not None:
+                ref_plan, ref_members = st.found(ref.artefact, ref.budget)
+                cell = cell_runs(ref_plan, ref_members, ref.cell, role, plan.seeds())
+                paper = (Reported(*gap.paper, ref_plan.spec.paper_ref) if gap.paper is not None and ref is gap.ours
+                         else None)
+                lines.append((role, [cell.members[s] for s in sorted(cell.members)], paper))
+        for v in test.variants:
+            cell = cell_runs(plan, members, {**gap.ours.cell, **v}, cell_text(v))
+            lines.append((f"{h.name}, {cell_text(v)}", [cell.members[s] for s in sorted(cell.members)], None))
+        panels.append((f"{gap.name}: {cell_text(gap.ours.cell)}", lines))
+    return panels
+
+
+def write_figures(st: Study, out_dir: Path) -> list[Path]:
+    """``FIGURE`` (PNG and PDF) of every hypothesis with finished runs, under ``out_dir`` (REPORT.md's folder)."""
+    written = []
+    for name, h in st.criteria.hypotheses.items():
+        if has_runs(st, name):
+            title = f"{TITLE}: {name}, {h.text}"
+            written += plots.plot_labelled_curves(figure_panels(st, name), Path(out_dir) / Path(FIGURE.format(name)).with_suffix(""),
+                                                  title, colour_by_label=True)
+    return written
+
+
 def section(st: Study, results_dir: Path, rel: Callable[[Path], str], findings: str | None = None) -> list[str]:
     """The section: the gaps and their criteria, which hypothesis explains which gap, and per hypothesis
     its variants' verdicts and every cell beside the cells it is compared with."""
@@ -378,8 +422,11 @@ def section(st: Study, results_dir: Path, rel: Callable[[Path], str], findings: 
                  else "no tables or curves committed yet")
         lines += [f"### `{h.name}`", "",
                   f"{h.text}. {budget[:1].upper() + budget[1:]}; {len(plan.runs)} runs planned, {done} finished; {where} "
-                  f"(`asrd reproduce paper/{ARTEFACT}.yaml --budget {h.budget}`).", "",
-                  "| gap | variant | its final success % | set against | theirs % | p | within the paper's ± 1 std | "
+                  f"(`asrd reproduce paper/{ARTEFACT}.yaml --budget {h.budget}`).", ""]
+        if has_runs(st, h.name):
+            lines += [f"![`{h.name}`: eval success vs env steps, its variants beside the cells they are set against]"
+                      f"({FIGURE.format(h.name)})", ""]
+        lines += ["| gap | variant | its final success % | set against | theirs % | p | within the paper's ± 1 std | "
                   "verdict |", "|---|---|---|---|---|---|---|---|"]
         for r in (r for r in results if r.hypothesis == h.name):
             mean = lambda c: f"{c.finals.mean():.1f}" if c.members else "—"  # noqa: E731

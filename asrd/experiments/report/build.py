@@ -272,8 +272,8 @@ def _relative(path: Path) -> str:
 def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir: Path | None = None,
                  figures: bool = False) -> str:
     """The report's text, its links relative to ``out_dir`` (default ``results_dir``, where REPORT.md
-    lives); with ``figures``, also the figures it embeds that it draws itself (``first_screen.HEATMAP``,
-    beside the report)."""
+    lives); with ``figures``, also the figures it embeds that it draws itself (``first_screen.HEATMAP`` and
+    ``asrd_gap.FIGURE``, beside the report)."""
     from asrd.experiments.report import first_screen, heatmap
     from asrd.experiments.sweeps.spec import load_spec
 
@@ -309,6 +309,8 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
              ""]
     gap_criteria = Path(paper_dir) / asrd_gap.CRITERIA
     gap_study = asrd_gap.study(gap_criteria, plan_of, sources) if gap_criteria.is_file() else None
+    if figures and gap_study is not None:
+        asrd_gap.write_figures(gap_study, out_dir)
     lines += first_screen.screen(
         cl, results, first_screen.coverage_lines(plan_of, sources),
         first_screen.headline_lines(headline, headline_blocks, lambda c: cell_label(table1.spec, c)),

@@ -199,6 +199,10 @@ def _legend_height(rows: int) -> float:
     return 0.0 if rows == 0 else 0.3 + rows * LEGEND_FONTSIZE * 1.5 / 72
 
 
+Line = tuple[str, Sequence[MemberRef], "Reported | None"]  # label, members, the paper's final success or None
+Panel = tuple[str, Sequence[Line]]                           # title, its lines
+
+
 def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env steps", budget_text: str = "",
                   panels: Sequence[str] | None = None, lines: Sequence[str] | None = None, x: str = "env_steps",
                   references: Mapping[CellValues, Reported] | None = None) -> plt.Figure:
@@ -215,15 +219,32 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
     vary = varying_axes(refs)
     panel_axes = list(panels) if panels is not None else [a for a in ("env", "algo") if a in vary]
     line_axes = list(lines) if lines is not None else [a for a in vary if a not in panel_axes]
-    by_panel = _group(refs, panel_axes)
-    n = len(by_panel)
+    drawn: list[Panel] = [
+        (_panel_title(panel_axes, pkey),
+         [(_line_label(line_axes, lkey, panel_axes, pkey), lrefs, paper_reference(lrefs, references or {}))
+          for lkey, lrefs in _group(prefs, line_axes).items()])
+        for pkey, prefs in _group(refs, panel_axes).items()]
+    return labelled_curves_figure(drawn, f"{title}. {budget_text + '; ' if budget_text else ''}{_seed_text(refs)}", x)
+
+
+def labelled_curves_figure(panels: Sequence[Panel], title: str, x: str = "env_steps",
+                           colour_by_label: bool = False) -> plt.Figure:
+    """``curves_figure`` for lines grouped and labelled by the caller: one panel per (title, lines), one
+    line per (label, members, the paper's final success or None), up to four panels a row. Each panel
+    takes its colours from the default cycle in line order; with ``colour_by_label``, a label has one
+    colour in every panel instead (the cycle in the order labels first appear). The suptitle is
+    ``title`` and what the lines and bands are."""
+    labels = list(dict.fromkeys(label for _, panel_lines in panels for label, _, _ in panel_lines))
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colour = {label: {"color": cycle[i % len(cycle)]} if colour_by_label else {} for i, label in enumerate(labels)}
+    n = len(panels)
     ncols = min(n, 4)
     nrows = math.ceil(n / ncols)
     fig, axs = plt.subplots(nrows, ncols, figsize=(5.2 * ncols, 3.8 * nrows), squeeze=False)
     drawn_paper = False
     legend_rows = 0
-    for ax, (pkey, prefs) in zip(axs.flat, by_panel.items()):
-        for lkey, lrefs in _group(prefs, line_axes).items():
+    for ax, (panel_title, panel_lines) in zip(axs.flat, panels):
+        for base_label, lrefs, paper in panel_lines:
             series = []
             for r in lrefs:
                 rows = sorted(r.metrics(), key=lambda row: row[x])
@@ -232,7 +253,7 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
                                    100.0 * np.array([row["eval_success"] for row in rows])))
             if not series:
                 continue
-            label = _line_label(line_axes, lkey, panel_axes, pkey) + f" (n={len(series)})"
+            label = base_label + f" (n={len(series)})"
             lo = max(s[0][0] for s in series)
             hi = min(s[0][-1] for s in series)
             if hi <= lo:
@@ -241,18 +262,17 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
                 xs = np.linspace(lo, hi, CURVE_POINTS)
             y = np.stack([np.interp(xs, sx, sy) for sx, sy in series])
             mean = y.mean(axis=0)
-            (line,) = ax.plot(xs, mean, marker="o" if len(xs) == 1 else None, label=label)
+            (line,) = ax.plot(xs, mean, marker="o" if len(xs) == 1 else None, label=label, **colour[base_label])
             band = _band(y)
             if band is not None and len(xs) > 1:
                 ax.fill_between(xs, band[0], band[1], color=line.get_color(), alpha=0.2, linewidth=0)
             elif band is not None:
                 ax.errorbar(xs, mean, yerr=[mean - band[0], band[1] - mean], color=line.get_color(), capsize=3)
-            paper = paper_reference(lrefs, references or {})
             if paper is not None:
                 ax.plot([(1 - FINAL_FRACTION) * xs[-1], xs[-1]], [paper.mean] * 2, linestyle="--",
                         color=line.get_color(), label=f"paper ({paper.source}): {paper.text()}")
                 drawn_paper = True
-        ax.set_title(_panel_title(panel_axes, pkey))
+        ax.set_title(panel_title)
         if x == "env_steps":
             _label_steps(ax)
         else:
@@ -265,11 +285,16 @@ def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env s
         ax.set_visible(False)
     fig.set_size_inches(5.2 * ncols, (3.8 + _legend_height(legend_rows)) * nrows)
     paper_text = "; dashed = the paper's final success (last 10% of steps)" if drawn_paper else ""
-    fig.suptitle(_wrap(f"{title}. {budget_text + '; ' if budget_text else ''}{_seed_text(refs)}; "
-                       f"line = mean over seeds, band = 95% bootstrap CI{paper_text}", 110 * ncols // 2 + 40),
+    fig.suptitle(_wrap(f"{title}; line = mean over seeds, band = 95% bootstrap CI{paper_text}", 110 * ncols // 2 + 40),
                  fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def plot_labelled_curves(panels: Sequence[Panel], out_base: Path, title: str, x: str = "env_steps",
+                         colour_by_label: bool = False) -> list[Path]:
+    """``labelled_curves_figure`` saved as ``out_base``.png and .pdf."""
+    return _save(labelled_curves_figure(panels, title, x, colour_by_label), out_base)
 
 
 def plot_curves(refs: Sequence[MemberRef], out_base: Path, title: str = "Success rate vs env steps",
