@@ -391,9 +391,9 @@ def write_figures(st: Study, out_dir: Path) -> list[Path]:
     written = []
     for name, h in st.criteria.hypotheses.items():
         if has_runs(st, name):
-            title = f"{TITLE}: {name}, {h.text}"
-            written += plots.plot_labelled_curves(figure_panels(st, name), Path(out_dir) / Path(FIGURE.format(name)).with_suffix(""),
-                                                  title, colour_by_label=True)
+            out_base = Path(out_dir) / Path(FIGURE.format(name)).with_suffix("")
+            written += plots.plot_labelled_curves(figure_panels(st, name), out_base, f"{TITLE}: {name}, {h.text}",
+                                                  colour_by_label=True)
     return written
 
 

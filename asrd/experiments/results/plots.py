@@ -199,8 +199,8 @@ def _legend_height(rows: int) -> float:
     return 0.0 if rows == 0 else 0.3 + rows * LEGEND_FONTSIZE * 1.5 / 72
 
 
-Line = tuple[str, Sequence[MemberRef], "Reported | None"]  # label, members, the paper's final success or None
-Panel = tuple[str, Sequence[Line]]                           # title, its lines
+Line = tuple[str, Sequence[MemberRef], Reported | None]  # label, members, the paper's final success or None
+Panel = tuple[str, Sequence[Line]]                         # title, its lines
 
 
 def curves_figure(refs: Sequence[MemberRef], title: str = "Success rate vs env steps", budget_text: str = "",
@@ -234,6 +234,8 @@ def labelled_curves_figure(panels: Sequence[Panel], title: str, x: str = "env_st
     takes its colours from the default cycle in line order; with ``colour_by_label``, a label has one
     colour in every panel instead (the cycle in the order labels first appear). The suptitle is
     ``title`` and what the lines and bands are."""
+    if not panels:
+        raise ValueError("no panels to plot")
     labels = list(dict.fromkeys(label for _, panel_lines in panels for label, _, _ in panel_lines))
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     colour = {label: {"color": cycle[i % len(cycle)]} if colour_by_label else {} for i, label in enumerate(labels)}
