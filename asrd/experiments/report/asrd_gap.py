@@ -440,6 +440,6 @@ def section(st: Study, results_dir: Path, rel: Callable[[Path], str], findings: 
             lines.append(cell_row(f"`{h.name}`: {cell_text(c)}", cell_runs(plan, members, c, h.name)))
         lines.append("")
     if findings:
-        lines += ["*What we found* (written after the results came in, from `findings.md`; not a criterion):", "",
-                  findings, ""]
+        lines += ["*What we found, looking for the causes* (written after the results came in, from "
+                  f"`{rel(Path(results_dir) / 'findings.md')}`; not a criterion):", "", findings, ""]
     return lines
