@@ -15,7 +15,8 @@ from typer.testing import CliRunner
 
 from asrd import runs
 from asrd.experiments.sweeps import committed, cost, grid, store
-from asrd.experiments.report import build as report
+from asrd.experiments.report import asrd_gap, build as report
+from asrd.experiments.report import first_screen as first_screen_mod
 from asrd.experiments import reproduce
 from asrd.experiments.sweeps.spec import load_spec
 from asrd_cli.main import app
@@ -178,7 +179,32 @@ def test_the_committed_report_is_rebuilt_from_the_committed_results(monkeypatch:
     folders = re.findall(r"Tables and figures: `([^`]+)/`", built)
     assert folders and all((ROOT / f).is_dir() for f in folders), [f for f in folders if not (ROOT / f).is_dir()]
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", built)
-    assert len(images) == 3 and all((ROOT / "results" / i).is_file() for i in images), images
+    first_screen = [str(first_screen_mod.HEATMAP), "figure4/paper/curves.png", "table1/drawbridge-hac-m1-10seeds/curves.png"]
+    gap_figures = [asrd_gap.FIGURE.format(name) for name, h in committed_gap_criteria().hypotheses.items()
+                   if (ROOT / "results" / asrd_gap.ARTEFACT / h.budget).is_dir()]
+    assert images == first_screen + gap_figures and all((ROOT / "results" / i).is_file() for i in images), images
+
+
+def committed_gap_criteria() -> asrd_gap.Criteria:
+    return asrd_gap.load_criteria(ROOT / "paper" / asrd_gap.CRITERIA)
+
+
+def test_the_committed_asrd_gap_figures_are_redrawn_byte_for_byte(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each figure of the section "Why ASRD helps in the paper and not here" is what ``asrd report``
+    draws from the committed runs, and a hypothesis without committed runs has none."""
+    monkeypatch.chdir(ROOT)
+
+    def plan_of(artefact: str, budget: str) -> grid.Plan:
+        spec = load_spec(ROOT / "paper" / f"{artefact}.yaml")
+        return grid.expand(spec, spec.budget(budget))
+
+    st = asrd_gap.study(ROOT / "paper" / asrd_gap.CRITERIA, plan_of, committed.committed_sweeps(Path("results")))
+    drawn = asrd_gap.write_figures(st, tmp_path)
+    for name in committed_gap_criteria().hypotheses:
+        committed_png = ROOT / "results" / asrd_gap.FIGURE.format(name)
+        assert committed_png.is_file() == asrd_gap.has_runs(st, name), name
+    for path in drawn:
+        assert path.read_bytes() == (ROOT / "results" / path.relative_to(tmp_path)).read_bytes(), "run `asrd report`"
 
 
 def test_the_committed_heat_map_is_redrawn_byte_for_byte(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
