@@ -82,6 +82,13 @@ items:
   - {label: "4. Table 2, Drawbridge HAC windows", artefact: table2, budget: drawbridge-hac}
   - {label: "5. Table 1, Drawbridge HiTS, multiplier 1", artefact: table1, budget: drawbridge-hits-m1}
   - {label: "Platforms: Figure 5 and Table 1's Platforms cells", artefact: figure5, budget: paper-3seeds}
+  # added 2026-12-24 (bookkeeping only, no claim or criterion changed): the campaign's later items
+  - {label: "Issue 33, joint-fraction ASRD", artefact: asrd_gap, budget: joint}
+  - {label: "Issue 33, deterministic subgoal tests", artefact: asrd_gap, budget: deterministic-tests}
+  - {label: "Issue 33, Figure 4's q", artefact: asrd_gap, budget: q-order}
+  - {label: "Table 2, HiTS windows 50 / 500", artefact: table2, budget: hits}
+  - {label: "Table 2, HAC windows 50 / 500 on Pendulum and UR5Reacher", artefact: table2, budget: hac-pendulum-ur5reacher}
+  - {label: "Table 1, UR5Reacher, multiplier 1, every SRD variant", artefact: table1, budget: ur5reacher-m1-all}
 # The cell tables of each hypothesis in REPORT.md (ours beside the paper's numbers).
 tables:
   - {hypothesis: H0, artefact: figure4, budget: paper}
