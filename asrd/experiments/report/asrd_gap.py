@@ -288,15 +288,21 @@ ROW_HEADER = ["| cell | final success % (mean ± std [95 % CI]) | last phase: su
               "|---|---|---|---|---|---|---|"]
 
 
+def reference_cells(gap: Gap) -> list[tuple[str, CellRef]]:
+    """The committed cells a gap's variants are shown beside, by role: fixed SRD (the gap's baseline,
+    where it has one), then our per-dimension ASRD."""
+    return [(role, ref) for role, ref in (("fixed SRD", gap.baseline), ("per-dimension ASRD", gap.ours))
+            if ref is not None]
+
+
 def comparison_cells(criteria: Criteria, h: Hypothesis, found: Found, seeds: Sequence[int]) -> list[tuple[str, CellRuns]]:
     """The committed cells a hypothesis's variants are set against, per gap it tests: fixed SRD (where the
     gap has a baseline) and our per-dimension ASRD, on the hypothesis's seeds."""
     out = []
     for gap in (criteria.gaps[name] for name in dict.fromkeys(t.gap for t in h.tests)):
-        for role, ref in (("fixed SRD", gap.baseline), ("per-dimension ASRD", gap.ours)):
-            if ref is not None:
-                cell = cell_runs(*found(ref.artefact, ref.budget), ref.cell, f"{gap.name} {role}", seeds)
-                out.append((f"{gap.name}: {role} ({ref.artefact}, `{ref.budget}`)", cell))
+        for role, ref in reference_cells(gap):
+            cell = cell_runs(*found(ref.artefact, ref.budget), ref.cell, f"{gap.name} {role}", seeds)
+            out.append((f"{gap.name}: {role} ({ref.artefact}, `{ref.budget}`)", cell))
     return out
 
 
@@ -372,13 +378,12 @@ def figure_panels(st: Study, hypothesis: str) -> list[plots.Panel]:
     for test in h.tests:
         gap = st.criteria.gaps[test.gap]
         lines: list[plots.Line] = []
-        for role, ref in (("fixed SRD", gap.baseline), ("per-dimension ASRD", gap.ours)):
-            if ref is not None:
-                ref_plan, ref_members = st.found(ref.artefact, ref.budget)
-                cell = cell_runs(ref_plan, ref_members, ref.cell, role, plan.seeds())
-                paper = (Reported(*gap.paper, ref_plan.spec.paper_ref) if gap.paper is not None and ref is gap.ours
-                         else None)
-                lines.append((role, [cell.members[s] for s in sorted(cell.members)], paper))
+        for role, ref in reference_cells(gap):
+            ref_plan, ref_members = st.found(ref.artefact, ref.budget)
+            cell = cell_runs(ref_plan, ref_members, ref.cell, role, plan.seeds())
+            paper = (Reported(*gap.paper, ref_plan.spec.paper_ref) if gap.paper is not None and ref is gap.ours
+                     else None)
+            lines.append((role, [cell.members[s] for s in sorted(cell.members)], paper))
         for v in test.variants:
             cell = cell_runs(plan, members, {**gap.ours.cell, **v}, cell_text(v))
             lines.append((f"{h.name}, {cell_text(v)}", [cell.members[s] for s in sorted(cell.members)], None))
