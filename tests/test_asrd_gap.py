@@ -133,9 +133,7 @@ def test_the_section_judges_synthetic_runs_by_the_rules(tmp_path: Path) -> None:
     (paper / "asrd_gap.yaml").write_text(GAP_SPEC)
     (paper / asrd_gap.CRITERIA).write_text(CRITERIA)
 
-    def plan_of(artefact: str, budget: str) -> grid.Plan:
-        spec = load_spec(paper / f"{artefact}.yaml")
-        return grid.expand(spec, spec.budget(budget))
+    plan_of = grid.plans_in(paper)
 
     for artefact, budget in (("base", "tiny"), ("asrd_gap", "h1"), ("asrd_gap", "h2")):
         plan = plan_of(artefact, budget)

@@ -194,11 +194,8 @@ def test_the_committed_asrd_gap_figures_are_redrawn_byte_for_byte(tmp_path: Path
     draws from the committed runs, and a hypothesis without committed runs has none."""
     monkeypatch.chdir(ROOT)
 
-    def plan_of(artefact: str, budget: str) -> grid.Plan:
-        spec = load_spec(ROOT / "paper" / f"{artefact}.yaml")
-        return grid.expand(spec, spec.budget(budget))
-
-    st = asrd_gap.study(ROOT / "paper" / asrd_gap.CRITERIA, plan_of, committed.committed_sweeps(Path("results")))
+    st = asrd_gap.study(ROOT / "paper" / asrd_gap.CRITERIA, grid.plans_in(ROOT / "paper"),
+                        committed.committed_sweeps(Path("results")))
     drawn = asrd_gap.write_figures(st, tmp_path)
     for name in committed_gap_criteria().hypotheses:
         committed_png = ROOT / "results" / asrd_gap.FIGURE.format(name)

@@ -275,19 +275,13 @@ def build_report(claims_path: Path, paper_dir: Path, results_dir: Path, out_dir:
     lives); with ``figures``, also the figures it embeds that it draws itself (``first_screen.HEATMAP`` and
     ``asrd_gap.FIGURE``, beside the report)."""
     from asrd.experiments.report import first_screen, heatmap
-    from asrd.experiments.sweeps.spec import load_spec
 
     out_dir = Path(results_dir) if out_dir is None else Path(out_dir)
     cl = claims_mod.load_claims(claims_path)
     sources = committed.committed_sweeps(results_dir)
     findings_path = Path(results_dir) / FINDINGS
     findings = read_findings(findings_path)
-    specs: dict[str, Spec] = {}
-
-    def plan_of(artefact: str, budget: str) -> grid.Plan:
-        if artefact not in specs:
-            specs[artefact] = load_spec(paper_dir / f"{artefact}.yaml")
-        return grid.expand(specs[artefact], specs[artefact].budget(budget))
+    plan_of = grid.plans_in(paper_dir)
 
     results = claims_mod.evaluate_all(cl, plan_of, sources)
     blocks = [TableBlock(t.artefact, t.budget, plan_of(t.artefact, t.budget),

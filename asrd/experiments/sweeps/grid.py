@@ -17,12 +17,13 @@ import dataclasses
 import hashlib
 import json
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, Callable
 
 from asrd import config as asrd_config
 from asrd.experiments.sweeps import memory
 from asrd.experiments.sweeps.budgets import MEMBER_AXES, Budget
-from asrd.experiments.sweeps.spec import AXES, Spec
+from asrd.experiments.sweeps.spec import AXES, Spec, load_spec
 
 ID_LENGTH = 12
 
@@ -185,6 +186,18 @@ def expand(spec: Spec, budget: Budget) -> Plan:
                             member=member, cell=dict(cell), overrides=overrides, steps=int(overrides["steps"]),
                             group_key=group_key))
     return Plan(spec=spec, budget=budget, runs=tuple(runs), processes=tuple(group(runs, budget)))
+
+
+def plans_in(paper_dir: Path) -> Callable[[str, str], Plan]:
+    """``(artefact, budget) -> Plan`` for the specs ``paper_dir/<artefact>.yaml``, each spec read once."""
+    specs: dict[str, Spec] = {}
+
+    def plan_of(artefact: str, budget: str) -> Plan:
+        if artefact not in specs:
+            specs[artefact] = load_spec(Path(paper_dir) / f"{artefact}.yaml")
+        return expand(specs[artefact], specs[artefact].budget(budget))
+
+    return plan_of
 
 
 def members_per_process(run: Run, budget: Budget) -> int:
