@@ -43,3 +43,14 @@ budgets:
     overrides: {deterministic_subgoal_tests: true}
     restrict: {quantile: [0.1], goal_tolerance_scale: [0.1, 1]}
     members_per_process: 5
+  # Beside hypothesis 3, not judged (added on 2026-12-24, after its verdicts came in): G2's
+  # per-dimension cell has ten seeds (table1 drawbridge-hac-m1-10seeds) and its seeds 5-9 all end
+  # at 100 %, so deterministic tests on seeds 5-9 too, to set them against all ten. Seeds 0-4 are
+  # the deterministic-tests runs (same ids).
+  deterministic-tests-10seeds:
+    description: "paper steps; deterministic subgoal tests, q = 0.1: Drawbridge HAC at multiplier 1, seeds 0-9"
+    steps_scale: 1.0
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+    overrides: {deterministic_subgoal_tests: true}
+    restrict: {env: [drawbridge], quantile: [0.1]}
+    members_per_process: 5

@@ -85,6 +85,7 @@ items:
   # added 2026-12-24 (bookkeeping only, no claim or criterion changed): the campaign's later items
   - {label: "Issue 33, joint-fraction ASRD", artefact: asrd_gap, budget: joint}
   - {label: "Issue 33, deterministic subgoal tests", artefact: asrd_gap, budget: deterministic-tests}
+  - {label: "Issue 33, deterministic subgoal tests on Drawbridge HAC, seeds 0-9 (seeds 0-4 are the line above's runs; beside the verdicts, not judged)", artefact: asrd_gap, budget: deterministic-tests-10seeds}
   - {label: "Issue 33, Figure 4's q", artefact: asrd_gap, budget: q-order}
   - {label: "Table 2, HiTS windows 50 / 500", artefact: table2, budget: hits}
   - {label: "Table 2, HAC windows 50 / 500 on Pendulum and UR5Reacher", artefact: table2, budget: hac-pendulum-ur5reacher}
