@@ -39,6 +39,7 @@ import io
 import json
 import os
 import tempfile
+import time
 import zipfile
 import zlib
 from dataclasses import dataclass
@@ -488,6 +489,35 @@ def is_done(run_dir: Path) -> bool:
     return (Path(run_dir) / "DONE").exists()
 
 
+# Run folders that passed check_run_folder in this process: resolved path -> the state of their
+# files then (``_folder_state``). A folder whose files are all as they were is not read again.
+_SOUND_FOLDERS: dict[Path, tuple[tuple[str, int, int, int, int], ...]] = {}
+# A passing check is remembered only for a folder whose newest file changed longer ago than this:
+# file times are kept at the kernel's clock tick, so a file rewritten at its own size within one
+# tick of a check would look unchanged (git's "racy clean" files; it re-reads them the same way).
+SETTLED_S = 2.0
+
+
+def _folder_state(run_dir: Path) -> tuple[tuple[tuple[str, int, int, int, int], ...], bool]:
+    """(path, size, inode, mtime, ctime) of every file under ``run_dir`` but its checkpoints
+    (which ``check_run_folder`` does not read), and whether every one of them is settled.
+
+    An atomic write (a rename) changes the inode and the times; an in-place write changes the
+    ctime, which nothing but the kernel sets.
+    """
+    entries = []
+    for root, dirs, files in os.walk(run_dir):
+        if Path(root) == run_dir:
+            dirs[:] = [d for d in dirs if d != "checkpoints"]
+        for name in files:
+            st = os.stat(os.path.join(root, name))
+            entries.append((os.path.relpath(os.path.join(root, name), run_dir), st.st_size, st.st_ino,
+                            st.st_mtime_ns, st.st_ctime_ns))
+    entries.sort()
+    newest = max((max(e[3], e[4]) for e in entries), default=0)
+    return tuple(entries), newest < time.time_ns() - int(SETTLED_S * 1e9)
+
+
 def check_run_folder(run_dir: Path) -> None:
     """Read every record of a run folder; ``RunFolderError`` names the first bad file.
 
@@ -496,8 +526,23 @@ def check_run_folder(run_dir: Path) -> None:
     member and, for every member that trained to the end, the evaluation the trainer makes when its
     budget runs out (so a ``metrics.csv`` cut at a line end is found too). ``DONE`` is looked at
     first: it is written last, so a run that is finished then has every file in its final state.
+
+    A folder that passed once in this process, with every file as it was then (same size, inode and
+    times) and settled (``SETTLED_S``), passes again without being read: a report or a sweep over
+    many budgets meets the same committed folders several times.
     """
     run_dir = Path(run_dir)
+    key = run_dir.resolve()
+    state, settled = _folder_state(run_dir)
+    if _SOUND_FOLDERS.get(key) == state:
+        return
+    _read_run_folder(run_dir)
+    if settled:
+        _SOUND_FOLDERS[key] = state
+
+
+def _read_run_folder(run_dir: Path) -> None:
+    """``check_run_folder``'s reading: every record, raising ``RunFolderError`` at the first bad one."""
     done = is_done(run_dir)
     data = read_config(run_dir)
     if data.get("algo") in FLAT_BASELINE_ALGOS:  # read_config checked these two

@@ -188,6 +188,30 @@ def test_the_trained_folders_read_back(trained_run: Path, trained_sweep: tuple[P
     runs.check_run_folder(_proc(trained_sweep[1]))
 
 
+@pytest.mark.parametrize("change", ["rename", "truncate", "new-part"])
+def test_a_remembered_folder_is_read_again_once_a_file_changes(trained_run: Path, tmp_path: Path,
+                                                               monkeypatch: pytest.MonkeyPatch, change: str) -> None:
+    """With SETTLED_S = 0 the fresh copy counts as settled, so its passing check is remembered; a
+    file replaced by a rename (as every write of ours is), cut short, or added is read next time."""
+    monkeypatch.setattr(runs, "SETTLED_S", 0.0)
+    run = Path(shutil.copytree(trained_run, tmp_path / "run"))
+    runs.check_run_folder(run)
+    runs.check_run_folder(run)  # remembered: passes again
+    part = _first_part(run)
+    if change == "rename":
+        garbled = tmp_path / "garbled.npz"
+        shutil.copyfile(part, garbled)
+        _overwrite_middle(garbled).replace(part)
+    elif change == "truncate":
+        _truncate(part)
+    else:
+        part = run / "subgoals" / "part_99999999.npz"
+        part.write_text("text\n")
+    with pytest.raises(runs.RunFolderError) as info:
+        runs.check_run_folder(run)
+    assert str(info.value).startswith(str(part))
+
+
 RUN_COMMANDS: dict[str, Callable[[Path, Path], list[object]]] = {
     "train --resume": lambda run, tmp: ["train", "--resume", run, "--quiet"],
     "evaluate": lambda run, tmp: ["evaluate", run, "--episodes", 1],
