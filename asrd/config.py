@@ -113,6 +113,7 @@ class RunConfig:
     low_budget: int | None = None
     delta_t_max: float | None = None
     deterministic_subgoal_tests: bool = False
+    bootstrap_testing_transitions: bool = True  # false: a penalty transition ends its target (the HAC paper's γ = 0)
     srd_criterion: str = "grouped"
     srd_rule: str = "per_group"  # per_group (Algorithm 1 per group) or joint (one fraction q over all groups)
     srd_floor: float = 1e-6
@@ -386,7 +387,7 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         if key in data:
             _check(is_int(data[key]) and data[key] > 0, key, "a positive integer", data[key])
     _check(is_int(data["seed"]) and data["seed"] >= 0, "seed", "a non-negative integer", data["seed"])
-    for key in ("deterministic_subgoal_tests", "eval_first"):
+    for key in ("deterministic_subgoal_tests", "bootstrap_testing_transitions", "eval_first"):
         _check(isinstance(data.get(key, False), bool), key, "true or false", data.get(key))
     budget = data["top_budget"]
     _check(budget is None or (is_int(budget) and budget > 0), "top_budget", "null or a positive integer", budget)
@@ -444,6 +445,7 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
         low=low, top=top, members=members,
         low_budget=low_budget, delta_t_max=None if dtm is None else float(dtm),
         deterministic_subgoal_tests=bool(data.get("deterministic_subgoal_tests", False)),
+        bootstrap_testing_transitions=bool(data.get("bootstrap_testing_transitions", True)),
         srd_criterion=crit, srd_rule=rule, srd_floor=float(floor), checkpoint_every=int(data.get("checkpoint_every", 20)),
         checkpoint_minutes=float(ckpt_minutes),
         eval_first=bool(data.get("eval_first", False)), capacity_steps=cap_steps, env_settings=settings,

@@ -173,12 +173,14 @@ def hits_low_transitions(ep: LowEpisode, criterion: Criterion, epsilon: np.ndarr
 
 def top_transitions(ep: TopEpisode, goal_reached: GoalTest, strategy: str, k: int, rng: np.random.Generator,
                     child_failure_penalty: float, delta_t_aux_weight: float = 0.0,
-                    timed: bool = False) -> dict[str, np.ndarray]:
+                    timed: bool = False, bootstrap_testing: bool = True) -> dict[str, np.ndarray]:
     """Top level (an HAC level in both graphs): testing, hindsight-action and hindsight-goal transitions.
 
     - Testing transition, only for a test-flagged subgoal the child did not achieve: reward =
       ``child_failure_penalty`` alone, the original action, done = the top level's own goal
-      achievement (it is bootstrapped).
+      achievement, so the penalty is bootstrapped (the original code's
+      ``bootstrap_testing_transitions: true``). With ``bootstrap_testing`` false, done = True: the
+      target is the penalty alone, the HAC paper's γ = 0 for these transitions.
     - Hindsight-action transition, always: the original action if the child achieved it, else the
       child's achieved (goal[, time]); the reward is the one computed with the original action.
     - HER copies of the hindsight-action transitions: goal := env goal achieved after subgoal j;
@@ -202,8 +204,9 @@ def top_transitions(ep: TopEpisode, goal_reached: GoalTest, strategy: str, k: in
     failed_test = ep.test_flags & ~ep.child_achieved
     if failed_test.any():
         idx = np.flatnonzero(failed_test)
+        done = success[idx] if bootstrap_testing else np.ones(len(idx), bool)
         parts.append(_pack(ep.obs[idx], ep.actions[idx], np.full(len(idx), child_failure_penalty),
-                           success[idx], ep.obs[idx + 1]))
+                           done, ep.obs[idx + 1]))
     hind_act = np.where(ep.child_achieved[:, None], ep.actions, ep.hindsight_actions)
     parts.append(_pack(ep.obs[:-1], hind_act, base_reward, success, ep.obs[1:]))
     src, dst = hac_goal_indices(m, strategy, k, rng)

@@ -44,6 +44,7 @@ class TwoLevels:
     top_her_goals: int
     child_failure_penalty: float
     delta_t_aux_weight: float
+    bootstrap_testing_transitions: bool = True
 
     @property
     def subgoal_dim(self) -> int:
@@ -130,7 +131,8 @@ class TwoLevels:
     def top_transitions(self, ep: her.TopEpisode, goal_reached: her.GoalTest,
                         rng: np.random.Generator) -> dict[str, np.ndarray]:
         return her.top_transitions(ep, goal_reached, self.top_her_strategy, self.top_her_goals, rng,
-                                   self.child_failure_penalty, self.delta_t_aux_weight, timed=self.timed)
+                                   self.child_failure_penalty, self.delta_t_aux_weight, timed=self.timed,
+                                   bootstrap_testing=self.bootstrap_testing_transitions)
 
 
 def two_levels(cfg: RunConfig, view: HierarchyView, env) -> TwoLevels:
@@ -147,4 +149,5 @@ def two_levels(cfg: RunConfig, view: HierarchyView, env) -> TwoLevels:
         low_her_strategy=cfg.low.her_strategy, low_her_goals=cfg.low.n_hindsight_goals,
         top_her_strategy=cfg.top.her_strategy, top_her_goals=cfg.top.n_hindsight_goals,
         child_failure_penalty=cfg.child_failure_penalty, delta_t_aux_weight=cfg.delta_t_aux_weight,
+        bootstrap_testing_transitions=cfg.bootstrap_testing_transitions,
     )

@@ -1,5 +1,6 @@
-# Issue 33: why ASRD helps in the paper and not here. Three readings of the paper, each trained on
-# the cells where our ASRD falls short of the paper's (results/REPORT.md):
+# Issue 33: why ASRD helps in the paper and not here. Three readings of the paper, and (added on
+# 2026-12-24) one choice where the original code departs from the HAC paper, each trained on the
+# cells where our ASRD falls short of the paper's (results/REPORT.md):
 #   G1  UR5Reacher HAC at goal tolerance x 0.1: ASRD q = 0.1 ends at 0.0 % (every seed collapses),
 #       fixed SRD at 50.2 %, the paper's Figure 4 a gain of ASRD over fixed SRD;
 #   G2  Drawbridge HAC, SRD multiplier 1, q = 0.1: ours 81.2 % on ten seeds, the paper's 98.5 +- 1.8.
@@ -8,12 +9,12 @@
 # window 1000 and multiplier 1. The cells they are compared with (per-dimension ASRD q = 0.1 and
 # fixed SRD) are committed already, in results/figure4/paper and results/table1/drawbridge-hac.
 artefact: asrd_gap
-title: "Why ASRD helps in the paper and not here: the quantile of Figure 4, a joint ASRD, deterministic subgoal tests"
+title: "Why ASRD helps in the paper and not here: the quantile of Figure 4, a joint ASRD, deterministic subgoal tests, terminal penalties"
 paper_ref: "Figure 4, Table 1 (Drawbridge HAC), Algorithm 1, §4"
 seeds: [0, 1, 2, 3, 4]
 blocks:
-  - {env: ur5reacher, algo: hac, quantile: [0.1, 0.25, 0.5], srd_multiplier: 1, window: 1000, goal_tolerance_scale: [0.1, 0.25]}
-  - {env: drawbridge, algo: hac, quantile: 0.1, srd_multiplier: 1, window: 1000}
+  - {env: ur5reacher, algo: hac, quantile: [null, 0.1, 0.25, 0.5], srd_multiplier: 1, window: 1000, goal_tolerance_scale: [0.1, 0.25]}
+  - {env: drawbridge, algo: hac, quantile: [null, 0.1], srd_multiplier: 1, window: 1000}
 render:
   kind: table
   rows: [env, algo, quantile]
@@ -53,4 +54,13 @@ budgets:
     seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     overrides: {deterministic_subgoal_tests: true}
     restrict: {env: [drawbridge], quantile: [0.1]}
+    members_per_process: 5
+  # 4. Added on 2026-12-24 with its criteria, before its runs: not a reading of the ASRD paper but the HAC
+  #    paper's gamma = 0 for penalty transitions (bootstrap_testing_transitions false; the original code
+  #    bootstraps them). Fixed SRD with the same option beside, not judged.
+  terminal-penalties:
+    description: "paper steps; penalty transitions not bootstrapped, fixed SRD and q = 0.1: UR5Reacher HAC at x 0.1 and Drawbridge HAC at multiplier 1, 5 seeds"
+    steps_scale: 1.0
+    overrides: {bootstrap_testing_transitions: false}
+    restrict: {quantile: [null, 0.1], goal_tolerance_scale: [0.1, 1]}
     members_per_process: 5

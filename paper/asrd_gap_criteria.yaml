@@ -40,5 +40,18 @@ hypotheses:
     tests:
       - {gap: G1, variants: [{quantile: 0.1, goal_tolerance_scale: 0.1}]}
       - {gap: G2, variants: [{quantile: 0.1, srd_multiplier: 1}]}
+  # Added on 2026-12-24, before any of its runs, the gaps and their rules above unchanged. Not a reading of
+  # the ASRD paper: a choice where the original code departs from the HAC paper, which ends a penalty
+  # transition's target at the penalty (gamma = 0); the original code bootstraps it. Under ASRD's tight
+  # epsilon nearly every tested subgoal fails (the deterministic-tests findings), and the top level's
+  # mean Q falls to -100...-200 as it collapses. Reported beside it, not judged: fixed SRD with the same
+  # option on both cells (were the variant above fixed SRD as committed but not above fixed SRD with
+  # the option, the section says so), and per seed whether it collapsed.
+  terminal-penalties:
+    text: "Bootstrapped penalties pull the top level down (the original code); with the HAC paper's gamma = 0 for penalty transitions, the top level does not collapse under ASRD's tight epsilon"
+    budget: terminal-penalties
+    tests:
+      - {gap: G1, variants: [{quantile: 0.1, goal_tolerance_scale: 0.1}]}
+      - {gap: G2, variants: [{quantile: 0.1, srd_multiplier: 1}]}
 # A hypothesis explains a gap when one of its variants meets that gap's criterion; "none explains it"
 # is a verdict too, and REPORT.md then says what is left that could.

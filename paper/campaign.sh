@@ -52,6 +52,7 @@ item table1 pendulum-m1                  # 3. Table 1, Pendulum, multiplier 1 (4
 item asrd_gap joint                      # 5. srd_rule joint on UR5Reacher HAC x 0.1 and Drawbridge HAC m 1
 item asrd_gap deterministic-tests        # 6. deterministic subgoal tests on the same two cells
 item asrd_gap q-order                    # 7. UR5Reacher HAC ASRD q = 0.25, 0.5 at goal tolerance x 0.1, x 0.25
+item asrd_gap terminal-penalties         # 7b. the HAC paper's gamma = 0 for penalty transitions, on both cells, fixed SRD beside
 # issue 32: the rest of the paper that two cores afford, in its order
 item table1 drawbridge-hits-m1           # 8. Table 1, Drawbridge HiTS, multiplier 1, 5 seeds (20 runs)
 item table2 hits                         # 9. Table 2, HiTS windows 50 / 500 on Drawbridge, Pendulum, UR5Reacher

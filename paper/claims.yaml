@@ -87,6 +87,7 @@ items:
   - {label: "Issue 33, deterministic subgoal tests", artefact: asrd_gap, budget: deterministic-tests}
   - {label: "Issue 33, deterministic subgoal tests on Drawbridge HAC, seeds 0-9 (seeds 0-4 are the line above's runs; beside the verdicts, not judged)", artefact: asrd_gap, budget: deterministic-tests-10seeds}
   - {label: "Issue 33, Figure 4's q", artefact: asrd_gap, budget: q-order}
+  - {label: "Issue 33, penalty transitions not bootstrapped (the HAC paper's gamma = 0)", artefact: asrd_gap, budget: terminal-penalties}
   - {label: "Table 2, HiTS windows 50 / 500", artefact: table2, budget: hits}
   - {label: "Table 2, HAC windows 50 / 500 on Pendulum and UR5Reacher", artefact: table2, budget: hac-pendulum-ur5reacher}
   - {label: "Table 1, UR5Reacher, multiplier 1, every SRD variant", artefact: table1, budget: ur5reacher-m1-all}

@@ -24,7 +24,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_the_committed_criteria_fit_the_spec_they_judge() -> None:
     criteria = asrd_gap.load_criteria(ROOT / "paper" / asrd_gap.CRITERIA)
     assert criteria.alpha == 0.05
-    assert set(criteria.gaps) == {"G1", "G2"} and set(criteria.hypotheses) == {"q-order", "joint", "deterministic-tests"}
+    assert set(criteria.gaps) == {"G1", "G2"} and set(criteria.hypotheses) == {"q-order", "joint", "deterministic-tests",
+                                                                    "terminal-penalties"}
     assert criteria.gaps["G1"].baseline is not None and criteria.gaps["G2"].paper == (98.5, 1.8)
     spec = load_spec(ROOT / "paper" / "asrd_gap.yaml")
     for h in criteria.hypotheses.values():
@@ -34,6 +35,14 @@ def test_the_committed_criteria_fit_the_spec_they_judge() -> None:
                 cell = {**criteria.gaps[test.gap].ours.cell, **v}
                 runs = asrd_gap.cell_runs(plan, {}, cell, h.name)
                 assert runs.planned == (0, 1, 2, 3, 4), (h.name, v)  # one cell, five seeds
+
+
+def test_a_cell_in_words_names_fixed_srd_and_leaves_out_the_shared_defaults() -> None:
+    cell = {"env": "ur5reacher", "algo": "hac", "quantile": 0.1, "srd_multiplier": 1, "goal_tolerance_scale": 0.1}
+    assert asrd_gap.cell_text(cell) == "UR5Reacher HAC, q = 0.1, goal tolerance × 0.1"
+    assert asrd_gap.cell_text({**cell, "quantile": None}) == "UR5Reacher HAC, fixed SRD, goal tolerance × 0.1"
+    assert asrd_gap.cell_text({"quantile": None, "srd_multiplier": 1}) == "fixed SRD"
+    assert asrd_gap.cell_text({"quantile": 0.25, "goal_tolerance_scale": 1}) == "q = 0.25"
 
 
 @pytest.mark.parametrize("edit, field", [

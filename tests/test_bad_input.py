@@ -53,6 +53,7 @@ def test_a_key_that_chooses_the_preset_or_the_members_is_refused_naming_the_opti
 @pytest.mark.parametrize("setting,needles", [
     ("deterministic_subgoal_tests=flase", ("deterministic_subgoal_tests", "true or false", "'flase'")),
     ("eval_first=nope", ("eval_first", "true or false")),
+    ("bootstrap_testing_transitions=0", ("bootstrap_testing_transitions", "true or false", "0")),
     ("low.force_negative=yes please", ("low.force_negative", "true or false")),
     ("seed=abc", ("seed:", "non-negative integer", "'abc'")),
     ("seed=1.7", ("seed:", "non-negative integer", "1.7")),
@@ -66,8 +67,10 @@ def test_a_loose_value_is_refused_naming_its_key(tmp_path: Path, setting: str, n
 
 
 def test_the_checked_values_still_take_what_is_right() -> None:
-    cfg = resolve("drawbridge", "hac", {"deterministic_subgoal_tests": True, "eval_first": False, "seed": 7})
+    cfg = resolve("drawbridge", "hac", {"deterministic_subgoal_tests": True, "eval_first": False, "seed": 7,
+                                        "bootstrap_testing_transitions": False})
     assert cfg.deterministic_subgoal_tests is True and cfg.eval_first is False and cfg.seed == 7
+    assert cfg.bootstrap_testing_transitions is False
 
 
 # ----------------------------------------------------------------------------- 3. keys given twice

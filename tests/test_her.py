@@ -449,6 +449,40 @@ def test_top_testing_transition_done_when_env_goal_reached(timed: bool) -> None:
     assert all(row["rew"] == PENALTY for _, row in testing)
 
 
+@pytest.mark.parametrize("timed", [False, True])
+def test_top_testing_transitions_without_bootstrap_end_their_target(timed: bool) -> None:
+    """bootstrap_testing false (the HAC paper's γ = 0): every testing transition has done = True,
+    whether the env goal was reached or not; every other transition is as with bootstrapping."""
+    ep = top_episode(timed, [True, True, True])
+    kept = her.top_transitions(ep, env_goal_reached, "future", 3, np.random.default_rng(0), PENALTY, W, timed=timed)
+    ended = her.top_transitions(ep, env_goal_reached, "future", 3, np.random.default_rng(0), PENALTY, W, timed=timed,
+                                bootstrap_testing=False)
+    testing_kept, hind_kept, copies_kept = classify_top(kept)
+    testing, hind, copies = classify_top(ended)
+    assert {i: row["done"] for i, row in testing_kept} == {1: 0.0, 2: 1.0}
+    assert {i: row["done"] for i, row in testing} == {1: 1.0, 2: 1.0}
+    for (i, a), (j, b) in zip(testing_kept, testing):
+        assert i == j and all(np.array_equal(a[k], b[k]) for k in a if k != "done")
+    for x, y in ((hind_kept, hind), (copies_kept, copies)):
+        assert len(x) == len(y) and all(np.array_equal(a[-1][k], b[-1][k]) for a, b in zip(x, y) for k in a[-1])
+
+
+def test_the_config_option_reaches_the_top_levels_transitions() -> None:
+    """``bootstrap_testing_transitions: false`` in a run's configuration ends its testing transitions."""
+    from asrd import levels
+    from asrd.config import resolve
+    import envs
+    for flag, done in ((True, 0.0), (False, 1.0)):
+        cfg = resolve("drawbridge", "hac", {"bootstrap_testing_transitions": flag})
+        env = envs.make(cfg.env)
+        hier = levels.two_levels(cfg, envs.hierarchy_view(cfg.env), env)
+        assert hier.bootstrap_testing_transitions is flag
+        out = hier.top_transitions(top_episode(False, [True, True, False]), env_goal_reached, np.random.default_rng(0))
+        penalised = out["rew"] == np.float32(cfg.child_failure_penalty)
+        assert cfg.child_failure_penalty < -1 and penalised.sum() == 1  # subgoal 1: flagged, not achieved
+        assert out["done"][penalised].tolist() == [done]
+
+
 def test_top_hindsight_action_transitions_hac() -> None:
     """Original action if the child achieved, else its achieved goal; reward 0/−1 from the env goal."""
     ep = top_episode(False, [False, False, False])

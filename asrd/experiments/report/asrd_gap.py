@@ -1,6 +1,7 @@
-"""REPORT.md's section "Why ASRD helps in the paper and not here": three readings of the paper, each
-trained on the cells where our ASRD falls short (``paper/asrd_gap.yaml``) and judged by the criteria
-of ``paper/asrd_gap_criteria.yaml``, which were committed before any of those runs.
+"""REPORT.md's section "Why ASRD helps in the paper and not here": readings of the paper (and one
+choice where the original code departs from the HAC paper), each trained on the cells where our ASRD
+falls short (``paper/asrd_gap.yaml``) and judged by the criteria of ``paper/asrd_gap_criteria.yaml``,
+each hypothesis's committed before any of its runs.
 
 The criteria file names *gaps* and *hypotheses*. A gap is a cell of ours (``ours``) that disagrees
 with the paper, either with a cell it should beat (``baseline``: fixed SRD) or with the paper's own
@@ -264,6 +265,10 @@ def collapsed_text(cell: CellRuns) -> str:
     return f"{len(seeds)} of {len(cell.members)}{which}"
 
 
+def _count(n: int) -> str:
+    return {2: "two", 3: "three", 4: "four", 5: "five", 6: "six"}.get(n, str(n))
+
+
 def _fmt(x: float, digits: int = 1) -> str:
     return "—" if math.isnan(x) else f"{x:.{digits}f}"
 
@@ -315,9 +320,12 @@ AXIS_WORDS = {"quantile": "q = ", "goal_tolerance_scale": "goal tolerance × ", 
 
 
 def cell_text(cell: dict[str, Any]) -> str:
-    """A cell in words, as "UR5Reacher HAC, q = 0.1, goal tolerance × 0.1", leaving out the defaults every
-    cell here shares (window, multiplier 1, goal tolerance × 1)."""
+    """A cell in words, as "UR5Reacher HAC, q = 0.1, goal tolerance × 0.1" ("UR5Reacher HAC, fixed SRD,
+    goal tolerance × 0.1" for a null quantile), leaving out the defaults every cell here shares (window,
+    multiplier 1, goal tolerance × 1)."""
     name = " ".join(show(a, cell[a]) for a in ("env", "algo") if cell.get(a) is not None)
+    if "quantile" in cell and cell["quantile"] is None:
+        name = f"{name}, fixed SRD" if name else "fixed SRD"
     shown = [(k, v) for k, v in cell.items() if k in AXIS_WORDS and v is not None
              and not (k == "srd_multiplier" and v == 1) and not (k == "goal_tolerance_scale" and v == 1)]
     return ", ".join(([name] if name else []) + [f"{AXIS_WORDS[k]}{show(k, v)}" for k, v in shown])
@@ -357,8 +365,9 @@ def sentence(st: Study) -> str:
     done, planned = st.runs()
     each = "; ".join(f"`{h}`: " + ", ".join(f"{g} {v}" for g, v in st.verdicts(h).items())
                      for h in st.criteria.hypotheses)
-    return (f"Where our ASRD falls short of the paper's ({gaps}), readings of the paper that could explain it are "
-            f"tested by criteria fixed before their runs ({done} of {planned} runs finished): {each}. The section "
+    return (f"Where our ASRD falls short of the paper's ({gaps}), {_count(len(st.criteria.hypotheses))} hypotheses "
+            f"that could explain it (readings of the paper, and a choice of the original code) are tested by "
+            f"criteria fixed before their runs ({done} of {planned} runs finished): {each}. The section "
             f"\"{TITLE}\" below has them.")
 
 
@@ -407,8 +416,10 @@ def section(st: Study, results_dir: Path, rel: Callable[[Path], str], findings: 
     its variants' verdicts and every cell beside the cells it is compared with."""
     criteria, found, results = st.criteria, st.found, st.results
     lines = [f"## {TITLE}", "",
-             "Beyond the paper. Where our ASRD falls short of the paper's, three readings of the paper could each "
-             "explain it; each is trained on the cells that disagree and judged by criteria committed before its "
+             f"Beyond the paper. Where our ASRD falls short of the paper's, {_count(len(criteria.hypotheses))} hypotheses "
+             "could each explain it: readings of the paper, and where the criteria file says so, a choice of the "
+             "original code that departs from the HAC paper. Each is trained on the cells that disagree and judged "
+             "by criteria committed before its "
              f"runs (`{rel(st.path)}`), applied unchanged: one-sided exact permutation tests over "
              f"seeds, alpha {criteria.alpha:g}, a variant judged only when all its seeds have finished. The runs: "
              f"`paper/{ARTEFACT}.yaml`, one budget per hypothesis.", ""]
