@@ -46,19 +46,21 @@ item table1 drawbridge-hac-m1-10seeds    # 1b. seeds 5-9 of the headline cells (
 item table2 drawbridge-hac               # 4. Table 2, Drawbridge HAC, windows 50 / 500 (10 runs)
 item figure4 paper                       # 2. Figure 4, UR5Reacher (60 runs)
 item table1 pendulum-m1                  # 3. Table 1, Pendulum, multiplier 1 (40 runs; HiTS's stopped processes again)
-# issue 33: three readings of the paper that could explain why ASRD's gain does not reproduce here
+# issue 33: three readings of the paper (and, added later, one choice of the original code) that could explain why ASRD's gain does not reproduce here
 # (criteria fixed before the runs: paper/asrd_gap_criteria.yaml), trained before issue 32's items:
 # their 8.6 core-hours close an issue where issue 32's need about 42; the two cheaper hypotheses first
 item asrd_gap joint                      # 5. srd_rule joint on UR5Reacher HAC x 0.1 and Drawbridge HAC m 1
 item asrd_gap deterministic-tests        # 6. deterministic subgoal tests on the same two cells
-item asrd_gap q-order                    # 7. UR5Reacher HAC ASRD q = 0.25, 0.5 at goal tolerance x 0.1, x 0.25
-item asrd_gap terminal-penalties         # 7b. the HAC paper's gamma = 0 for penalty transitions, on both cells, fixed SRD beside
+# (2026-12-24: q-order's q = 0.5 at x 0.1 trained first, alone, so that its G1 verdict came in; then the
+# fourth hypothesis, whose G1 and G2 are judged, before q-order's x 0.25 cells, which are shown, not judged)
+item asrd_gap terminal-penalties         # 7. the HAC paper's gamma = 0 for penalty transitions, on both cells, fixed SRD beside
+item asrd_gap q-order                    # 8. UR5Reacher HAC ASRD q = 0.25, 0.5 at goal tolerance x 0.1, x 0.25
 # issue 32: the rest of the paper that two cores afford, in its order
-item table1 drawbridge-hits-m1           # 8. Table 1, Drawbridge HiTS, multiplier 1, 5 seeds (20 runs)
-item table2 hits                         # 9. Table 2, HiTS windows 50 / 500 on Drawbridge, Pendulum, UR5Reacher
-item table2 hac-pendulum-ur5reacher      # 10. Table 2, HAC windows 50 / 500 on Pendulum and UR5Reacher
-item table1 ur5reacher-m1-all            # 11. Table 1, UR5Reacher, multiplier 1, every SRD variant
-item table1 multipliers-drawbridge-hits  # 12. the multiplier columns beyond Drawbridge HAC
+item table1 drawbridge-hits-m1           # 9. Table 1, Drawbridge HiTS, multiplier 1, 5 seeds (20 runs)
+item table2 hits                         # 10. Table 2, HiTS windows 50 / 500 on Drawbridge, Pendulum, UR5Reacher
+item table2 hac-pendulum-ur5reacher      # 11. Table 2, HAC windows 50 / 500 on Pendulum and UR5Reacher
+item table1 ur5reacher-m1-all            # 12. Table 1, UR5Reacher, multiplier 1, every SRD variant
+item table1 multipliers-drawbridge-hits  # 13. the multiplier columns beyond Drawbridge HAC
 item table1 multipliers-pendulum-hits
 item table1 multipliers-pendulum-hac
 item table1 multipliers-ur5reacher-hits
