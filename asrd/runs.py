@@ -503,19 +503,25 @@ def _folder_state(run_dir: Path) -> tuple[tuple[tuple[str, int, int, int, int], 
     (which ``check_run_folder`` does not read), and whether every one of them is settled.
 
     An atomic write (a rename) changes the inode and the times; an in-place write changes the
-    ctime, which nothing but the kernel sets.
+    ctime, which nothing but the kernel sets. A file that goes while the folder is listed (a live
+    run's temporary file, renamed) leaves the folder unsettled.
     """
     entries = []
+    vanished = False
     for root, dirs, files in os.walk(run_dir):
         if Path(root) == run_dir:
             dirs[:] = [d for d in dirs if d != "checkpoints"]
         for name in files:
-            st = os.stat(os.path.join(root, name))
+            try:
+                st = os.stat(os.path.join(root, name))
+            except FileNotFoundError:
+                vanished = True
+                continue
             entries.append((os.path.relpath(os.path.join(root, name), run_dir), st.st_size, st.st_ino,
                             st.st_mtime_ns, st.st_ctime_ns))
     entries.sort()
     newest = max((max(e[3], e[4]) for e in entries), default=0)
-    return tuple(entries), newest < time.time_ns() - int(SETTLED_S * 1e9)
+    return tuple(entries), not vanished and newest < time.time_ns() - int(SETTLED_S * 1e9)
 
 
 def check_run_folder(run_dir: Path) -> None:
