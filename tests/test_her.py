@@ -13,7 +13,9 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from asrd import her
+import envs
+from asrd import her, levels
+from asrd.config import resolve
 from asrd.levels import TwoLevels
 from asrd.srd import Criterion
 from envs.hierarchy import HierarchyView
@@ -469,9 +471,6 @@ def test_top_testing_transitions_without_bootstrap_end_their_target(timed: bool)
 
 def test_the_config_option_reaches_the_top_levels_transitions() -> None:
     """``bootstrap_testing_transitions: false`` in a run's configuration ends its testing transitions."""
-    from asrd import levels
-    from asrd.config import resolve
-    import envs
     for flag, done in ((True, 0.0), (False, 1.0)):
         cfg = resolve("drawbridge", "hac", {"bootstrap_testing_transitions": flag})
         env = envs.make(cfg.env)
