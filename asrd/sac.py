@@ -421,20 +421,29 @@ class BatchedSAC:
     # same values as autograd on these losses with far fewer operations. Each loss is a sum over
     # members of the member's own batch mean, so each member's rows get only its own gradient.
 
+    def td_target(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor) -> torch.Tensor:
+        """The critic's target y = r + γ(1 − done)(min_c Q′_c(s′, a′) − α log π(a′|s′)), ``(K, B)``,
+        with a′ = tanh(μ + σ · ``noise_next``) from the current actor and Q′ the target critics."""
+        obs_next = batch["obs_next"]
+        a_next, logp_next = self._sample(obs_next, noise_next, self.actor.views())
+        q_next = self._q(obs_next, a_next, self.critic.views(self.critic_target)).min(dim=1).values
+        return batch["rew"] + self.cfg.gamma * (1.0 - batch["done"]) * (q_next - self.alpha * logp_next)
+
+    def q_min(self, obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
+        """min_c Q_c(s, a) of the two critics, ``(K, B)``: the value the actor maximises."""
+        return self._q(obs, act, self.critic.views()).min(dim=1).values
+
     def critic_grad(self, batch: dict[str, torch.Tensor], noise_next: torch.Tensor
                     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """∂/∂θ of Σ_c mean_b (Q_c(s, a) − y)² for both critics of every member, ``(2K, P)``, with
         the Q values ``(2K, B)`` and the targets y ``(K, B)`` it came from.
 
-        y = r + γ(1 − done)(min_c Q′_c(s′, a′) − α log π(a′|s′)), a′ sampled from the current
-        actor, is a constant. ∂L/∂Q_c = 2(Q_c − y)/B; with ``force_negative``, Q = log sigmoid(z)
+        The target y (``td_target``) is a constant. ∂L/∂Q_c = 2(Q_c − y)/B; with ``force_negative``, Q = log sigmoid(z)
         and ∂Q/∂z = sigmoid(−z).
         """
         cfg = self.cfg
-        obs, act, rew, done, obs_next = batch["obs"], batch["act"], batch["rew"], batch["done"], batch["obs_next"]
-        a_next, logp_next = self._sample(obs_next, noise_next, self.actor.views())
-        q_next = self._q(obs_next, a_next, self.critic.views(self.critic_target)).min(dim=1).values
-        target = rew + cfg.gamma * (1.0 - done) * (q_next - self.alpha * logp_next)
+        obs, act = batch["obs"], batch["act"]
+        target = self.td_target(batch, noise_next)
         z, inputs = mlp_forward_cached(self.critic.views(), self._critic_input(obs, act))
         z = z.squeeze(-1)
         q = F.logsigmoid(z) if cfg.force_negative else z

@@ -1,6 +1,6 @@
-"""``asrd train``, ``asrd evaluate`` and ``asrd summarize``.
+"""``asrd train``, ``asrd evaluate``, ``asrd top-values`` and ``asrd summarize``.
 
-Thin: parse, validate, call the library (``asrd.trainer``, ``asrd.new_run``, ``asrd.evaluation``,
+Thin: parse, validate, call the library (``asrd.trainer``, ``asrd.new_run``, ``asrd.evaluation``, ``asrd.top_values``,
 ``asrd.experiments.results.summaries``), print. The library is imported when a command runs.
 """
 
@@ -215,6 +215,51 @@ def evaluate(
 
 
 @one_line_errors
+def top_values(
+    run_dir: Path = typer.Argument(..., help="A run folder written by asrd train."),
+    csv_out: Optional[Path] = typer.Option(None, "--csv", help="Also write one row per member and kind here."),
+    seed: int = typer.Option(0, help="Seed of the noise that draws a′ for the TD targets."),
+) -> None:
+    """Per member, from the latest checkpoint: the top level's buffer by kind (penalty, step, goal),
+    each kind's share, done share, mean Q and mean TD target."""
+    from asrd import runs
+    from asrd.process import configure_training_process
+    from asrd.top_values import KINDS, top_values as values_of
+
+    if not runs.is_run_folder(run_dir):
+        fail(f"run_dir: {run_dir} is not a run folder (no config.yaml)")
+    if csv_out is not None:
+        check_output_file(csv_out, "--csv")
+    runs.check_run_folder(run_dir)
+    configure_training_process()
+    trainer = load_trainer(run_dir)
+    try:
+        values = values_of(trainer, seed)
+    finally:
+        trainer.close()
+    if not values:
+        fail(f"run_dir: {run_dir}'s latest checkpoint holds no top-level transitions (every member stopped)")
+    table = Table(title=f"{trainer.cfg.algo.upper()} on {trainer.cfg.env}: top level's buffer by kind, "
+                        f"penalty {trainer.cfg.child_failure_penalty:g}")
+    for col in ("member", "seed", "env steps", "kind", "rows", "share", "done", "mean Q", "mean y", "y step − y penalty"):
+        table.add_column(col)
+    lines = ["member,seed,env_steps,kind,rows,share,done_share,q,target"]
+    for mv in values:
+        for kind in KINDS:
+            v = mv.kinds[kind]
+            first = kind == KINDS[0]
+            table.add_row(*((str(mv.member), str(mv.seed), f"{mv.env_steps:,}") if first else ("", "", "")), kind,
+                          f"{v.rows:,}", f"{v.share:.1%}", f"{v.done_share:.2f}", f"{v.q:.2f}", f"{v.target:.2f}",
+                          f"{mv.target_gap:.2f}" if first else "", end_section=kind == KINDS[-1])
+            lines.append(f"{mv.member},{mv.seed},{mv.env_steps},{kind},{v.rows},{v.share!r},{v.done_share!r},"
+                         f"{v.q!r},{v.target!r}")
+    console.print(table)
+    if csv_out is not None:
+        runs.atomic_write_text(csv_out, "\n".join(lines) + "\n")
+        console.print(f"wrote {csv_out}")
+
+
+@one_line_errors
 def summarize(
     run_dirs: list[Path] = typer.Argument(..., help="Run folders written by asrd train."),
     from_step: Optional[int] = typer.Option(None, help="Window start (env steps); default: the last 10%."),
@@ -259,7 +304,8 @@ def summarize(
 
 
 def register(app: typer.Typer) -> None:
-    """Add ``train``, ``evaluate`` and ``summarize`` to the ``asrd`` app."""
+    """Add ``train``, ``evaluate``, ``top-values`` and ``summarize`` to the ``asrd`` app."""
     app.command("train")(train)
     app.command("evaluate")(evaluate)
+    app.command("top-values")(top_values)
     app.command("summarize")(summarize)
