@@ -438,8 +438,8 @@ class BatchedSAC:
         """∂/∂θ of Σ_c mean_b (Q_c(s, a) − y)² for both critics of every member, ``(2K, P)``, with
         the Q values ``(2K, B)`` and the targets y ``(K, B)`` it came from.
 
-        The target y (``td_target``) is a constant. ∂L/∂Q_c = 2(Q_c − y)/B; with ``force_negative``, Q = log sigmoid(z)
-        and ∂Q/∂z = sigmoid(−z).
+        The target y (``td_target``) is a constant. ∂L/∂Q_c = 2(Q_c − y)/B; with ``force_negative``,
+        Q = log sigmoid(z) and ∂Q/∂z = sigmoid(−z).
         """
         cfg = self.cfg
         obs, act = batch["obs"], batch["act"]

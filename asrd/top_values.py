@@ -1,6 +1,6 @@
 """What the top level's critic makes of each kind of transition in its replay buffer.
 
-A two-level HAC or HiTS top level stores three kinds of transitions (spec §2.2, §5):
+A two-level HAC or HiTS top level stores three kinds of transitions (spec §2.2, §3.7):
 
 - **penalty**: a failed subgoal test, with the original subgoal as action and the reward
   ``child_failure_penalty`` alone (no −1, no auxiliary term). The original code bootstraps it:
@@ -81,7 +81,8 @@ def top_values(trainer: "Trainer", seed: int = 0) -> list[MemberValues]:
     gen = torch.Generator().manual_seed(seed)
     for start in range(0, max(sizes, default=0), CHUNK_ROWS):
         n = min(CHUNK_ROWS, max(sizes) - start)
-        batch = {k: np.zeros((len(members), n, *shape), dtype) for k, (shape, dtype) in members[0].replay_top.fields.items()}
+        fields = members[0].replay_top.fields
+        batch = {k: np.zeros((len(members), n, *shape), dtype) for k, (shape, dtype) in fields.items()}
         valid = np.zeros((len(members), n), bool)
         for i, m in enumerate(members):
             take = max(0, min(n, sizes[i] - start))
@@ -105,6 +106,7 @@ def top_values(trainer: "Trainer", seed: int = 0) -> list[MemberValues]:
         kinds = {}
         for j, name in enumerate(KINDS):
             rows, done, sum_q, sum_y = sums[i, j]
-            kinds[name] = KindValues(int(rows), float(rows / sizes[i]), _mean(done, rows), _mean(sum_q, rows), _mean(sum_y, rows))
+            kinds[name] = KindValues(int(rows), float(rows / sizes[i]), _mean(done, rows), _mean(sum_q, rows),
+                                     _mean(sum_y, rows))
         out.append(MemberValues(i, m.cfg.seed, m.total_step, kinds))
     return out

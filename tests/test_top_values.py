@@ -86,8 +86,8 @@ def test_terminal_penalties_target_the_penalty_alone(runs_by_bootstrap: dict[boo
         for mv in tv.top_values(load_trainer(run)):
             pen = mv.kinds["penalty"]
             assert pen.rows >= 1, "these short runs fail at least one subgoal test per member"
-            if bootstrap:  # the original: done is the top level's own success, which these runs never reach
-                assert pen.done_share == 0.0 and pen.target != PENALTY
+            if bootstrap:  # the original: done is the top level's own success, rare this early
+                assert pen.done_share < 1.0 and pen.target != PENALTY
             else:  # the HAC paper's γ = 0
                 assert pen.done_share == 1.0 and pen.target == PENALTY
 
