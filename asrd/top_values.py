@@ -22,6 +22,8 @@ probability zero.
 
 from __future__ import annotations
 
+import csv
+import io
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -110,3 +112,17 @@ def top_values(trainer: "Trainer", seed: int = 0) -> list[MemberValues]:
                                      _mean(sum_y, rows))
         out.append(MemberValues(i, m.cfg.seed, m.total_step, kinds))
     return out
+
+
+CSV_COLUMNS = ("member", "seed", "env_steps", "kind", "rows", "share", "done_share", "q", "target")
+
+
+def csv_text(values: list[MemberValues]) -> str:
+    """One row per member and kind, in ``CSV_COLUMNS`` (floats at full precision)."""
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(CSV_COLUMNS)
+    for mv in values:
+        for kind, v in mv.kinds.items():
+            writer.writerow([mv.member, mv.seed, mv.env_steps, kind, v.rows, v.share, v.done_share, v.q, v.target])
+    return buf.getvalue()

@@ -224,7 +224,7 @@ def top_values(
     each kind's share, done share, mean Q and mean TD target."""
     from asrd import runs
     from asrd.process import configure_training_process
-    from asrd.top_values import KINDS, top_values as values_of
+    from asrd.top_values import KINDS, csv_text, top_values as values_of
 
     if not runs.is_run_folder(run_dir):
         fail(f"run_dir: {run_dir} is not a run folder (no config.yaml)")
@@ -243,7 +243,6 @@ def top_values(
                         f"penalty {trainer.cfg.child_failure_penalty:g}")
     for col in ("member", "seed", "env steps", "kind", "rows", "share", "done", "mean Q", "mean y", "y step − y penalty"):
         table.add_column(col)
-    lines = ["member,seed,env_steps,kind,rows,share,done_share,q,target"]
     for mv in values:
         for kind in KINDS:
             v = mv.kinds[kind]
@@ -251,11 +250,9 @@ def top_values(
             table.add_row(*((str(mv.member), str(mv.seed), f"{mv.env_steps:,}") if first else ("", "", "")), kind,
                           f"{v.rows:,}", f"{v.share:.1%}", f"{v.done_share:.2f}", f"{v.q:.2f}", f"{v.target:.2f}",
                           f"{mv.target_gap:.2f}" if first else "", end_section=kind == KINDS[-1])
-            lines.append(f"{mv.member},{mv.seed},{mv.env_steps},{kind},{v.rows},{v.share!r},{v.done_share!r},"
-                         f"{v.q!r},{v.target!r}")
     console.print(table)
     if csv_out is not None:
-        runs.atomic_write_text(csv_out, "\n".join(lines) + "\n")
+        runs.atomic_write_text(csv_out, csv_text(values))
         console.print(f"wrote {csv_out}")
 
 
