@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from asrd.experiments.results import aggregate
     from asrd.experiments.sweeps import committed, grid
     from asrd.experiments.sweeps.coverage_cost import CoverageCost
-    from asrd.experiments.sweeps.dry_run import DryRun
+    from asrd.experiments.sweeps.dry_run import DryRun, ToFinish
 
 console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
 out_console = Console(width=None if sys.stdout.isatty() else 160)
@@ -58,16 +58,35 @@ def print_dry_run(plan: grid.Plan, sweep_dir: Path, dry: DryRun) -> None:
     if dry.unfinished:
         out_console.print(_table(
             "unfinished processes: training so far (from their metrics.csv, written at each checkpoint)",
-            ("process", "members", "env steps per member", "of the budget", "wall time", "left at its pace so far"),
+            ("process", "members", "env steps per member", "of the budget", "wall time",
+             "left at its pace so far (or est.)"),
             dry.unfinished))
+    out_console.print(to_finish_text(dry.to_finish))
     if dry.runs is not None:
         out_console.print(_table("runs", ("run id", "env", "algo", "seed") + MEMBER_AXES + ("steps",), dry.runs))
     out_console.print(_table("cost per budget", ("budget", "runs", "processes", "agent-env-steps", "what it changes"),
                              dry.budgets))
 
 
+def to_finish_text(left: ToFinish) -> str:
+    """One line: what the plan's unfinished and new processes still need here, and where the figures come from."""
+    if not left.processes:
+        return "to finish: nothing left to train here"
+    head = f"to finish: {left.processes} processes ({left.estimated} of them not trained yet, so estimated)"
+    if left.core_seconds is None or left.seconds_on_jobs is None:
+        return f"{head}; time unknown: an env and algorithm with no measured speed"
+    scaled = "" if left.calibration is None else f" × {left.calibration:.2f}"
+    return (f"{head}: about {_hours(left.core_seconds / 3600)} of one core in all, "
+            f"{_hours(left.seconds_on_jobs / 3600)} with -j {left.jobs}; a process that has trained at its pace "
+            "so far (wall time), the others from the "
+            "CPU time of finished runs of their env and algorithm (committed or in this folder), else from "
+            f"results/benchmarks/throughput.md{scaled}")
+
+
 def _hours(h: float | None) -> str:
-    return "unknown" if h is None else f"{h:.1f} h" if h >= 0.1 else f"{h * 60:.0f} min"
+    from asrd.experiments.sweeps.progress import hours_text
+
+    return "unknown" if h is None else hours_text(h * 3600)
 
 
 def print_coverage(cov: committed.Coverage, jobs: int, costs: CoverageCost) -> None:
@@ -168,7 +187,7 @@ def sweep(
     sweep_dir = out or Path("sweeps") / spec.artefact
     _check_sweep_folder(sweep_dir, "--out")
     if dry_run:
-        print_dry_run(plan, sweep_dir, dry_run_of(plan, sweep_dir, list_runs))
+        print_dry_run(plan, sweep_dir, dry_run_of(plan, sweep_dir, list_runs, jobs))
         return
     params = parse_params(slurm_param)
     result = sweeps.run_sweep(plan, sweep_dir, jobs=jobs, backend=backend, retry_failed=retry_failed,

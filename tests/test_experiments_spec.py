@@ -218,7 +218,7 @@ def test_dry_run_shows_how_far_each_unfinished_process_has_trained(tmp_path: Pat
     from asrd import runs
     from asrd.experiments.sweeps import store
     from asrd.trainer import open_run
-    from asrd.experiments.sweeps.progress import steps_text as _fmt_steps
+    from asrd.experiments.sweeps.progress import hours_text, steps_text as _fmt_steps
 
     spec_path = tmp_path / "progress.yaml"
     spec_path.write_text(PROGRESS_SPEC)
@@ -242,9 +242,67 @@ def test_dry_run_shows_how_far_each_unfinished_process_has_trained(tmp_path: Pat
     assert rows[started.process_id][:3] == ["2", f"{_fmt_steps(trained[0])}–{_fmt_steps(trained[1])}", share]
     assert rows[started.process_id][3].endswith(" h")
     wall = max(r["wall_time_s"] for r in runs.read_metrics(started.path))
-    assert rows[started.process_id][4] == f"{(3000 - trained[0]) * wall / trained[0] / 3600:.1f} h"
-    assert rows[waiting.process_id] == ["2", "not started", "0 %", "—", "—"]
+    assert rows[started.process_id][4] == hours_text((3000 - trained[0]) * wall / trained[0])
+    assert rows[waiting.process_id][:4] == ["2", "not started", "0 %", "—"]
+    assert rows[waiting.process_id][4].endswith(" (est.)")  # from the committed Drawbridge HAC runs' speed
     assert "2 runs in 2 unfinished processes" not in result.output and "4 runs in 2 unfinished processes" in result.output
+    assert "to finish: 2 processes (1 of them not trained yet, so estimated): about " in " ".join(result.output.split())
+
+
+def test_progress_row_gives_the_pace_of_the_slowest_member_else_the_estimate() -> None:
+    from asrd.experiments.sweeps.progress import Progress, progress_row
+
+    half = Progress((1000, 4000), 1800.0)  # the slowest member trained 1000 steps in half an hour
+    assert half.seconds_left(5000) == 4 * 1800.0
+    assert progress_row(half, 5000, estimate_s=60.0) == ("1k–4k", "20 %", "0.5 h", "2.0 h")  # the pace wins
+    assert Progress((5000, 5000), 10.0).seconds_left(5000) == 0.0
+    assert Progress((0, 100), 10.0).seconds_left(5000) is None  # a member with no evaluation yet: no pace
+    waiting = Progress((), 0.0, "not started")
+    assert progress_row(waiting, 5000) == ("not started", "0 %", "—", "—")
+    assert progress_row(waiting, 5000, estimate_s=300.0) == ("not started", "0 %", "—", "5 min (est.)")
+    assert progress_row(waiting, 5000, estimate_s=9000.0)[3] == "2.5 h (est.)"
+    assert progress_row(Progress((), 0.0, "unreadable: bad row"), 5000, 60.0) == ("unreadable: bad row", "", "", "")
+
+
+def _benchmark_table(folder: Path, rows: str) -> Path:
+    """A results folder whose only content is a throughput table with these rows (env, algo, K, aggregate steps/s)."""
+    table = folder / "benchmarks" / "throughput.md"
+    table.parent.mkdir(parents=True)
+    table.write_text("| env | algo | K | aggregate steps/s |\n|---|---|---|---|\n" + rows)
+    return folder
+
+
+def test_dry_run_adds_the_time_to_finish_from_pace_and_measured_speed(tmp_path: Path) -> None:
+    from asrd.experiments.sweeps import store
+    from asrd.experiments.sweeps.dry_run import dry_run
+    from asrd.experiments.sweeps.progress import hours_text, read_progress
+    from asrd.trainer import open_run
+
+    spec_path = tmp_path / "progress.yaml"
+    spec_path.write_text(PROGRESS_SPEC.replace("seeds: [0, 1]", "seeds: [0, 1, 2]"))
+    spec = load_spec(spec_path)
+    plan = grid.expand(spec, spec.budget("tiny"))  # 6 runs: 3 processes of 2 members
+    out = tmp_path / "sweep"
+    started, waiting = (store.write_manifest(out, p, "tiny") for p in plan.processes[:2])  # the third is new
+    trainer = open_run(plan.processes[0].resolve(), started.path)
+    trainer.run(stop_after_rounds=2)
+    trainer.save_checkpoint()
+    pace = read_progress(started.path, 2).seconds_left(3000)
+    assert pace is not None and pace > 0
+    # 2 members x 3000 steps at 50 agent-env-steps/s (the K = 1 row is farther on a log scale): 120 s each
+    results = _benchmark_table(tmp_path / "results", "| drawbridge | hac | 1 | 1000 |\n| drawbridge | hac | 3 | 50 |\n")
+    dry = dry_run(plan, out, jobs=2, results_dir=results)
+    rows = {row[0]: row[1:] for row in dry.unfinished}
+    assert rows[waiting.process_id] == ("2", "not started", "0 %", "—", "2 min (est.)")
+    assert rows[started.process_id][4] == hours_text(pace)
+    left = dry.to_finish
+    assert (left.processes, left.estimated, left.jobs, left.calibration) == (3, 2, 2, None)
+    assert left.core_seconds == pytest.approx(pace + 240)
+    # longest first, each on the first free core of two
+    assert left.seconds_on_jobs == pytest.approx(max(pace, 240) if pace >= 120 else 120 + pace)
+    unmeasured = dry_run(plan, out, results_dir=_benchmark_table(tmp_path / "other", "| pendulum | hac | 2 | 40 |\n"))
+    assert unmeasured.to_finish.core_seconds is None and unmeasured.to_finish.seconds_on_jobs is None
+    assert {row[0]: row[5] for row in unmeasured.unfinished}[waiting.process_id] == "—"
 
 
 def test_dry_run_lists_each_run_with_its_member_axes(tmp_path: Path) -> None:

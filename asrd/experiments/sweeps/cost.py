@@ -147,11 +147,16 @@ def combined(benchmark: Speeds, runs: Speeds) -> Speeds:
 
 def process_seconds(process: grid.Process, speeds: Speeds) -> float | None:
     """Estimated wall time of one trainer process, or None where its env and algorithm were not measured."""
-    measured = speeds.get((process.env, process.algo))
-    if not measured:
+    return seconds_for(process.env, process.algo, len(process.runs), process.steps, speeds)
+
+
+def seconds_for(env: str, algo: str, members: int, steps: int, speeds: Speeds) -> float | None:
+    """Estimated wall time of a process of ``members`` members training ``steps`` env steps each:
+    K·S / speed(K); None where the env and algorithm were not measured."""
+    measured = speeds.get((env, algo))
+    if not measured or members <= 0:
         return None
-    k = len(process.runs)
-    return k * process.steps / measured[nearest_k(measured, k)]
+    return members * steps / measured[nearest_k(measured, members)]
 
 
 def schedule_seconds(durations: Sequence[float], jobs: int) -> float:
