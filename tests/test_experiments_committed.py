@@ -102,6 +102,37 @@ def test_measured_speeds_and_estimates() -> None:
     assert cost.schedule_seconds([5, 4, 3, 3, 3], 1) == 18
 
 
+def test_the_compute_section_estimates_the_cpu_hours_each_item_has_left(results_dir: Path) -> None:
+    from types import SimpleNamespace
+
+    from asrd.experiments.report.claims import Item
+
+    plan = smoke_plan()
+    items = SimpleNamespace(items=(Item("smoke", "table1", "smoke"),))
+
+    def row(sources: list[Path], results: Path) -> str:
+        lines = report.compute_section(items, lambda artefact, budget: plan, sources, results)
+        return next(line for line in lines if line.startswith("| smoke (`table1 --budget smoke`) |"))
+
+    # the smoke runs (500 steps) are shorter than the presets, so no committed speed: the benchmark's,
+    # 1 agent-env-step per second for every env and algorithm at every K, unscaled
+    table = results_dir / "benchmarks" / "throughput.md"
+    table.parent.mkdir(parents=True)
+    table.write_text("| env | algo | K | aggregate steps/s |\n|---|---|---|---|\n" + "".join(
+        f"| {env} | {algo} | 1 | 1 |\n" for env in ("drawbridge", "pendulum", "platforms", "ur5reacher")
+        for algo in ("hac", "hits")))
+    sources = committed.committed_sweeps(results_dir)  # the smoke sweep: all 64 runs done
+    assert row(sources, results_dir).startswith("| smoke (`table1 --budget smoke`) | 64/64 |")
+    assert row(sources, results_dir).endswith("| — |")  # nothing left
+    victim = store.scan(sources[0])[plan.runs[0].run_id].proc
+    lost = len(victim.run_ids)  # the runs of one process, which a lost folder takes with it
+    shutil.rmtree(victim.path)
+    assert row(sources, results_dir).startswith(f"| smoke (`table1 --budget smoke`) | {64 - lost}/64 |")
+    assert row(sources, results_dir).endswith(f"| {lost * 500 / 3600:.1f} |")
+    assert row([], results_dir).endswith(f"| {64 * 500 / 3600:.1f} |")
+    assert row([], results_dir / "none").endswith("| unknown |")  # no speed for any env and algorithm
+
+
 def test_speeds_of_committed_runs_pool_steps_and_cpu_time_and_replace_the_benchmark(tmp_path: Path) -> None:
     plan = smoke_plan()
     from asrd.experiments.sweeps.budgets import replace

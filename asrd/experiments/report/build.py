@@ -25,6 +25,7 @@ from asrd.experiments.sweeps import committed, cost, grid, store
 from asrd.experiments.studies import tune as tune_mod
 from asrd.experiments.results.aggregate import CellResult, MemberRef
 from asrd.experiments.sweeps.budgets import AXES
+from asrd.experiments.sweeps.coverage_cost import coverage_cost
 from asrd.experiments.sweeps.spec import Spec
 from asrd.experiments.results.tables import show
 
@@ -671,22 +672,32 @@ def beyond_compute(results_dir: Path) -> list[str]:
         rows.append(f"| beyond the paper: `{_relative(folder)}` | {members} members in {processes} "
                     f"process{'es' if processes != 1 else ''} | {sum(c.agent_env_steps for c in costs):,} | "
                     f"{sum(c.cpu_seconds for c in costs) / 3600:.1f} | "
-                    f"{max((c.peak_rss_mb for c in costs), default=0.0) / 1024:.1f} |")
+                    f"{max((c.peak_rss_mb for c in costs), default=0.0) / 1024:.1f} | — |")
     return rows
 
 
 def compute_section(cl: claims_mod.Claims, plan_of, sources: Sequence[Path], results_dir: Path) -> list[str]:
+    benchmark = cost.measured_speeds(Path(results_dir) / "benchmarks" / "throughput.md")
+    measured = cost.run_speeds(sources)
+    factor = cost.calibration(benchmark, measured)
+    scaled = "" if factor is None else f" × {factor:.2f} (the median ratio of whole-run to benchmark speed)"
     lines = ["## Compute per campaign item", "",
              "CPU hours of the finished runs (each process's CPU time shared among its members; one torch thread "
-             "per process), from the run folders' `summary.json`.", "",
-             "| item | runs finished / planned | agent-env-steps finished | CPU hours | peak RSS per process (GB) |",
-             "|---|---|---|---|---|"]
+             "per process), from the run folders' `summary.json`. *CPU hours left* is an estimate, not a "
+             "measurement: the runs no committed folder holds yet, at the whole-run speed of their env and "
+             f"algorithm below, else at `results/benchmarks/throughput.md`'s{scaled} (what `asrd reproduce` "
+             "prints before it trains; items that share runs count them in each).", "",
+             "| item | runs finished / planned | agent-env-steps finished | CPU hours | peak RSS per process (GB) "
+             "| CPU hours left (est.) |",
+             "|---|---|---|---|---|---|"]
     for item in cl.items:
         plan = plan_of(item.artefact, item.budget)
         n_done, hours, rss, _ = compute_of(plan, sources)
         cov = committed.coverage(plan, sources)
+        left = coverage_cost(cov, 1, benchmark, measured).hours_here if cov.missing else 0.0
+        left_text = "—" if not cov.missing else "unknown" if left is None else f"{left:.1f}"
         lines.append(f"| {item.label} (`{item.artefact} --budget {item.budget}`) | {n_done}/{len(plan.runs)} | "
-                     f"{cov.done_agent_env_steps:,} | {hours:.1f} | {rss:.1f} |")
+                     f"{cov.done_agent_env_steps:,} | {hours:.1f} | {rss:.1f} | {left_text} |")
     lines += beyond_compute(results_dir)
     lines += ["", "Training speed of whole runs at the paper's budget, per env, algorithm and members per process K "
               "(every finished process of the committed sweeps; evaluations, checkpoints and full buffers "
