@@ -91,6 +91,15 @@ items:
   - {label: "Table 2, HiTS windows 50 / 500", artefact: table2, budget: hits}
   - {label: "Table 2, HAC windows 50 / 500 on Pendulum and UR5Reacher", artefact: table2, budget: hac-pendulum-ur5reacher}
   - {label: "Table 1, UR5Reacher, multiplier 1, every SRD variant", artefact: table1, budget: ur5reacher-m1-all}
+  # added 2026-12-24 (bookkeeping only, no claim or criterion changed): the rest of both campaigns
+  # (paper/campaign.sh's multiplier columns, paper/platforms.sh's items 3 and 4), for their CPU hours left
+  - {label: "Table 1, Drawbridge HiTS, multipliers 0.25, 0.5, 2, 4", artefact: table1, budget: multipliers-drawbridge-hits}
+  - {label: "Table 1, Pendulum HiTS, multipliers 0.25, 0.5, 2, 4", artefact: table1, budget: multipliers-pendulum-hits}
+  - {label: "Table 1, Pendulum HAC, multipliers 0.25, 0.5, 2, 4", artefact: table1, budget: multipliers-pendulum-hac}
+  - {label: "Table 1, UR5Reacher HiTS, multipliers 0.25, 0.5, 2, 4", artefact: table1, budget: multipliers-ur5reacher-hits}
+  - {label: "Table 1, UR5Reacher HAC, multipliers 0.25, 0.5, 2, 4", artefact: table1, budget: multipliers-ur5reacher-hac}
+  - {label: "Platforms, Figure 5 with the paper's five seeds (seeds 0-2 are the Platforms item's runs above)", artefact: figure5, budget: paper-5seeds}
+  - {label: "Platforms, Table 1's cells at multiplier 1, every SRD variant (fixed SRD and q = 0.5 are the line above's runs)", artefact: table1, budget: platforms-m1-all}
 # The cell tables of each hypothesis in REPORT.md (ours beside the paper's numbers).
 tables:
   - {hypothesis: H0, artefact: figure4, budget: paper}
