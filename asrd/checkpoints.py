@@ -19,7 +19,7 @@ from typing import Any, Callable
 import torch
 
 from asrd import runs
-from asrd.config import ConfigError, RunConfig, config_differences, from_dict
+from asrd.config import ConfigError, RunConfig, config_differences, from_dict, same_training, with_checkpoints
 
 
 class CheckpointError(RuntimeError):
@@ -83,13 +83,15 @@ def newest_readable(run_dir: Path,
 
 
 def check_trained_under(state: dict[str, Any], cfg: RunConfig, config_path: Path, checkpoint: Path) -> None:
-    """``ConfigError`` where the checkpoint ``state`` records a configuration other than ``cfg``.
-    Checkpoints written before they recorded their configuration are trusted."""
+    """``ConfigError`` where the checkpoint ``state`` records a configuration other than ``cfg``, but
+    for how often it checkpoints (``asrd.config.same_training``). Checkpoints written before they
+    recorded their configuration are trusted."""
     if "config" not in state:
         return
     trained = from_dict(state["config"])
-    if trained != cfg:
-        keys = ", ".join(config_differences(trained, cfg))
+    if not same_training(trained, cfg):
+        same_cadence = with_checkpoints(trained, cfg.checkpoint_every, cfg.checkpoint_minutes)
+        keys = ", ".join(config_differences(same_cadence, cfg))
         raise ConfigError(f"{config_path}: differs from what {checkpoint.name} was trained under ({keys}); "
                           "restore it, or train the new configuration into a new --out")
 

@@ -453,6 +453,23 @@ def from_dict(data: dict[str, Any]) -> RunConfig:
     return cfg
 
 
+# How often a run writes its checkpoints (checkpoint_every, checkpoint_minutes) is never what it
+# computes: a resumed run ends bit-identical to an uninterrupted one wherever its checkpoints fell. So
+# a start may change it (``with_checkpoints``), and comparisons of configurations leave it out.
+def with_checkpoints(cfg: RunConfig, every: int | None = None, minutes: float | None = None) -> RunConfig:
+    """``cfg`` checkpointing every ``every`` rounds and after ``minutes`` of wall time (None: as it does)."""
+    _check(every is None or (is_int(every) and every > 0), "checkpoint_every", "a positive integer", every)
+    _check(minutes is None or (is_num(minutes) and minutes >= 0), "checkpoint_minutes",
+           "a non-negative number (0: by rounds only)", minutes)
+    return dataclasses.replace(cfg, checkpoint_every=cfg.checkpoint_every if every is None else int(every),
+                               checkpoint_minutes=cfg.checkpoint_minutes if minutes is None else float(minutes))
+
+
+def same_training(trained: RunConfig, cfg: RunConfig) -> bool:
+    """Whether ``cfg`` trains the run ``trained`` describes: equal but for how often they checkpoint."""
+    return with_checkpoints(trained, cfg.checkpoint_every, cfg.checkpoint_minutes) == cfg
+
+
 def config_differences(before: RunConfig, after: RunConfig) -> list[str]:
     """``key: before -> after`` for every dotted key whose value differs between two configurations."""
     flat_before, flat_after = _flatten(before.to_dict()), _flatten(after.to_dict())

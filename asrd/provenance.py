@@ -57,11 +57,17 @@ def versions() -> dict[str, str]:
     return out
 
 
-def start_record(round_index: int, trained_with: dict[str, str], runtime: Runtime) -> dict[str, Any]:
+def start_record(round_index: int, trained_with: dict[str, str], runtime: Runtime,
+                 checkpoints: tuple[int, float] | None = None) -> dict[str, Any]:
     """One ``starts.jsonl`` line: the round a start trains from, when, the ``versions`` it trains
-    with and its runtime (device, the device's name, replay and acting placement, env workers)."""
-    return {"round": round_index, "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-            "versions": trained_with, "runtime": devices.record(runtime)}
+    with, its runtime (device, the device's name, replay and acting placement, env workers) and, where
+    given, how often it checkpoints (every so many rounds, after so many minutes), which a start may
+    change (``asrd.config.with_checkpoints``)."""
+    record = {"round": round_index, "time": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+              "versions": trained_with, "runtime": devices.record(runtime)}
+    if checkpoints is not None:
+        record["checkpoints"] = {"every_rounds": checkpoints[0], "minutes": checkpoints[1]}
+    return record
 
 
 def peak_rss_mb() -> float:

@@ -50,7 +50,7 @@ import numpy as np
 import yaml
 
 from asrd import yamlio
-from asrd.config import ConfigError, RunConfig, from_dict
+from asrd.config import ConfigError, RunConfig, from_dict, same_training
 from envs import UnknownEnvError
 
 # learner.csv: per evaluation, member and level, the means over the gradient steps since the previous row
@@ -228,8 +228,9 @@ def read_config(run_dir: Path) -> dict[str, Any]:
 
 def check_same_config(run_dir: Path, cfg: RunConfig, advice: str = "use a new --out") -> None:
     """``ConfigError`` where the run folder ``run_dir`` holds a run of another configuration than ``cfg``
-    (its ``config.yaml``; the ``versions`` recorded there are not compared); ``advice`` ends the message."""
-    if from_dict(read_config(run_dir)) != cfg:
+    (its ``config.yaml``; the ``versions`` recorded there and how often it checkpoints are not
+    compared: ``asrd.config.same_training``); ``advice`` ends the message."""
+    if not same_training(from_dict(read_config(run_dir)), cfg):
         raise ConfigError(f"--out: {run_dir} holds a run with another configuration; {advice}")
 
 
@@ -401,7 +402,8 @@ def read_subgoal_part(path: Path) -> dict[str, np.ndarray]:
 
 
 def read_subgoals(run_dir: Path) -> dict[str, np.ndarray]:
-    """All ended-subgoal records of a run, concatenated in training order.
+    """All ended-subgoal records of a run, in the order written: checkpoint by checkpoint, and within
+    one member by member, so each member's records are in its training order.
 
     Fields: ``member`` (int), ``env_step`` (the member's training env step at the subgoal's end),
     ``delta`` (|achieved − subgoal| per subgoal dimension), ``achieved`` (bool), ``epsilon``

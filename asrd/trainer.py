@@ -402,7 +402,8 @@ def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print,
              runtime: Runtime | None = None) -> Trainer:
     """The trainer of ``run_dir`` for ``cfg``, at its newest checkpoint if it has one.
 
-    A new folder gets ``config.yaml``; an existing one must hold the same configuration. Every
+    A new folder gets ``config.yaml``; an existing one must hold the same configuration, but for how
+    often it checkpoints: ``cfg``'s cadence is this start's (``asrd.config.with_checkpoints``). Every
     start, the first and each resume, is recorded in ``starts.jsonl`` with the round it starts
     from, the versions (commit, CPU, kernels, libraries) it trains with and its runtime (device,
     the device's name, replay and acting placement, env workers), since a resumed run may be
@@ -422,7 +423,8 @@ def open_run(cfg: RunConfig, run_dir: Path, warn: Callable[[str], None] = print,
     trainer = Trainer(cfg, run_dir, warn, runtime)
     try:
         trainer.load_latest_checkpoint(warn)
-        runs.record_start(run_dir, start_record(trainer.round, trained_with, trainer.runtime))
+        runs.record_start(run_dir, start_record(trainer.round, trained_with, trainer.runtime,
+                                                (cfg.checkpoint_every, cfg.checkpoint_minutes)))
     except BaseException:
         trainer.close()
         raise

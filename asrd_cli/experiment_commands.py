@@ -115,6 +115,16 @@ def print_coverage(cov: committed.Coverage, jobs: int, costs: CoverageCost) -> N
                          "benchmark speed where both are measured") + ")")
 
 
+def _checkpoint_cadence(every: int | None, minutes: float | None) -> tuple[int | None, float | None]:
+    """``--checkpoint-every`` and ``--checkpoint-minutes``, checked: a positive count of rounds, a
+    non-negative number of minutes (one line naming the option otherwise)."""
+    if every is not None and every < 1:
+        fail(f"--checkpoint-every: expected a positive number of rounds, got {every}")
+    if minutes is not None and not (minutes >= 0 and minutes != float("inf")):
+        fail(f"--checkpoint-minutes: expected a non-negative number of minutes (0: by rounds only), got {minutes}")
+    return every, minutes
+
+
 def _check_backend(backend: str) -> None:
     if backend not in ("local", "slurm"):
         fail(f"--backend: expected local or slurm, got '{backend}'")
@@ -159,6 +169,12 @@ def sweep(
         None, "--max-mem-per-process", help="e.g. 4G: fewer members per process where one would need more."),
     slurm_param: list[str] = typer.Option([], "--slurm-param",
                                           help="submitit parameter key=value, repeatable (e.g. slurm_partition=cpu)."),
+    checkpoint_every: Optional[int] = typer.Option(
+        None, "--checkpoint-every", help="Checkpoint every N rounds (resumed processes too); no part of a run's "
+        "id, and never changes a result.", show_default="the configuration's, 20"),
+    checkpoint_minutes: Optional[float] = typer.Option(
+        None, "--checkpoint-minutes", help="Also checkpoint after M minutes of wall time since the last "
+        "checkpoint (0: by rounds only); as --checkpoint-every.", show_default="the configuration's, 10"),
     device: Optional[str] = device_option(),
     env_workers: int = env_workers_option(),
     replay_on: Optional[str] = replay_option(),
@@ -186,12 +202,13 @@ def sweep(
     plan = grid.expand(spec, b)
     sweep_dir = out or Path("sweeps") / spec.artefact
     _check_sweep_folder(sweep_dir, "--out")
+    checkpoints = _checkpoint_cadence(checkpoint_every, checkpoint_minutes)
     if dry_run:
         print_dry_run(plan, sweep_dir, dry_run_of(plan, sweep_dir, list_runs, jobs))
         return
     params = parse_params(slurm_param)
     result = sweeps.run_sweep(plan, sweep_dir, jobs=jobs, backend=backend, retry_failed=retry_failed,
-                              console=console, slurm_parameters=params, runtime=runtime)
+                              console=console, slurm_parameters=params, runtime=runtime, checkpoints=checkpoints)
     if not result.ok:
         raise typer.Exit(1)
 

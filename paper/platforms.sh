@@ -4,9 +4,11 @@
 #   paper/platforms.sh SWEEP_DIR
 #
 # Figure 5's runs are Table 1's Platforms multiplier-1 cells (same run ids). Each 5 M-step process
-# needs about 12 hours of one core, so it is trained in pieces: every run checkpoints every 10
-# minutes of wall time (checkpoint_minutes) and at every 20th round, and running this script again
-# resumes each unfinished process from its newest checkpoint; finished runs are skipped. On a fresh
+# needs about 12 hours of one core, so it is trained in pieces: every run checkpoints after 10
+# minutes of wall time (--checkpoint-minutes) and not by rounds (--checkpoint-every 1000000: a
+# checkpoint of 6 members holds 4-5 GB and takes 15-20 s to write, and every 20th round took about
+# 16 % of the core), and running this script again resumes each unfinished process from its newest
+# checkpoint; finished runs are skipped. How often a run checkpoints is no part of its id. On a fresh
 # machine it first copies the committed finished process folders (no checkpoints needed).
 # `asrd sweep paper/figure5.yaml --budget hits-3seeds --dry-run --out SWEEP_DIR` shows how far each
 # unfinished process has trained and the wall time it still needs at its pace so far.
@@ -21,7 +23,7 @@ done
 
 item() {  # item SPEC BUDGET
     echo "$(date -Is) start $1 --budget $2"
-    "$asrd" sweep "paper/$1.yaml" --budget "$2" -j 1 --out "$sweep_dir"
+    "$asrd" sweep "paper/$1.yaml" --budget "$2" -j 1 --out "$sweep_dir" --checkpoint-every 1000000 --checkpoint-minutes 10
     local rc=$?
     echo "$(date -Is) end $1 --budget $2 (exit $rc)"
 }

@@ -144,6 +144,30 @@ def test_a_finished_run_whose_config_was_edited_is_refused(finished_run: Path, t
     assert_one_line_error(cli("train", "--resume", run), "summary.json", "steps: 600 -> 12000")
 
 
+def test_a_resume_may_change_only_how_often_it_checkpoints(tmp_path: Path) -> None:
+    """A config.yaml whose checkpoint cadence was edited resumes from its checkpoint (cadence is no part
+    of what a run computes); the next checkpoints follow the new cadence."""
+    run = _interrupted(tmp_path)
+    path = run / "config.yaml"
+    path.write_text(path.read_text().replace("checkpoint_every: 2", "checkpoint_every: 5", 1))
+    result = cli("train", "--resume", run, "--quiet")
+    assert result.exit_code == 0, result.output
+    [start] = runs.read_starts(run)  # the resume (``_interrupted`` trains without recording a start)
+    assert runs.is_done(run) and start["round"] == 2 and start["checkpoints"]["every_rounds"] == 5
+
+
+@pytest.mark.parametrize("option,value,needle", [("--checkpoint-every", "0", "a positive number of rounds, got 0"),
+                                                 ("--checkpoint-minutes", "-1", "a non-negative number of minutes"),
+                                                 ("--checkpoint-minutes", "nan", "got nan")])
+def test_a_bad_checkpoint_cadence_of_a_sweep_is_refused_before_anything_is_written(
+        tmp_path: Path, option: str, value: str, needle: str) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(SPEC)
+    result = cli("sweep", spec, "--budget", "tiny", option, value, "--out", tmp_path / "sweep")
+    assert_one_line_error(result, option, needle)
+    assert not (tmp_path / "sweep").exists()
+
+
 def test_a_resume_as_configured_still_continues_the_run(tmp_path: Path) -> None:
     run = _interrupted(tmp_path)
     result = cli("train", "--resume", run, "--quiet")

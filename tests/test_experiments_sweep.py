@@ -139,12 +139,16 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path: Path) -> Non
     assert resumed_log.count("start") == 2 and resumed_log.count(" end") == 1  # killed once, resumed once
 
 
-def test_failure_is_recorded_and_retried(tmp_path: Path) -> None:
+def _small_plan(tmp_path: Path) -> tuple[grid.Plan, Path]:
+    """SMALL_SPEC's tiny budget and a sweep folder for it (not made yet)."""
     spec_path = tmp_path / "small.yaml"
     spec_path.write_text(SMALL_SPEC)
     spec = load_spec(spec_path)
-    plan = grid.expand(spec, spec.budget("tiny"))
-    out = tmp_path / "sweep"
+    return grid.expand(spec, spec.budget("tiny")), tmp_path / "sweep"
+
+
+def test_failure_is_recorded_and_retried(tmp_path: Path) -> None:
+    plan, out = _small_plan(tmp_path)
     # a real trainer failure: the folder already holds a run with another configuration
     victim = store.write_manifest(out, plan.processes[0], "tiny")
     other = grid.Process(victim.manifest["env"], victim.manifest["algo"], {**plan.processes[0].overrides, "steps": 7},
@@ -166,6 +170,27 @@ def test_failure_is_recorded_and_retried(tmp_path: Path) -> None:
     res = sweep.run_sweep(plan, out, jobs=1, console=console, retry_failed=True)
     assert res.ok and runs.is_done(victim.path) and not (victim.path / store.FAILED).exists()
     assert sorted(_manifest_runs(out)) == sorted(r.run_id for r in plan.runs)
+
+
+def test_a_sweeps_checkpoint_cadence_reaches_every_process_and_leaves_the_run_ids(tmp_path: Path) -> None:
+    """``run_sweep(checkpoints=...)`` (``asrd sweep --checkpoint-every/--checkpoint-minutes``) sets how
+    often every process checkpoints, one resumed from a checkpoint written at the configuration's
+    cadence as well as the new ones, and the runs keep their ids."""
+    from asrd.trainer import open_run
+
+    plan, out = _small_plan(tmp_path)
+    earlier = store.write_manifest(out, plan.processes[0], "tiny")
+    trainer = open_run(plan.processes[0].resolve(), earlier.path)  # an earlier sweep's piece of training
+    trainer.run(stop_after_rounds=1)
+    trainer.save_checkpoint()
+    console = Console(file=open(tmp_path / "log.txt", "w"), width=200)
+    res = sweep.run_sweep(plan, out, jobs=1, console=console, checkpoints=(1, 0.0))
+    assert res.ok and sorted(_manifest_runs(out)) == sorted(r.run_id for r in plan.runs)
+    procs = sorted((out / "procs").iterdir())
+    assert len(procs) == len(plan.processes) > 1
+    for proc in procs:
+        assert runs.read_starts(proc)[-1]["checkpoints"] == {"every_rounds": 1, "minutes": 0.0}, proc.name
+    assert [s["checkpoints"]["every_rounds"] for s in runs.read_starts(earlier.path)] == [20, 1]
 
 
 @pytest.mark.slow

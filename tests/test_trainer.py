@@ -192,6 +192,36 @@ def test_checkpoint_from_before_learner_records_resumes_bit_identical(tmp_path: 
             assert mine and runs.same_rows([later[(member, level, r["env_steps"])] for r in mine], mine)
 
 
+def test_a_resume_may_checkpoint_at_another_cadence_and_ends_bit_identical(tmp_path: Path) -> None:
+    """How often a run checkpoints is each start's to choose (``with_checkpoints``): a run stopped at
+    its round-3 checkpoint and resumed checkpointing every 2 rounds and by rounds only ends as the
+    uninterrupted run, subgoal records included; each start records its cadence, and config.yaml
+    keeps the one the run was created with."""
+    from asrd.config import with_checkpoints
+
+    cfg = resolve("drawbridge", "hac", {**SMALL, "steps": 5000, "checkpoint_every": 3}, [{"seed": 1}, {"seed": 2}])
+    train(cfg, tmp_path / "straight")
+    first = open_run(cfg, tmp_path / "resumed")
+    first.run(stop_after_rounds=4)
+    assert [c.round_index for c in runs.list_checkpoints(tmp_path / "resumed")] == [3]
+    resumed = train(with_checkpoints(cfg, every=2, minutes=0), tmp_path / "resumed")
+    assert resumed is not None and resumed.cfg.checkpoint_every == 2
+
+    def by_member(run_dir: Path) -> dict[str, np.ndarray]:
+        """The final state, its subgoal records member by member: a checkpoint writes the records since
+        the last one member by member, so the files' row order follows where the checkpoints fell."""
+        state = _final_state(run_dir)
+        order = np.argsort(runs.read_subgoals(run_dir)["member"], kind="stable")
+        return {**state, "subgoal_delta": state["subgoal_delta"][order], "subgoal_step": state["subgoal_step"][order]}
+
+    assert_same(by_member(tmp_path / "straight"), by_member(tmp_path / "resumed"))
+    final, previous = runs.list_checkpoints(tmp_path / "resumed")[:2]
+    assert previous.round_index % 2 == 0 and previous.round_index % 3 != 0 and final.round_index > previous.round_index
+    assert [s["checkpoints"] for s in runs.read_starts(tmp_path / "resumed")] == [
+        {"every_rounds": 3, "minutes": 10.0}, {"every_rounds": 2, "minutes": 0.0}]
+    assert runs.read_config(tmp_path / "resumed")["checkpoint_every"] == 3
+
+
 def test_corrupt_latest_checkpoint_falls_back_to_previous(tmp_path: Path) -> None:
     cfg = resolve("drawbridge", "hac", {**SMALL, "steps": 4000}, [{"seed": 1}])
     trainer = Trainer(cfg, tmp_path)

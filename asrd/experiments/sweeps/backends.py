@@ -1,8 +1,10 @@
 """Where trainer processes run: a local process pool here, Slurm job arrays in ``slurm``.
 
-Both call ``run_process(proc_dir, runtime)``, which trains the members listed in ``proc_dir/process.json``
-with ``asrd.trainer.train`` on the sweep's runtime (``asrd.device.Runtime``; None: each process
-folder's recorded one, else the CPU) under an exclusive ``flock`` on ``proc_dir/.lock`` (so a sweep that was
+Both call ``run_process(proc_dir, runtime, checkpoints)``, which trains the members listed in
+``proc_dir/process.json`` with ``asrd.trainer.train`` on the sweep's runtime (``asrd.device.Runtime``; None:
+each process folder's recorded one, else the CPU), checkpointing as ``checkpoints`` says (every so many
+rounds, after so many minutes; None: as the configuration does, ``asrd.config.with_checkpoints``; neither
+is part of a run's id), under an exclusive ``flock`` on ``proc_dir/.lock`` (so a sweep that was
 killed and restarted never has two trainers writing one folder), with its output in
 ``train.log``, and records an exception in ``FAILED`` instead of raising.
 """
@@ -56,8 +58,12 @@ def process_config(manifest: dict[str, Any]) -> asrd_config.RunConfig:
                                [r["member"] for r in manifest["runs"]])
 
 
-def run_process(proc_dir: str, runtime: Runtime | None = None) -> Outcome:
-    """Train one process folder to completion (or resume it) on ``runtime``; never raises."""
+Checkpoints = tuple[int | None, float | None]  # (every so many rounds, after so many minutes); None: the config's
+
+
+def run_process(proc_dir: str, runtime: Runtime | None = None, checkpoints: Checkpoints = (None, None)) -> Outcome:
+    """Train one process folder to completion (or resume it) on ``runtime``, checkpointing as
+    ``checkpoints`` says; never raises."""
     path = Path(proc_dir)
     t0 = time.time()
     try:
@@ -69,7 +75,7 @@ def run_process(proc_dir: str, runtime: Runtime | None = None) -> Outcome:
 
             configure_training_process()
             manifest = store.read_manifest(path)
-            cfg = process_config(manifest)
+            cfg = asrd_config.with_checkpoints(process_config(manifest), *checkpoints)
             with redirect_output(path / store.LOG):
                 print(f"[asrd sweep] {time.strftime('%H:%M:%S')} start {manifest['process_id']} pid={os.getpid()}", flush=True)
                 trainer.train(cfg, path, runtime=runtime)
@@ -106,10 +112,12 @@ def die_with_parent() -> None:
 
 @dataclass
 class LocalBackend:
-    """A pool of ``jobs`` worker processes, each one trainer at a time, one torch thread each, on ``runtime``."""
+    """A pool of ``jobs`` worker processes, each one trainer at a time, one torch thread each, on ``runtime``,
+    checkpointing as ``checkpoints`` says."""
 
     jobs: int = 1
     runtime: Runtime | None = None
+    checkpoints: Checkpoints = (None, None)
 
     def run(self, proc_dirs: list[str], on_start: Callable[[str], None], on_done: OnDone) -> None:
         if not proc_dirs:
@@ -122,7 +130,7 @@ class LocalBackend:
             while queue or pending:
                 while queue and len(pending) < max(1, self.jobs):
                     d = queue.pop(0)
-                    pending[pool.submit(run_process, d, self.runtime)] = d
+                    pending[pool.submit(run_process, d, self.runtime, self.checkpoints)] = d
                     on_start(d)
                 finished, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
                 for fut in finished:

@@ -26,7 +26,7 @@ from typing import Any, Callable
 from asrd import runs as asrd_runs
 from asrd.experiments.sweeps import memory, store
 from asrd.device import Runtime
-from asrd.experiments.sweeps.backends import OnDone, Outcome, process_config, run_process
+from asrd.experiments.sweeps.backends import Checkpoints, OnDone, Outcome, process_config, run_process
 
 JOB_FILE = "slurm_job"
 DEFAULTS: dict[str, Any] = {"timeout_min": 24 * 60, "cpus_per_task": 1, "name": "asrd-sweep"}
@@ -87,6 +87,7 @@ class SlurmBackend:
     poll_seconds: float = 2.0    # between looks at the process folders
     runtime: Runtime | None = None  # each job's (a GPU is asked for with --slurm-param, e.g. slurm_gres=gpu:1)
     queue_seconds: float = 30.0  # between looks at the queue
+    checkpoints: Checkpoints = (None, None)  # each job's checkpoint cadence (backends.run_process)
 
     def submit(self, proc_dirs: list[str]) -> dict[str, str]:
         """The job of each folder: its recorded job where Slurm still holds it, else a new one."""
@@ -107,7 +108,8 @@ class SlurmBackend:
             if request is not None:
                 params["mem_gb"] = request / 2**30
             executor.update_parameters(**{**params, **self.parameters})
-            for d, job in zip(dirs, executor.map_array(run_process, dirs, [self.runtime] * len(dirs))):
+            for d, job in zip(dirs, executor.map_array(run_process, dirs, [self.runtime] * len(dirs),
+                                                           [self.checkpoints] * len(dirs))):
                 asrd_runs.atomic_write_text(Path(d) / JOB_FILE, job.job_id)
                 jobs[d] = job.job_id
             ask = (f"{request // memory.MB}M each (expected peak up to {memory.format_size(peak)})"

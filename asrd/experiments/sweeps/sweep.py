@@ -31,7 +31,7 @@ from asrd import runs as asrd_runs
 from asrd.device import Runtime
 from asrd.experiments.sweeps import grid, store
 from asrd.runs import RunFolderError, shown
-from asrd.experiments.sweeps.backends import LocalBackend, Outcome
+from asrd.experiments.sweeps.backends import Checkpoints, LocalBackend, Outcome
 from asrd.experiments.sweeps.slurm import SlurmBackend
 
 
@@ -114,10 +114,12 @@ def last_budget(sweep_dir: Path) -> str | None:
 
 def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "local",
               retry_failed: bool = False, console: Console | None = None,
-              slurm_parameters: dict[str, Any] | None = None, runtime: Runtime | None = None) -> SweepResult:
+              slurm_parameters: dict[str, Any] | None = None, runtime: Runtime | None = None,
+              checkpoints: Checkpoints = (None, None)) -> SweepResult:
     """Bring every run of ``plan`` to DONE in ``sweep_dir``; failed trainings are recorded, not raised.
     Every process trains on ``runtime`` (``asrd.device.Runtime``; None: its folder's recorded one, else
-    the CPU); it is no part of a run's id.
+    the CPU) and checkpoints as ``checkpoints`` says (every so many rounds, after so many minutes of wall
+    time; None: as its configuration does); neither is part of a run's id.
 
     A sweep folder that does not read back raises ``RunFolderError`` before anything is written.
     Drivers on one folder plan (and with Slurm, submit) one at a time, under the folder's lock, so
@@ -129,8 +131,8 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
     if backend not in ("local", "slurm"):
         raise ValueError(f"backend: expected local or slurm, got {backend!r}")
     sweep_dir.mkdir(parents=True, exist_ok=True)
-    slurm = SlurmBackend(sweep_dir / "submitit", jobs, slurm_parameters or {}, say=console.print, runtime=runtime) \
-        if backend == "slurm" else None
+    slurm = SlurmBackend(sweep_dir / "submitit", jobs, slurm_parameters or {}, say=console.print, runtime=runtime,
+                         checkpoints=checkpoints) if backend == "slurm" else None
     with store.locked(sweep_dir / store.LOCK):
         info = read_sweep_info(sweep_dir)
         state = assess(plan, sweep_dir, retry_failed)
@@ -193,7 +195,7 @@ def run_sweep(plan: grid.Plan, sweep_dir: Path, jobs: int = 1, backend: str = "l
         if slurm:
             slurm.wait(submitted, on_start, on_done)
         else:
-            LocalBackend(jobs, runtime).run(dirs, on_start, on_done)
+            LocalBackend(jobs, runtime, checkpoints).run(dirs, on_start, on_done)
     final = assess(plan, sweep_dir)
     result = SweepResult(total_runs=total, done_runs=len(final.done), failed=failures, seconds=time.time() - t0)
     console.print(f"[bold]sweep finished[/]: {result.done_runs}/{total} runs done, "
