@@ -4,7 +4,8 @@
 #   paper/platforms.sh SWEEP_DIR
 #
 # Figure 5's runs are Table 1's Platforms multiplier-1 cells (same run ids). Each 5 M-step process
-# needs about 12 hours of one core, so it is trained in pieces: every run checkpoints after 10
+# needs a day of one core (HiTS, 6 members: 83 % in 20.9 h beside the other campaign; HAC at batch
+# 1024 more), so it is trained in pieces over several sessions: every run checkpoints after 10
 # minutes of wall time (--checkpoint-minutes) and not by rounds (--checkpoint-every 1000000: a
 # checkpoint of 6 members holds 4-5 GB and takes 15-20 s to write, and every 20th round took about
 # 16 % of the core), and running this script again resumes each unfinished process from its newest
