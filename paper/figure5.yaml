@@ -20,26 +20,31 @@ render:
   phases: 3
 budgets:
   # The Platforms runs at the paper's step counts; the same runs (same ids) are Table 1's
-  # platforms-m1 cells. HiTS is trained first, then HAC, each algorithm's 6 members in one process.
+  # platforms-m1 cells. HiTS is trained first, then HAC, two members per process: a 6-member
+  # process needs a day of one core here, longer than the campaign's machine has been kept for
+  # sure (it lost every checkpoint three times), while a 2-member process needs 8-13 h and trains
+  # almost as fast per member (Platforms HiTS, benchmarks/throughput.py beside the other campaign:
+  # 412-436 agent-env-steps/s at 2 members, 425-476 at 6; HAC 244 against 265). How runs are
+  # grouped into processes changes no run's results (run ids and records are the same).
   paper-3seeds:
     description: "paper steps; first 3 seeds"
     steps_scale: 1.0
     seeds: 3
-    members_per_process: 6
+    members_per_process: 2
   hits-3seeds:
     description: "paper steps; HiTS only, first 3 seeds"
     steps_scale: 1.0
     seeds: 3
     restrict: {algo: [hits]}
-    members_per_process: 6
+    members_per_process: 2
   hac-3seeds:
     description: "paper steps; HAC only, first 3 seeds"
     steps_scale: 1.0
     seeds: 3
     restrict: {algo: [hac]}
-    members_per_process: 6
+    members_per_process: 2
   # Issue 30, item 3: the paper's five seeds (seeds 0-2 are the 3-seed budgets' runs, same ids).
   paper-5seeds:
     description: "paper steps; both algorithms, 5 seeds"
     steps_scale: 1.0
-    members_per_process: 5
+    members_per_process: 2

@@ -3,12 +3,14 @@
 #
 #   paper/platforms.sh SWEEP_DIR
 #
-# Figure 5's runs are Table 1's Platforms multiplier-1 cells (same run ids). Each 5 M-step process
-# needs a day of one core (HiTS, 6 members: 83 % in 20.9 h beside the other campaign; HAC at batch
-# 1024 more), so it is trained in pieces over several sessions: every run checkpoints after 10
-# minutes of wall time (--checkpoint-minutes) and not by rounds (--checkpoint-every 1000000: a
-# checkpoint of 6 members holds 4-5 GB and takes 15-20 s to write, and every 20th round took about
-# 16 % of the core), and running this script again resumes each unfinished process from its newest
+# Figure 5's runs are Table 1's Platforms multiplier-1 cells (same run ids), two members per
+# process (paper/figure5.yaml says why): each 5 M-step process needs 8-13 hours of one core (HiTS,
+# measured: a 6-member process reached 83 % in 20.9 h beside the other campaign, and 2 members
+# train almost as fast per member; HAC at batch 1024 more), so it is trained in pieces over a few
+# sessions: every run checkpoints after 10 minutes of wall time (--checkpoint-minutes) and not by
+# rounds (--checkpoint-every 1000000: a checkpoint holds about 0.75 GB per member, and writing one
+# every 20th round took about 16 % of a 6-member process's core), and running this script again
+# resumes each unfinished process from its newest
 # checkpoint; finished runs are skipped. How often a run checkpoints is no part of its id. On a fresh
 # machine it first copies the committed finished process folders (no checkpoints needed).
 # `asrd sweep paper/figure5.yaml --budget hits-3seeds --dry-run --out SWEEP_DIR` shows how far each
@@ -29,7 +31,7 @@ item() {  # item SPEC BUDGET
     echo "$(date -Is) end $1 --budget $2 (exit $rc)"
 }
 
-item figure5 hits-3seeds        # 1. HiTS, fixed SRD vs ASRD q = 0.5, seeds 0-2 (6 runs, one process)
+item figure5 hits-3seeds        # 1. HiTS, fixed SRD vs ASRD q = 0.5, seeds 0-2 (6 runs, 3 processes)
 item figure5 hac-3seeds         # 2. HAC, the same (6 runs; batch 1024)
 item figure5 paper-5seeds       # 3. seeds 3-4 of both
 item table1 platforms-m1-all    # 4. Table 1's other Platforms cells at multiplier 1 (q = 0.1, 0.25)

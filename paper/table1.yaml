@@ -109,7 +109,7 @@ budgets:
     steps_scale: 1.0
     seeds: 3
     restrict: {env: [platforms], srd_multiplier: [1], quantile: [null, 0.5]}
-    members_per_process: 6
+    members_per_process: 2 # as paper/figure5.yaml's budgets of the same runs
   ur5reacher-m1:
     description: "paper steps; UR5Reacher HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.1 (Figure 4's tolerance x 1 runs), 5 seeds"
     steps_scale: 1.0
@@ -155,4 +155,4 @@ budgets:
     description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, every SRD variant, 5 seeds"
     steps_scale: 1.0
     restrict: {env: [platforms], srd_multiplier: [1]}
-    members_per_process: 5
+    members_per_process: 2 # as paper/figure5.yaml's budgets
