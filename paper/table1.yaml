@@ -103,7 +103,10 @@ budgets:
     description: "paper steps; Drawbridge HiTS, SRD multiplier 1 only, 5 seeds"
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [1]}
-    members_per_process: 5
+    # 2, not 5: a 5-member Drawbridge HiTS process needs about 3.6 h of one core, more than a session,
+    # and 2 members train as fast per member here (benchmarks/throughput.py beside both campaigns:
+    # 354 agent-env-steps/s at 2 members, 345 at 5), so each process (about 1.5 h) ends within one
+    members_per_process: 2
   platforms-m1:
     description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.5, first 3 seeds"
     steps_scale: 1.0
@@ -128,7 +131,7 @@ budgets:
     description: "paper steps; Drawbridge HiTS, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.1, 5 seeds"
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [0.25, 0.5, 2, 4], quantile: [null, 0.1]}
-    members_per_process: 5
+    members_per_process: 2  # as drawbridge-hits-m1
   multipliers-pendulum-hac:
     description: "paper steps; Pendulum HAC, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.25, 5 seeds"
     steps_scale: 1.0

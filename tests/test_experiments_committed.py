@@ -5,6 +5,7 @@ rewrites none of its files."""
 from __future__ import annotations
 
 import json
+import math
 import re
 import shutil
 from pathlib import Path
@@ -95,8 +96,7 @@ def test_measured_speeds_and_estimates() -> None:
     proc = grid.group([r for r in plan.runs if r.env == "drawbridge" and r.algo == "hac"],
                       replace(plan.budget, members_per_process=8))[0]
     k = len(proc.runs)
-    nearest = min(speeds[("drawbridge", "hac")], key=lambda m: abs(m - k))
-    assert cost.process_seconds(proc, speeds) == pytest.approx(k * 500 / speeds[("drawbridge", "hac")][nearest])
+    assert cost.process_seconds(proc, speeds) == pytest.approx(k * 500 / cost.speed_at(speeds[("drawbridge", "hac")], k))
     assert cost.process_seconds(proc, {}) is None
     assert cost.schedule_seconds([5, 4, 3, 3, 3], 2) == 10  # longest first: {5, 3}, {4, 3, 3}
     assert cost.schedule_seconds([5, 4, 3, 3, 3], 1) == 18
@@ -158,13 +158,28 @@ def test_speeds_of_committed_runs_pool_steps_and_cpu_time_and_replace_the_benchm
     benchmark = cost.measured_speeds(THROUGHPUT)
     both = cost.combined(benchmark, speeds)
     assert both[("drawbridge", "hac")] == speeds[("drawbridge", "hac")]
-    # the benchmark measured K = 1, 5, 25: K = 2 is nearest to 1 on a log scale; every other env and
-    # algorithm gets the benchmark's speeds times the whole-run / benchmark ratio of Drawbridge HAC
-    ratio = 10.0 / benchmark[("drawbridge", "hac")][1]
+    # the benchmark measured K = 1, 5, 25: its speed at K = 2 lies between those at 1 and 5, at log 2 / log 5
+    # of the way; every other env and algorithm gets the benchmark's speeds times the whole-run /
+    # benchmark ratio of Drawbridge HAC
+    at_1, at_5 = benchmark[("drawbridge", "hac")][1], benchmark[("drawbridge", "hac")][5]
+    ratio = 10.0 / (at_1 + math.log(2) / math.log(5) * (at_5 - at_1))
     assert cost.calibration(benchmark, speeds) == pytest.approx(ratio)
     assert both[("drawbridge", "hits")] == pytest.approx({k: v * ratio for k, v in benchmark[("drawbridge", "hits")].items()})
     assert cost.combined(benchmark, {}) == benchmark and cost.calibration(benchmark, {}) is None
     assert cost.process_seconds(procs[0], both) == pytest.approx(2 * 500 / 10.0)
+
+
+def test_the_speed_at_k_members_is_linear_in_log_k_between_the_measured_counts() -> None:
+    measured = {1: 100.0, 5: 500.0, 25: 700.0}
+    assert cost.speed_at(measured, 5) == 500.0
+    assert cost.speed_at(measured, 2) == pytest.approx(100.0 + 400.0 * math.log(2) / math.log(5))
+    assert cost.speed_at({1: 100.0, 4: 300.0}, 2) == pytest.approx(200.0)  # halfway on a log scale
+    assert cost.speed_at(measured, 10) == pytest.approx(500.0 + 200.0 * math.log(2) / math.log(5))
+    assert cost.speed_at(measured, 50) == 700.0 and cost.speed_at({5: 500.0}, 1) == 500.0  # outside: the nearest
+    # so the aggregate speed an estimate uses grows with K as the measured ones do (nearest K gave K = 2
+    # the speed of K = 1 and K = 3 that of K = 5: a 2-member process as slow as a 3-member one)
+    aggregate = [k * 1000 / cost.seconds_for("e", "a", k, 1000, {("e", "a"): measured}) for k in (1, 2, 3, 5)]
+    assert aggregate == sorted(aggregate) and len(set(aggregate)) == 4
 
 
 def test_reproduce_shows_the_plan_trains_nothing_without_consent_and_renders(results_dir: Path, tmp_path: Path) -> None:

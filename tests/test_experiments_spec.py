@@ -289,8 +289,9 @@ def test_dry_run_adds_the_time_to_finish_from_pace_and_measured_speed(tmp_path: 
     trainer.save_checkpoint()
     pace = read_progress(started.path, 2).seconds_left(3000)
     assert pace is not None and pace > 0
-    # 2 members x 3000 steps at 50 agent-env-steps/s (the K = 1 row is farther on a log scale): 120 s each
-    results = _benchmark_table(tmp_path / "results", "| drawbridge | hac | 1 | 1000 |\n| drawbridge | hac | 3 | 50 |\n")
+    # 2 members x 3000 steps at 50 agent-env-steps/s (K = 2 lies halfway between the rows K = 1 and K = 4
+    # on a log scale): 120 s each
+    results = _benchmark_table(tmp_path / "results", "| drawbridge | hac | 1 | 20 |\n| drawbridge | hac | 4 | 80 |\n")
     dry = dry_run(plan, out, jobs=2, results_dir=results)
     rows = {row[0]: row[1:] for row in dry.unfinished}
     assert rows[waiting.process_id] == ("2", "not started", "0 %", "—", "2 min (est.)")

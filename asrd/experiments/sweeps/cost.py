@@ -12,7 +12,8 @@ one torch thread, per env and algorithm. Two sources give it:
 ``combined`` takes the committed runs' speeds where an env and algorithm have them and the
 benchmark's otherwise, scaled by ``calibration``: the median ratio of whole-run speed to benchmark
 speed over the envs and algorithms that have both. A process of K members and S steps each is
-estimated at K·S / speed(K), with speed(K) taken at the measured K nearest on a log scale.
+estimated at K·S / speed(K), with speed(K) interpolated linearly in log K between the two measured
+member counts around K (the nearest one outside the measured range).
 """
 
 from __future__ import annotations
@@ -124,15 +125,24 @@ def run_speeds(sweep_dirs: Iterable[Path]) -> Speeds:
     return {pair: {k: steps / seconds for k, (steps, seconds) in by_k.items()} for pair, by_k in pooled.items()}
 
 
-def nearest_k(measured: dict[int, float], k: int) -> int:
-    """The measured member count nearest to ``k`` on a log scale (the smaller one on a tie)."""
-    return min(measured, key=lambda m: (abs(math.log(m / k)), m))
+def speed_at(measured: dict[int, float], k: int) -> float:
+    """The aggregate speed at ``k`` members: linear in log K between the measured member counts just
+    below and just above ``k``, the nearest measured one where ``k`` lies outside them."""
+    below = [m for m in measured if m <= k]
+    above = [m for m in measured if m >= k]
+    if not below or not above:
+        return measured[min(above) if above else max(below)]
+    lo, hi = max(below), min(above)
+    if lo == hi:
+        return measured[lo]
+    t = math.log(k / lo) / math.log(hi / lo)
+    return measured[lo] + t * (measured[hi] - measured[lo])
 
 
 def calibration(benchmark: Speeds, runs: Speeds) -> float | None:
     """Whole-run speed over benchmark speed: the median over every (env, algo, K) of the committed runs
-    whose env and algorithm the benchmark measured (at its nearest K); None where there is none."""
-    ratios = [speed / benchmark[pair][nearest_k(benchmark[pair], k)]
+    whose env and algorithm the benchmark measured (``speed_at`` their K); None where there is none."""
+    ratios = [speed / speed_at(benchmark[pair], k)
               for pair, by_k in runs.items() if benchmark.get(pair) for k, speed in by_k.items()]
     return statistics.median(ratios) if ratios else None
 
@@ -156,7 +166,7 @@ def seconds_for(env: str, algo: str, members: int, steps: int, speeds: Speeds) -
     measured = speeds.get((env, algo))
     if not measured or members <= 0:
         return None
-    return members * steps / measured[nearest_k(measured, members)]
+    return members * steps / speed_at(measured, members)
 
 
 def schedule_seconds(durations: Sequence[float], jobs: int) -> float:
