@@ -34,7 +34,7 @@ import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from reference import ORIGINAL  # noqa: E402  (benchmarks/reference.py)
+from reference import ORIGINAL, ORIGINAL_CPU, vs_original, where_measured  # noqa: E402  (benchmarks/reference.py)
 
 CATEGORIES = {
     "env": ("envs/",),
@@ -106,23 +106,27 @@ def measure(env: str, algo: str, k: int, window_rounds: int, max_ls: int) -> dic
             "warmup_s": warmup_s, "shares": shares, "peak_rss_gb": rss_gb}
 
 
+def cpu_name() -> str:
+    """The CPU's model name from /proc/cpuinfo (``unknown`` where there is none)."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown"
+
+
 def machine_info() -> str:
     import numpy
     import torch
 
-    cpu = "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return (f"- CPU: {cpu}, {os.cpu_count()} cores; Python {platform.python_version()}, torch {torch.__version__}, "
+    return (f"- CPU: {cpu_name()}, {os.cpu_count()} cores; Python {platform.python_version()}, torch {torch.__version__}, "
             f"numpy {numpy.__version__}; one torch thread per process")
 
 
 def markdown(rows: list[dict], args: argparse.Namespace) -> str:
+    cpu = cpu_name()
     lines = [
         "# Training throughput", "",
         "Rebuilt by `python benchmarks/throughput.py` "
@@ -132,20 +136,22 @@ def markdown(rows: list[dict], args: argparse.Namespace) -> str:
         f"{args.window_episodes} training rounds (episodes of every member, with their learning bursts) "
         "after learning has started.",
         f"- Platforms' 20 000-step `learning_starts` is capped at {args.max_learning_starts} for the warm-up.",
-        "- 'vs original': aggregate agent-env-steps/s over the original implementation's steps/s on this machine.", "",
+        ("- 'vs original': aggregate agent-env-steps/s over the original implementation's steps/s on this machine."
+         if cpu == ORIGINAL_CPU else
+         f"- 'vs original': not shown: the original implementation was measured on another CPU ({ORIGINAL_CPU})."), "",
         "| env | algo | K | steps/s per member | aggregate steps/s | vs original | peak RSS (GB) | env | acting | replay+HER | sampling | updates | other |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
-        ref = ORIGINAL.get((r["env"], r["algo"]))
-        ratio = f"{r['aggregate_steps_per_s'] / ref[0]:.1f}×" if ref else "–"
+        ratio = vs_original(r["aggregate_steps_per_s"], r["env"], r["algo"], cpu)
         s = r["shares"]
         lines.append(
             f"| {r['env']} | {r['algo']} | {r['members']} | {r['per_member_steps_per_s']:.0f} | "
             f"{r['aggregate_steps_per_s']:.0f} | {ratio} | {r['peak_rss_gb']:.2f} | "
             + " | ".join(f"{100 * s[c]:.0f}%" for c in ("env", "acting", "replay+HER", "sampling", "updates", "other"))
             + " |")
-    lines += ["", "Reference (the original code here, one process, after learning started): "
+    lines += ["", f"Reference (the original code on {where_measured(cpu)}, one process, "
+              "after learning started): "
               + "; ".join(f"{e} {a}: {v[0]} steps/s, {v[1]} GB" for (e, a), v in ORIGINAL.items()), ""]
     return "\n".join(lines)
 

@@ -32,8 +32,8 @@ from asrd.config import LevelConfig, resolve  # noqa: E402
 from asrd.process import configure_training_process  # noqa: E402
 from asrd.sac import BatchedSAC  # noqa: E402
 from asrd.trainer import Trainer  # noqa: E402
-from reference import ORIGINAL  # noqa: E402  (benchmarks/reference.py)
-from throughput import machine_info  # noqa: E402  (benchmarks/throughput.py)
+from reference import ORIGINAL, vs_original, where_measured  # noqa: E402  (benchmarks/reference.py)
+from throughput import cpu_name, machine_info  # noqa: E402  (benchmarks/throughput.py)
 
 
 def step_seconds(k: int, obs_dim: int, act_dim: int, level: LevelConfig, repeats: int = 5) -> float:
@@ -104,12 +104,11 @@ def main() -> None:
                     flops += g * matmul_flops(obs_dim, act_dim, level)
                     cells.append(f"{level.batch_size}, {g:g}, {1e3 * t:.2f}")
                 ceiling = 1.0 / per_env_step
-                ref = ORIGINAL.get((env, algo))
-                ratio = f"{ceiling / ref[0]:.1f}×" if ref else "–"
+                ratio = vs_original(ceiling, env, algo, cpu_name())
                 lines.append(f"| {env} | {algo} | {k} | {cells[0]} | {cells[1]} | {1e3 * per_env_step:.3f} | "
                              f"{ceiling / k:.0f} | {ceiling:.0f} | {ratio} | {flops / per_env_step / 1e9:.0f} |")
                 print(lines[-1], flush=True)
-    lines += ["", "Original (one process, this machine): "
+    lines += ["", f"Original (one process, {where_measured(cpu_name())}): "
               + "; ".join(f"{e} {a}: {v[0]} steps/s" for (e, a), v in ORIGINAL.items()), ""]
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text("\n".join(lines))
