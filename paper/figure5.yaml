@@ -22,10 +22,11 @@ budgets:
   # The Platforms runs at the paper's step counts; the same runs (same ids) are Table 1's
   # platforms-m1 cells. HiTS is trained first, then HAC, two members per process: a 6-member
   # process needs a day of one core here, longer than the campaign's machine has been kept for
-  # sure (it lost every checkpoint three times), while a 2-member process needs 8-13 h and trains
-  # almost as fast per member (Platforms HiTS, benchmarks/throughput.py beside the other campaign:
-  # 412-436 agent-env-steps/s at 2 members, 425-476 at 6; HAC 244 against 265). How runs are
-  # grouped into processes changes no run's results (run ids and records are the same).
+  # sure (it lost every checkpoint three times), while a 2-member process needs 8-14 h and trains
+  # nearly as fast per member (results/benchmarks/members_per_process.md and two repeats, beside
+  # the other campaign: Platforms HiTS 266-436 aggregate agent-env-steps/s at 2 members, 362-476
+  # at 6; HAC 230-244 against 252-265). How runs are grouped into processes changes no run's
+  # results (run ids and records are the same).
   paper-3seeds:
     description: "paper steps; first 3 seeds"
     steps_scale: 1.0

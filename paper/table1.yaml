@@ -104,8 +104,9 @@ budgets:
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [1]}
     # 2, not 5: a 5-member Drawbridge HiTS process needs about 3.6 h of one core, more than a session,
-    # and 2 members train as fast per member here (benchmarks/throughput.py beside both campaigns:
-    # 354 agent-env-steps/s at 2 members, 345 at 5), so each process (about 1.5 h) ends within one
+    # and 2 members train about as fast per member here (results/benchmarks/members_per_process.md and
+    # a repeat, beside both campaigns: 303-354 agent-env-steps/s at 2 members, 318-345 at 5), so each
+    # process (about 1.5 h) ends within one
     members_per_process: 2
   platforms-m1:
     description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.5, first 3 seeds"
