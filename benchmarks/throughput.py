@@ -36,24 +36,29 @@ from pathlib import Path  # noqa: E402
 
 from reference import ORIGINAL, ORIGINAL_CPU, vs_original, where_measured  # noqa: E402  (benchmarks/reference.py)
 
+# a key with a colon names one function exactly (file:function), one without a file or folder
 CATEGORIES = {
     "env": ("envs/",),
-    "acting": ("sac.py:act", "nets.py:mlp_forward_numpy"),
-    "replay+HER": ("her.py", "replay.py:add"),
+    "acting": ("sac.py:act", "sac.py:_act_on_device", "nets.py:mlp_forward_numpy"),
+    "replay+HER": ("her.py", "replay.py:add", "replay.py:add_episode"),
     "sampling": ("learner.py:_batch",),
-    "updates": ("sac.py:update",),
+    "updates": ("sac.py:update", "sac.py:update_members"),
 }
+
+
+def _in_category(filename: str, func: str, keys: tuple[str, ...]) -> bool:
+    """Whether the function ``func`` of ``filename`` is one of ``keys`` (``file:function`` matches that
+    function only: ``sac.py:act`` is not ``actor_grad``, an update)."""
+    return any(f"{filename}:{func}".endswith(f"/{k}") if ":" in k else k in filename for k in keys)
 
 
 def _category_times(stats: pstats.Stats) -> dict[str, float]:
     """Cumulative time of the outermost functions of each category (no double counting)."""
     out = {k: 0.0 for k in CATEGORIES}
     for (filename, _line, func), (_cc, _nc, _tt, ct, callers) in stats.stats.items():  # type: ignore[attr-defined]
-        where = f"{filename}:{func}"
         for cat, keys in CATEGORIES.items():
-            if any(k in where if ":" in k else k in filename for k in keys):
-                caller_in_cat = any(any(k in f"{cf}:{cfn}" if ":" in k else k in cf for k in keys)
-                                    for (cf, _cl, cfn) in callers)
+            if _in_category(filename, func, keys):
+                caller_in_cat = any(_in_category(cf, cfn, keys) for (cf, _cl, cfn) in callers)
                 if not caller_in_cat:
                     out[cat] += ct
                 break
