@@ -22,10 +22,12 @@ budgets:
   # The Platforms runs at the paper's step counts; the same runs (same ids) are Table 1's
   # platforms-m1 cells. HiTS is trained first, then HAC, two members per process: a 6-member
   # process needs a day of one core here, longer than the campaign's machine has been kept for
-  # sure (it lost every checkpoint three times), while a 2-member process needs 8-14 h and trains
-  # nearly as fast per member (results/benchmarks/members_per_process.md and two repeats, beside
-  # the other campaign: Platforms HiTS 266-436 aggregate agent-env-steps/s at 2 members, 362-476
-  # at 6; HAC 230-244 against 252-265). How runs are grouped into processes changes no run's
+  # sure (it lost every checkpoint three times), while a 2-member process needs 8-13 h at a small
+  # cost per member (results/benchmarks/members_per_process.md and three repeats, beside the other
+  # campaign, means of aggregate agent-env-steps/s: Platforms HiTS 354 at 2 members against 430 at
+  # 6, HAC 225 against 246; a 2-member HiTS process in training, 0.83 of a 6-member one's pace per
+  # member). With the machine lost at 2 of the last 10 session boundaries, fewer sessions per
+  # process more than make up for it. How runs are grouped into processes changes no run's
   # results (run ids and records are the same).
   paper-3seeds:
     description: "paper steps; first 3 seeds"

@@ -103,10 +103,10 @@ budgets:
     description: "paper steps; Drawbridge HiTS, SRD multiplier 1 only, 5 seeds"
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [1]}
-    # 2, not 5: a 5-member Drawbridge HiTS process needs about 3.6 h of one core, more than a session,
-    # and 2 members train about as fast per member here (results/benchmarks/members_per_process.md and
-    # a repeat, beside both campaigns: 303-354 agent-env-steps/s at 2 members, 318-345 at 5), so each
-    # process (about 1.5 h) ends within one
+    # 2, not 5: a 5-member Drawbridge HiTS process needed about 3.6 h of one core, more than a session,
+    # and 2 members train nearly as fast per member here (results/benchmarks/members_per_process.md and
+    # two repeats, beside both campaigns: a mean of 307 aggregate agent-env-steps/s at 2 members, 331
+    # at 5), so each process (about 1-1.5 h) ends within one
     members_per_process: 2
   platforms-m1:
     description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.5, first 3 seeds"
