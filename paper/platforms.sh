@@ -6,7 +6,7 @@
 # Figure 5's runs are Table 1's Platforms multiplier-1 cells (same run ids), two members per
 # process (paper/figure5.yaml says why): each 5 M-step process needs 8-13 hours of one core (HiTS,
 # measured: a 6-member process reached 83 % in 20.9 h beside the other campaign, and 2 members
-# train almost as fast per member; HAC at batch 1024 more), so it is trained in pieces over a few
+# train at about 0.8 of its pace per member; HAC at batch 1024 more), so it is trained in pieces over a few
 # sessions: every run checkpoints after 10 minutes of wall time (--checkpoint-minutes) and not by
 # rounds (--checkpoint-every 1000000: a checkpoint holds about 0.75 GB per member, and writing one
 # every 20th round took about 16 % of a 6-member process's core), and running this script again
