@@ -36,7 +36,7 @@ from pathlib import Path  # noqa: E402
 
 from reference import ORIGINAL, ORIGINAL_CPU, vs_original, where_measured  # noqa: E402  (benchmarks/reference.py)
 
-# a key with a colon names one function exactly (file:function), one without a file or folder
+# a key with a colon names one function exactly (file:function); a key without one, a file or folder
 CATEGORIES = {
     "env": ("envs/",),
     "acting": ("sac.py:act", "sac.py:_act_on_device", "nets.py:mlp_forward_numpy"),
