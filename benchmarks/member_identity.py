@@ -4,15 +4,18 @@
 
 RUN_DIR is a trainer run folder (e.g. a tune-q folder's ``run/``); each OTHER is a run folder or a
 sweep folder. For every member of RUN_DIR, every member of an OTHER run with the same run
-configuration (all but the member list) and the same member fields is compared with it: the rows of
-``metrics.csv`` (all columns but the timing ones) and of ``learner.csv`` over the evaluations both
-have, and the ended-subgoal records over the env steps both reached. A member of another process, at another position and
-beside other members, must give identical values: members share no data and no random stream.
+configuration (all but the member list and how often it checkpoints: ``asrd.config.same_training``)
+and the same member fields is compared with it: the rows of ``metrics.csv`` (all columns but the
+timing ones) and of ``learner.csv`` over the evaluations both have, and the ended-subgoal records
+over the env steps both reached. A member of another process, at another position and beside other
+members, must give identical values: members share no data and no random stream.
 
-That holds on one kind of host. Runs trained where torch's kernels round differently (another
-``torch_cpu_capability``) or with other library versions differ from their first evaluation on; the last
-column names what differs in the two runs' ``versions`` records, so such a verdict is not read as a
-broken member.
+That holds where the libraries that compute the floats are the same. Other versions can round
+differently, and the runs then part where they first do: MuJoCo 4.1.0 and 4.2.0 train UR5Reacher to
+other bits (``tests/fingerprints.json``). torch's AVX2 and AVX512 kernels have so far given the same
+bits (the fingerprints; Platforms HiTS over 2.4 M env steps, 2026-12-24). The last column names what
+differs in the two runs' ``versions`` records, so a verdict of DIFFERENT is not read as a broken
+member where the hosts differ.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import numpy as np
 
 from asrd import runs
 from asrd.experiments.sweeps import store
+from asrd.config import same_training
 from asrd.trainer import read_run_config
 
 TIMING = {"steps_per_s", "wall_time_s", "member", "round"}
@@ -34,7 +38,11 @@ HOST_FIELDS = ("cpu", "torch_cpu_capability", "torch", "numpy", "mujoco", "pymun
 
 
 def run_folders(path: Path) -> list[Path]:
-    return [path] if runs.is_run_folder(path) else sorted(p for p in store.procs_dir(path).iterdir() if runs.is_run_folder(p))
+    """``path`` if it is a run folder, else the run folders of the sweep folder ``path`` (none: an empty list)."""
+    if runs.is_run_folder(path):
+        return [path]
+    procs = store.procs_dir(path)
+    return sorted(p for p in procs.iterdir() if runs.is_run_folder(p)) if procs.is_dir() else []
 
 
 def rows_of(run_dir: Path, member: int) -> list[dict[str, float]]:
@@ -77,7 +85,7 @@ def compare(run_dir: Path, others: list[Path]) -> list[str]:
     mine_host = host_values(run_dir)
     same_run = [(other, other_cfg, host_difference(mine_host, host_values(other)))
                 for other, other_cfg in ((o, read_run_config(o)) for o in others)
-                if dataclasses.replace(other_cfg, members=()) == dataclasses.replace(cfg, members=())]
+                if same_training(dataclasses.replace(other_cfg, members=()), dataclasses.replace(cfg, members=()))]
     lines = []
     for i, member in enumerate(cfg.members):
         mine = rows_of(run_dir, i)
@@ -109,7 +117,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("run_dir", type=Path)
     parser.add_argument("others", type=Path, nargs="+")
     args = parser.parse_args(argv)
-    others = [p for path in args.others for p in run_folders(path)]
+    if not runs.is_run_folder(args.run_dir):
+        print(f"run_dir: {args.run_dir} is not a run folder (no config.yaml); a sweep folder's are under procs/",
+              file=sys.stderr)
+        return 2
+    others = []
+    for path in args.others:
+        found = run_folders(path)
+        if not found:
+            print(f"others: {path} is neither a run folder nor a sweep folder with run folders under procs/",
+                  file=sys.stderr)
+            return 2
+        others += found
     lines = compare(args.run_dir, others)
     print("| q | seed | member | the same member elsewhere | compared | result | host or versions that differ |\n"
           "|---|---|---|---|---|---|---|")

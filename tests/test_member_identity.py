@@ -16,10 +16,10 @@ SMALL = {"steps": 2000, "test_frequency": 2, "n_test_episodes": 1, "checkpoint_e
          "low.batch_size": 64, "top.batch_size": 32, "low.learning_starts": 0, "top.learning_starts": 0}
 
 
-def _train(out: Path, seeds: str) -> None:
+def _train(out: Path, seeds: str, **changes: int) -> None:
     result = CliRunner().invoke(app, ["train", "--env", "drawbridge", "--algo", "hac", "--quantile", "0.25",
                                       "--seeds", seeds, "--quiet", "--out", str(out)]
-                                + [f"--set={k}={v}" for k, v in SMALL.items()])
+                                + [f"--set={k}={v}" for k, v in {**SMALL, **changes}.items()])
     assert result.exit_code == 0, result.output
 
 
@@ -31,7 +31,7 @@ def _check(*paths: Path) -> subprocess.CompletedProcess[str]:
 def test_a_member_of_two_processes_is_identical_and_a_changed_record_is_found(tmp_path: Path) -> None:
     pair, alone = tmp_path / "pair", tmp_path / "alone"
     _train(pair, "3,5")
-    _train(alone, "5")
+    _train(alone, "5", checkpoint_every=3)  # how often a run checkpoints is not what it computes
     same = _check(pair, alone)
     assert same.returncode == 0, same.stdout + same.stderr
     rows = [line for line in same.stdout.splitlines() if line.startswith("| 0.25 |")]
@@ -48,3 +48,12 @@ def test_a_member_of_two_processes_is_identical_and_a_changed_record_is_found(tm
         changed = _check(pair, alone)
         assert changed.returncode == 1 and "| DIFFERENT |" in changed.stdout, record
         path.write_text(original)
+
+
+def test_a_folder_that_is_not_a_run_gets_one_line_naming_the_argument(tmp_path: Path) -> None:
+    run = tmp_path / "run"
+    _train(run, "5")
+    for args, named in (((tmp_path, run), "run_dir"), ((run, tmp_path / "missing"), "others")):
+        result = _check(*args)
+        assert result.returncode == 2 and result.stdout == "", result.stdout + result.stderr
+        assert result.stderr.count("\n") == 1 and result.stderr.startswith(f"{named}: {args[0] if named == 'run_dir' else args[1]}")
