@@ -103,11 +103,11 @@ budgets:
     description: "paper steps; Drawbridge HiTS, SRD multiplier 1 only, 5 seeds"
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [1]}
-    # 2, not 5: a 5-member Drawbridge HiTS process needed about 3.6 h of one core, more than a session,
-    # and 2 members train nearly as fast per member here (results/benchmarks/members_per_process.md and
-    # two repeats, beside both campaigns: a mean of 307 aggregate agent-env-steps/s at 2 members, 331
-    # at 5), so each process (about 1-1.5 h) ends within one
-    members_per_process: 2
+    # 5 (2 from 2026-12-24 19:20 to 22:35, for the processes then started): whole runs on one core beside
+    # Platforms took 1,305 CPU s per member in a 5-member process and 1,780 in a 2-member one (the
+    # 3-round benchmark windows had suggested 0.93 of the pace, not 0.73), and a 5-member process took
+    # 2.25 h of wall time, within a session
+    members_per_process: 5
   platforms-m1:
     description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.5, first 3 seeds"
     steps_scale: 1.0
@@ -132,7 +132,7 @@ budgets:
     description: "paper steps; Drawbridge HiTS, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.1, 5 seeds"
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [0.25, 0.5, 2, 4], quantile: [null, 0.1]}
-    members_per_process: 2  # as drawbridge-hits-m1
+    members_per_process: 5  # as drawbridge-hits-m1
   multipliers-pendulum-hac:
     description: "paper steps; Pendulum HAC, SRD multipliers 0.25, 0.5, 2, 4, fixed SRD and q = 0.25, 5 seeds"
     steps_scale: 1.0
