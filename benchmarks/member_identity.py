@@ -28,8 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from asrd import runs
-from asrd.experiments.sweeps import store
 from asrd.config import same_training
+from asrd.experiments.sweeps import store
 from asrd.trainer import read_run_config
 
 TIMING = {"steps_per_s", "wall_time_s", "member", "round"}

@@ -53,7 +53,8 @@ def test_a_member_of_two_processes_is_identical_and_a_changed_record_is_found(tm
 def test_a_folder_that_is_not_a_run_gets_one_line_naming_the_argument(tmp_path: Path) -> None:
     run = tmp_path / "run"
     _train(run, "5")
-    for args, named in (((tmp_path, run), "run_dir"), ((run, tmp_path / "missing"), "others")):
+    not_a_sweep = tmp_path / "missing"
+    for args, named, bad in (((tmp_path, run), "run_dir", tmp_path), ((run, not_a_sweep), "others", not_a_sweep)):
         result = _check(*args)
         assert result.returncode == 2 and result.stdout == "", result.stdout + result.stderr
-        assert result.stderr.count("\n") == 1 and result.stderr.startswith(f"{named}: {args[0] if named == 'run_dir' else args[1]}")
+        assert result.stderr.count("\n") == 1 and result.stderr.startswith(f"{named}: {bad} "), result.stderr
