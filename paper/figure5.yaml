@@ -22,13 +22,15 @@ budgets:
   # The Platforms runs at the paper's step counts; the same runs (same ids) are Table 1's
   # platforms-m1 cells. HiTS is trained first, then HAC, two members per process: a 6-member
   # process needs a day of one core here, longer than the campaign's machine has been kept for
-  # sure (it lost every checkpoint three times), while a 2-member process needs 8-13 h at a small
-  # cost per member (results/benchmarks/members_per_process.md and three repeats, beside the other
-  # campaign, means of aggregate agent-env-steps/s: Platforms HiTS 354 at 2 members against 430 at
-  # 6, HAC 225 against 246; a 2-member HiTS process in training, 0.83 of a 6-member one's pace per
-  # member). With the machine lost at 2 of the last 10 session boundaries, fewer sessions per
-  # process more than make up for it. How runs are grouped into processes changes no run's
-  # results (run ids and records are the same).
+  # sure (it lost every checkpoint three times), while a 2-member process needs about 7 h (HiTS) to
+  # 13 h (HAC, est.). The 3-round benchmarks put a small cost per member on it
+  # (results/benchmarks/members_per_process.md and three repeats, beside the other campaign, means
+  # of aggregate agent-env-steps/s: Platforms HiTS 354 at 2 members against 430 at 6, HAC 225
+  # against 246); whole runs have not shown it: the first 2-member HiTS process reached 2 M env steps per
+  # member in 2.7 h of wall time, the lost 6-member one in 10.0 h (1.49 M against 1.20 M
+  # member-steps per hour; the 2-member one in less busy sessions). With the machine lost at 2 of the last 10
+  # session boundaries, fewer sessions per process more than make up for any such cost. How runs
+  # are grouped into processes changes no run's results (run ids and records are the same).
   paper-3seeds:
     description: "paper steps; first 3 seeds"
     steps_scale: 1.0
