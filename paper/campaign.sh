@@ -23,8 +23,8 @@
 # bash reads a script as it runs it: edit this file only while no campaign.sh runs (to change a
 # running campaign, stop the driver but not its sweep, and start the edited script once that sweep ends).
 # JOBS (default 2) is the processes each item runs side by side: JOBS=1 leaves the other core to
-# paper/platforms.sh, the Platforms campaign (5 M-step runs, two members per process, 8-13 h of one
-# core each, trained in pieces: each run checkpoints every 10 minutes of wall time).
+# paper/platforms.sh, the Platforms campaign (5 M-step runs, two members per process, about 7 h (HiTS)
+# to 13 h (HAC) of one core each, trained in pieces: each run checkpoints every 10 minutes of wall time).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 sweep_dir=${1:?usage: paper/campaign.sh SWEEP_DIR}

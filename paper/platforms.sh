@@ -4,9 +4,9 @@
 #   paper/platforms.sh SWEEP_DIR
 #
 # Figure 5's runs are Table 1's Platforms multiplier-1 cells (same run ids), two members per
-# process (paper/figure5.yaml says why): each 5 M-step process needs 8-13 hours of one core (HiTS,
-# measured: a 6-member process reached 83 % in 20.9 h beside the other campaign, and 2 members
-# train at about 0.8 of its pace per member; HAC at batch 1024 more), so it is trained in pieces over a few
+# process (paper/figure5.yaml says why): each 5 M-step process needs about 7 hours of one core (HiTS,
+# measured on whole runs: the first 2-member process reached 2 M env steps per member in 2.7 h) to
+# 13 h (HAC at batch 1024, estimated), so it is trained in pieces over a few
 # sessions: every run checkpoints after 10 minutes of wall time (--checkpoint-minutes) and not by
 # rounds (--checkpoint-every 1000000: a checkpoint holds about 0.75 GB per member, and writing one
 # every 20th round took about 16 % of a 6-member process's core), and running this script again
