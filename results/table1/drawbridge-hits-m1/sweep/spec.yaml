@@ -104,9 +104,9 @@ budgets:
     steps_scale: 1.0
     restrict: {env: [drawbridge], algo: [hits], srd_multiplier: [1]}
     # 5 (2 from 2026-12-24 19:20 to 22:35, for the processes then started): whole runs on one core beside
-    # Platforms took 1,305 CPU s per member in a 5-member process and 1,780 in a 2-member one (the
-    # 3-round benchmark windows had suggested 0.93 of the pace, not 0.73), and a 5-member process took
-    # 2.25 h of wall time, within a session
+    # Platforms took 1,305 CPU s per member in a 5-member process, 1,780 and 1,923 in two 2-member ones
+    # (the 3-round benchmark windows had suggested 0.93 of the pace, not 0.7), and a 5-member process
+    # took 2.25 h of wall time, within a session
     members_per_process: 5
   platforms-m1:
     description: "paper steps; Platforms HAC and HiTS, SRD multiplier 1, fixed SRD and q = 0.5, first 3 seeds"
