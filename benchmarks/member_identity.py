@@ -13,7 +13,7 @@ members, must give identical values: members share no data and no random stream.
 That holds where the libraries that compute the floats are the same. Other versions can round
 differently, and the runs then part where they first do: MuJoCo 4.1.0 and 4.2.0 train UR5Reacher to
 other bits (``tests/fingerprints.json``). torch's AVX2 and AVX512 kernels have so far given the same
-bits (the fingerprints; Platforms HiTS over 3.7 M env steps, 2026-12-25). The last column names what
+bits (the fingerprints; Platforms HiTS over 4.3 M env steps, 2026-12-25). The last column names what
 differs in the two runs' ``versions`` records, so a verdict of DIFFERENT is not read as a broken
 member where the hosts differ.
 """
