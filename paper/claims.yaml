@@ -110,6 +110,9 @@ tables:
   - {hypothesis: H1, artefact: table1, budget: platforms-m1}
   - {hypothesis: H1, artefact: table1, budget: ur5reacher-m1}
   - {hypothesis: H2, artefact: table2, budget: drawbridge-hac}
+  # added 2026-12-25 (display only, no claim or criterion changed): issue 32's Table 2 items
+  - {hypothesis: H2, artefact: table2, budget: hits}
+  - {hypothesis: H2, artefact: table2, budget: hac-pendulum-ur5reacher}
   - {hypothesis: H2, artefact: figure5, budget: paper-3seeds}
 hypotheses:
   # The paper's own three hypotheses (§5), verbatim (amended 2026-12-23; see above).
