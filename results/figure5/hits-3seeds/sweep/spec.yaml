@@ -28,7 +28,8 @@ budgets:
   # of aggregate agent-env-steps/s: Platforms HiTS 354 at 2 members against 430 at 6, HAC 225
   # against 246); whole runs have not shown it: the first 2-member HiTS process reached 2 M env steps per
   # member in 2.7 h of wall time, the lost 6-member one in 10.0 h (1.49 M against 1.20 M
-  # member-steps per hour; the 2-member one in less busy sessions). With the machine lost at 2 of the last 10
+  # member-steps per hour; the 2-member one in less busy sessions), and all 5 M in 6.4 h
+  # (20,156 CPU s, platforms-hits-94e42e3d0c). With the machine lost at 2 of the last 10
   # session boundaries, fewer sessions per process more than make up for any such cost. How runs
   # are grouped into processes changes no run's results (run ids and records are the same).
   paper-3seeds:
