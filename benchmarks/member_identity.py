@@ -13,15 +13,21 @@ members, must give identical values: members share no data and no random stream.
 That holds where the libraries that compute the floats are the same. Other versions can round
 differently, and the runs then part where they first do: MuJoCo 4.1.0 and 4.2.0 train UR5Reacher to
 other bits (``tests/fingerprints.json``). torch's AVX2 and AVX512 kernels have so far given the same
-bits (the fingerprints; Platforms HiTS over 4.3 M env steps, 2026-12-25). The last column names what
+training bits (the fingerprints; fixed-SRD Platforms HiTS over 4.3 M env steps, 2026-12-25). The last column names what
 differs in the two runs' ``versions`` records, so a verdict of DIFFERENT is not read as a broken
-member where the hosts differ.
+member where the hosts differ; the column before it says where each record first parts (the column,
+the env step and the relative difference), so a difference in the last bits of a logged float is told
+apart from runs that trained differently. The five ASRD members of a Pendulum HiTS process (window 50)
+trained on an AVX2 host and on an AVX512 host log an ε or a mean subgoal distance that differs in its
+last bits (relative 2e-16 to 5e-15) from 2 k-25 k env steps on, while their learner rows and
+ended-subgoal records stay identical (100 evaluations each, 2026-12-25).
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import sys
 from pathlib import Path
 
@@ -63,6 +69,36 @@ def subgoals_of(run_dir: Path, member: int, up_to: float) -> dict[str, np.ndarra
     return {k: v[keep] for k, v in record.items() if k != "member"}
 
 
+def _differs(a: float, b: float) -> bool:
+    return a != b and not (a != a and b != b)  # NaN equals NaN (runs.same_rows)
+
+
+def first_row_difference(name: str, mine: list[dict[str, float]], theirs: list[dict[str, float]]) -> str | None:
+    """Where two members' rows of one record first differ: ``NAME COLUMN at env step N (relative R)``;
+    None where they agree over the rows both have."""
+    for a, b in zip(mine, theirs):
+        for key in a:
+            if key in b and _differs(a[key], b[key]):
+                scale = max(abs(a[key]), abs(b[key]))
+                relative = f"relative {abs(a[key] - b[key]) / scale:.1g}" if scale and math.isfinite(scale) else "NaN on one side"
+                return f"{name} {key} at env step {a['env_steps']:,.0f} ({relative})"
+    return None
+
+
+def first_subgoal_difference(mine: dict[str, np.ndarray], theirs: dict[str, np.ndarray]) -> str | None:
+    """The first ended subgoal whose record differs: ``subgoals FIELD of ended subgoal K (env step N)``."""
+    n = min(len(mine["env_step"]), len(theirs["env_step"]))
+    firsts = []
+    for key in mine:
+        rows = np.flatnonzero(np.any((mine[key][:n] != theirs[key][:n]).reshape(n, -1), axis=1))
+        if len(rows):
+            firsts.append((int(rows[0]), key))
+    if not firsts:
+        return None if len(mine["env_step"]) == len(theirs["env_step"]) else "subgoals: not as many ended subgoals"
+    k, key = min(firsts)
+    return f"subgoals {key} of ended subgoal {k + 1:,} (env step {mine['env_step'][k]:,})"
+
+
 def host_values(run_dir: Path) -> dict[str, str]:
     """Per field of HOST_FIELDS, the values over the run's recorded starts (``a + b`` where a resume
     ran on another host); a field no start recorded is left out."""
@@ -96,13 +132,19 @@ def compare(run_dir: Path, others: list[Path]) -> list[str]:
                 theirs = rows_of(other, j)
                 n = min(len(mine), len(theirs))
                 up_to = min(mine[n - 1]["env_steps"], theirs[n - 1]["env_steps"]) if n else 0
-                same_rows = n > 0 and mine[:n] == theirs[:n]
+                same_rows = n > 0 and runs.same_rows(mine[:n], theirs[:n])
                 a, b = subgoals_of(run_dir, i, up_to), subgoals_of(other, j, up_to)
                 same_subgoals = all(np.array_equal(a[k], b[k]) for k in a)
-                same_learner = _same_learner(learner_of(run_dir, i, up_to), learner_of(other, j, up_to))
+                mine_learner, theirs_learner = learner_of(run_dir, i, up_to), learner_of(other, j, up_to)
+                same_learner = _same_learner(mine_learner, theirs_learner)
                 verdict = "identical" if same_rows and same_subgoals and same_learner else "DIFFERENT"
+                parts = [first_row_difference("metrics.csv", mine[:n], theirs[:n]),
+                         None if same_learner else first_row_difference("learner.csv", mine_learner, theirs_learner)
+                         or "learner.csv: not as many rows",
+                         None if same_subgoals else first_subgoal_difference(a, b)]
+                where = "; ".join(p for p in parts if p) or "—"
                 lines.append(f"| {member.quantile} | {member.seed} | {i} | {other.name} member {j} | {n} evaluations "
-                             f"to env step {up_to:,.0f}, {len(a['env_step']):,} ended subgoals | {verdict} | {host} |")
+                             f"to env step {up_to:,.0f}, {len(a['env_step']):,} ended subgoals | {verdict} | {where} | {host} |")
     return lines
 
 
@@ -130,9 +172,9 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         others += found
     lines = compare(args.run_dir, others)
-    print("| q | seed | member | the same member elsewhere | compared | result | host or versions that differ |\n"
-          "|---|---|---|---|---|---|---|")
-    print("\n".join(lines) if lines else "| no member of the other folders has the same configuration | | | | | | |")
+    print("| q | seed | member | the same member elsewhere | compared | result | where they first part "
+          "| host or versions that differ |\n|---|---|---|---|---|---|---|---|")
+    print("\n".join(lines) if lines else "| no member of the other folders has the same configuration | | | | | | | |")
     return 0 if lines and all("| identical |" in line for line in lines) else 1
 
 

@@ -35,7 +35,7 @@ def test_a_member_of_two_processes_is_identical_and_a_changed_record_is_found(tm
     same = _check(pair, alone)
     assert same.returncode == 0, same.stdout + same.stderr
     rows = [line for line in same.stdout.splitlines() if line.startswith("| 0.25 |")]
-    assert len(rows) == 1 and rows[0].startswith("| 0.25 | 5 | 1 | alone member 0 |") and rows[0].endswith("| identical | none |")
+    assert len(rows) == 1 and rows[0].startswith("| 0.25 | 5 | 1 | alone member 0 |") and rows[0].endswith("| identical | — | none |")
     for record, column in (("metrics.csv", "mean_subgoal_distance"), ("learner.csv", "q")):
         path = alone / record
         original = path.read_text()
@@ -47,6 +47,7 @@ def test_a_member_of_two_processes_is_identical_and_a_changed_record_is_found(tm
         path.write_text("\n".join(lines[:n] + [",".join(fields)] + lines[n + 1:]) + "\n")
         changed = _check(pair, alone)
         assert changed.returncode == 1 and "| DIFFERENT |" in changed.stdout, record
+        assert f"| {record} {column} at env step " in changed.stdout, changed.stdout  # names where they part
         path.write_text(original)
 
 
