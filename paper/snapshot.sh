@@ -14,7 +14,8 @@
 # A process that trained again from zero (its checkpoints were lost) has a new first start in
 # starts.jsonl. Its earlier snapshot is then not replaced but moved, as it was, to
 # results/progress/NAME-lost-DATE (with its own status.txt and curves.png), so that what the lost
-# training showed stays in the tree beside the training that replaces it.
+# training showed stays in the tree beside the training that replaces it; where that folder already
+# holds the process (a second loss that day), to NAME-lost-DATE-HHMM.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sweep_dir=${1:?usage: paper/snapshot.sh SWEEP_DIR NAME}
@@ -30,6 +31,8 @@ for proc in "$sweep_dir"/procs/*/; do
     dest="$out/sweep/procs/$(basename "$proc")"
     if [ -e "$dest/starts.jsonl" ] && [ "$(head -n 1 "$dest/starts.jsonl")" != "$(head -n 1 "$proc/starts.jsonl")" ]; then
         lost="results/progress/$name-lost-$(date +%F)"
+        # a second loss of the same process on the same day keeps the first's snapshot too
+        [ ! -e "$lost/sweep/procs/$(basename "$proc")" ] || lost="$lost-$(date +%H%M)"
         mkdir -p "$lost/sweep/procs" && rm -rf "$lost/sweep/procs/$(basename "$proc")"
         mv "$dest" "$lost/sweep/procs/" && lost_dirs+=("$lost")
         echo "$(basename "$proc") trained again from zero: its earlier snapshot moved to $lost"
