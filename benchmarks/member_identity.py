@@ -20,7 +20,8 @@ the env step and the relative difference), so a difference in the last bits of a
 apart from runs that trained differently. The five ASRD members of a Pendulum HiTS process (window 50)
 trained on an AVX2 host and on an AVX512 host log an ε or a mean subgoal distance that differs in its
 last bits (relative 2e-16 to 5e-15) from 2 k-25 k env steps on, while their learner rows and
-ended-subgoal records stay identical (100 evaluations each, 2026-12-25).
+ended-subgoal records stay identical (100 evaluations each, 2026-12-25); trained on two AVX2 hosts,
+the same process is identical in every column, those two included.
 """
 
 from __future__ import annotations
